@@ -1,0 +1,28 @@
+cmake_minimum_required(VERSION 3.20)
+project(hoverguard VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+option(HOVERGUARD_BUILD_TESTS "Build the GoogleTest suite and benchmarks" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# Headers are included by their path from the repository root: "control/chi_function.h".
+set(HOVERGUARD_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(control)
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(HOVERGUARD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,29 @@
+// hoverguard: the command-line front end. Flags are parsed here and nowhere else.
+
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "apps/paper_command.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hoverguard: reactive collision avoidance for teleoperated VTOL aircraft"};
+  app.require_subcommand(1);
+  int exit_code = 0;
+  hoverguard::AddPaperCommand(app, exit_code);
+  if (argc < 2) {  // no subcommand: show what there is
+    std::cerr << app.help();
+    return 2;
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return exit_code;
+}

@@ -1,0 +1,15 @@
+# control: embeddable flight code. Eigen only, nothing else of ours or anyone's.
+add_library(hoverguard_control
+  parameter_checks.cc
+  chi_function.cc
+  chi_properties.cc
+  sigma_filter.cc
+  reference_modification.cc
+  reference_filter.cc
+  velocity_controller.cc
+  inner_rate_loop.cc
+  external_force_observer.cc
+  section_v_pilot.cc
+)
+target_include_directories(hoverguard_control PUBLIC ${HOVERGUARD_ROOT})
+target_link_libraries(hoverguard_control PUBLIC Eigen3::Eigen)

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# hoverguard set-up: installs the Debian packages the project needs (only the missing ones,
+# after an apt-get update), then configures and builds everything in ./build (Release).
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(
+  build-essential cmake pkg-config
+  libeigen3-dev            # control, dynamics
+  libcli11-dev libspdlog-dev nlohmann-json3-dev  # apps, reports
+  libplplot-dev plplot-driver-cairo              # PNG figures
+  libgtest-dev libgmock-dev libbenchmark-dev     # tests, benchmarks
+)
+
+missing=()
+for package in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
+    missing+=("$package")
+done
+if ((${#missing[@]})); then
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  echo "setup.sh: installing ${missing[*]}"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends \
+    "${missing[@]}" >/dev/null
+fi
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$(nproc)"

@@ -1,0 +1,3 @@
+add_subdirectory(vehicle)
+add_subdirectory(output)
+add_subdirectory(paper)

@@ -1,0 +1,2 @@
+hoverguard_add_test(csv_writer_test csv_writer_test.cc hoverguard_output)
+hoverguard_add_test(figure_writer_test figure_writer_test.cc hoverguard_output)
