@@ -37,8 +37,11 @@ struct SigmaFilterParams {
   SigmaMode mode = SigmaMode::kFirstOrder;
   double kappa = 8.0;  // [1/s] > 0, eqs. (15), (16)
   // Second-order filter sigma'' + 2 xi w0 sigma' + w0^2 sigma = chi(d). Its equilibrium is
-  // chi(d_e) = w0^2 eta; the default w0^2 = 8 = kappa gives Lemma 1's d_e, critically damped.
-  double xi = 1.0;                     // [-] > 0
+  // chi(d_e) = w0^2 eta; the default w0^2 = 8 = kappa gives Lemma 1's d_e. Linearised with
+  // d_dot = sigma - eta, the loop s^3 + 2 xi w0 s^2 + w0^2 s - chi'(d_e) is stable only if
+  // 2 xi w0^3 > -chi'(d_e): on Section V's profile (chi'(2.5 m) = -64) xi must exceed 1.41.
+  // Measured: xi = 1 and 1.5 diverge at eta = 20; the default xi = 2 keeps d >= 0.87 m.
+  double xi = 2.0;                     // [-] > 0
   double omega0 = 2.8284271247461903;  // [rad/s] > 0
   // chi is evaluated at max(d, d_floor) so that a measured d <= 0 (a collision) stays finite.
   double d_floor = 1e-3;  // [m] > 0

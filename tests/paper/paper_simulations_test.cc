@@ -143,6 +143,41 @@ TEST(Simulation3, PaperClaimHoldsOnlyWithKappaStar160) {
   EXPECT_LT(fixed.max_abs_d_difference, 0.05);
 }
 
+// Section III's second-order filter needs neither d_dot nor d_ddot; the paper reports good
+// performance without a proof. With w0^2 = kappa its equilibria are Lemma 1's; with the default
+// xi = 2 (sigma_filter.h) it avoids the wall on the whole profile, oscillating at eta = 20.
+TEST(SecondOrderFilter, AvoidsTheWallOnSectionVProfileWithoutDDot) {
+  WallScenario scenario = MakePaperSimulation("sim1").runs.front();
+  scenario.sigma.mode = SigmaMode::kSecondOrder;
+  scenario.measure_d_dot = false;
+  scenario.measure_d_ddot = false;
+  const WallSimulationResult result = RunWallSimulation(scenario, PaperFlightStack(), SectionVStick);
+  ASSERT_TRUE(result.finite);
+  EXPECT_GT(result.min_d, 0.5);
+  const std::vector<PhaseReport> phases =
+      AnalyzePhases(scenario, result, SectionVConstantPhases(scenario.duration));
+  ASSERT_EQ(phases.size(), 5u);
+  EXPECT_DOUBLE_EQ(phases[0].d_analytic, 7.5);
+  EXPECT_LT(std::abs(phases[0].relative_error), 0.01);  // eta = 5
+  EXPECT_LT(std::abs(phases[2].relative_error), 0.01);  // eta = 15
+  EXPECT_LT(phases.back().sigma_end, 1e-3);             // pulling away: sigma decays
+}
+
+// Telemetry with optical flow: d_dot = -phi_perp d is exact here, so the run is Simulation 1's.
+TEST(TelemetryWithOpticalFlow, ReproducesSimulation1) {
+  const PaperRunReport sim1 = RunSim("sim1").runs.front();
+  WallScenario scenario = sim1.scenario;
+  scenario.sigma.mode = SigmaMode::kTelemetryOpticalFlow;
+  scenario.measure_d_dot = false;
+  const WallSimulationResult result = RunWallSimulation(scenario, PaperFlightStack(), SectionVStick);
+  ASSERT_EQ(result.trace.size(), sim1.result.trace.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < result.trace.size(); ++i) {
+    worst = std::max(worst, std::abs(result.trace[i].d - sim1.result.trace[i].d));
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
 TEST(PaperSimulations, UnknownIdIsRefusedNamingIt) {
   try {
     MakePaperSimulation("sim9");
