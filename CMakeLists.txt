@@ -20,6 +20,7 @@ set(HOVERGUARD_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(control)
 add_subdirectory(src)
+add_subdirectory(sensing)
 add_subdirectory(apps)
 
 if(HOVERGUARD_BUILD_TESTS)

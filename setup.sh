@@ -9,6 +9,10 @@ PACKAGES=(
   libeigen3-dev            # control, dynamics
   libcli11-dev libspdlog-dev nlohmann-json3-dev  # apps, reports
   libplplot-dev plplot-driver-cairo              # PNG figures
+  libyaml-cpp-dev libassimp-dev                  # world files and meshes
+  libembree-dev libtbb-dev                       # lidar raycasting
+  liboctomap-dev libpcl-dev                      # local map, plane extraction
+  libfcl-dev                                     # ground-truth clearance and collisions
   libgtest-dev libgmock-dev libbenchmark-dev     # tests, benchmarks
 )
 

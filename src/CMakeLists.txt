@@ -1,3 +1,5 @@
 add_subdirectory(vehicle)
 add_subdirectory(output)
+add_subdirectory(world)
+add_subdirectory(validation)
 add_subdirectory(paper)

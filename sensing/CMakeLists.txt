@@ -1,0 +1,1 @@
+# sensing: lidar (Embree), optical flow, local map (OctoMap), planes (PCL).

@@ -1,0 +1,1 @@
+# Ground truth with FCL: clearance, closest points and collisions against the world model.

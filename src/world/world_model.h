@@ -1,0 +1,48 @@
+#pragma once
+// The world as every consumer sees it: obstacles as triangle meshes in the inertial NED frame
+// (x north, y east, z down, metres). Built once by the loader; Embree's scene (sensing/) and
+// FCL's BVHs (src/validation/) are both made from these same triangles.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace hoverguard {
+
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices_I;  // [m], world frame
+  std::vector<Eigen::Vector3i> triangles;   // vertex indices, counter-clockwise seen from outside
+
+  // Removes triangles whose area is below min_area [m^2] or that repeat a vertex index;
+  // returns how many were removed. Unreferenced vertices are kept.
+  std::size_t DropDegenerateTriangles(double min_area = 1e-12);
+  Eigen::AlignedBox3d Bounds() const;
+};
+
+enum class ObjectKind { kMesh, kBox, kCylinder, kSphere, kGroundPlane };
+const char* ObjectKindName(ObjectKind kind);  // "mesh", "box", "cylinder", "sphere", "ground"
+
+// One obstacle: the unit of ground-truth clearance and of plane extraction.
+struct WorldObject {
+  int id = 0;             // its index in WorldModel::objects
+  std::string name;       // from the world file, or "<generator>/<index>"
+  ObjectKind kind = ObjectKind::kMesh;
+  TriangleMesh mesh;      // triangulated surface, world frame
+  // Primitives keep their analytic description (for analytic checks); meshes leave it unset.
+  Eigen::Isometry3d pose_IO = Eigen::Isometry3d::Identity();  // object frame O in I
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box: full extents; cylinder: (r, r, length
+                                                   // along O's z); sphere: (r, r, r); ground: (side, side, 0)
+};
+
+struct WorldModel {
+  std::string source;  // the file it was loaded from, or a description
+  std::vector<WorldObject> objects;
+
+  std::size_t TriangleCount() const;
+  Eigen::AlignedBox3d Bounds() const;
+};
+
+}  // namespace hoverguard

@@ -1,0 +1,1 @@
+hoverguard_add_test(world_model_test world_model_test.cc hoverguard_world)
