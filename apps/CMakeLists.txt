@@ -1,4 +1,4 @@
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
-add_executable(hoverguard hoverguard_main.cc paper_command.cc)
-target_link_libraries(hoverguard PRIVATE hoverguard_paper CLI11::CLI11 spdlog::spdlog)
+add_executable(hoverguard hoverguard_main.cc paper_command.cc world_command.cc)
+target_link_libraries(hoverguard PRIVATE hoverguard_paper hoverguard_world CLI11::CLI11 spdlog::spdlog)

@@ -7,12 +7,14 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/paper_command.h"
+#include "apps/world_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"hoverguard: reactive collision avoidance for teleoperated VTOL aircraft"};
   app.require_subcommand(1);
   int exit_code = 0;
   hoverguard::AddPaperCommand(app, exit_code);
+  hoverguard::AddWorldCommand(app, exit_code);
   if (argc < 2) {  // no subcommand: show what there is
     std::cerr << app.help();
     return 2;

@@ -1,6 +1,18 @@
 # The world model and its loading: YAML world files, assimp meshes, primitives, generators.
+# yaml-cpp and assimp are private: consumers of hoverguard_world never see their headers.
+find_package(yaml-cpp REQUIRED)
+find_package(assimp REQUIRED)
+find_package(spdlog REQUIRED)
+
 add_library(hoverguard_world
   world_model.cc
+  primitives.cc
+  frames.cc
+  generators.cc
+  mesh_import.cc
+  world_loader.cc
 )
 target_include_directories(hoverguard_world PUBLIC ${HOVERGUARD_ROOT})
-target_link_libraries(hoverguard_world PUBLIC Eigen3::Eigen)
+target_link_libraries(hoverguard_world
+  PUBLIC Eigen3::Eigen
+  PRIVATE hoverguard_control yaml-cpp assimp::assimp spdlog::spdlog)

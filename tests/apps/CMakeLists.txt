@@ -2,3 +2,7 @@ hoverguard_add_test(hoverguard_cli_test hoverguard_cli_test.cc)
 target_compile_definitions(hoverguard_cli_test PRIVATE
   HOVERGUARD_BINARY="$<TARGET_FILE:hoverguard>")
 add_dependencies(hoverguard_cli_test hoverguard)
+hoverguard_add_test(world_command_test world_command_test.cc)
+target_compile_definitions(world_command_test PRIVATE
+  HOVERGUARD_BINARY="$<TARGET_FILE:hoverguard>" HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
+add_dependencies(world_command_test hoverguard)

@@ -5,3 +5,25 @@ add_executable(flight_stack_benchmark flight_stack_benchmark.cc)
 target_link_libraries(flight_stack_benchmark PRIVATE hoverguard_paper benchmark::benchmark)
 add_test(NAME flight_stack_benchmark_runs
          COMMAND flight_stack_benchmark --benchmark_min_time=0.001)
+#   ./build/tests/benchmarks/ground_truth_benchmark          (FCL clearance and collisions)
+add_executable(ground_truth_benchmark ground_truth_benchmark.cc)
+target_link_libraries(ground_truth_benchmark PRIVATE hoverguard_validation hoverguard_world benchmark::benchmark)
+add_test(NAME ground_truth_benchmark_runs
+         COMMAND ground_truth_benchmark --benchmark_min_time=0.001)
+
+#   ./build/tests/benchmarks/lidar_benchmark                 (lidar scan vs bare Embree, BVH build)
+find_package(embree 3 REQUIRED)  # the bare-Embree reference loops call Embree directly
+add_executable(lidar_benchmark lidar_benchmark.cc)
+target_link_libraries(lidar_benchmark PRIVATE hoverguard_sensing embree benchmark::benchmark)
+target_compile_definitions(lidar_benchmark PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
+add_test(NAME lidar_benchmark_runs
+         COMMAND lidar_benchmark --benchmark_min_time=0.001)
+
+#   ./build/tests/benchmarks/local_map_benchmark             (local map vs OctoMap insertPointCloud)
+find_package(octomap REQUIRED)
+add_executable(local_map_benchmark local_map_benchmark.cc)
+target_link_libraries(local_map_benchmark PRIVATE hoverguard_sensing ${OCTOMAP_LIBRARIES} benchmark::benchmark)
+target_include_directories(local_map_benchmark SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+# The plain-OctoMap reference costs seconds per scan: run one iteration of each.
+add_test(NAME local_map_benchmark_runs
+         COMMAND local_map_benchmark --benchmark_min_time=0.001 --benchmark_filter=LocalMap)

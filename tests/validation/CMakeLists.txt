@@ -1,1 +1,5 @@
-# tests for validation
+# Tests of src/validation/: the ground truth against closed forms and brute force.
+hoverguard_add_test(point_triangle_test point_triangle_test.cc hoverguard_validation hoverguard_world)
+hoverguard_add_test(vehicle_shape_test vehicle_shape_test.cc hoverguard_validation)
+hoverguard_add_test(skip_rule_test skip_rule_test.cc hoverguard_validation hoverguard_world)
+hoverguard_add_test(ground_truth_test ground_truth_test.cc hoverguard_validation hoverguard_world)

@@ -1,1 +1,5 @@
-hoverguard_add_test(world_model_test world_model_test.cc hoverguard_world)
+set(WORLD_TEST_DEFINITIONS HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
+foreach(name world_model primitives frames generators mesh_import world_loader mesh_assets)
+  hoverguard_add_test(${name}_test ${name}_test.cc hoverguard_world)
+  target_compile_definitions(${name}_test PRIVATE ${WORLD_TEST_DEFINITIONS})
+endforeach()

@@ -1,0 +1,74 @@
+#include "apps/world_command.h"
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "src/world/world_loader.h"
+
+namespace hoverguard {
+namespace {
+
+std::string Triple(const Eigen::Vector3d& v) {
+  char text[96];
+  std::snprintf(text, sizeof(text), "(%.3f, %.3f, %.3f)", v.x(), v.y(), v.z());
+  return text;
+}
+
+int RunWorld(const std::string& file) {
+  WorldLoadReport report;
+  WorldModel world;
+  try {
+    world = LoadWorld(file, report);
+  } catch (const WorldLoadError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  std::printf("world \"%s\" from %s: seed %llu, loaded in %.1f ms\n", report.name.c_str(),
+              file.c_str(), static_cast<unsigned long long>(report.seed), 1e3 * report.seconds);
+  struct Tally {
+    std::size_t objects = 0, triangles = 0;
+  };
+  std::map<std::string, Tally> by_kind;
+  for (const WorldObject& o : world.objects) {
+    Tally& t = by_kind[ObjectKindName(o.kind)];
+    ++t.objects;
+    t.triangles += o.mesh.triangles.size();
+  }
+  std::printf("objects: %zu\n", world.objects.size());
+  for (const auto& [kind, t] : by_kind) {
+    std::printf("  %-9s %6zu objects %9zu triangles\n", kind.c_str(), t.objects, t.triangles);
+  }
+  std::printf("triangles: %zu\n", world.TriangleCount());
+  std::printf("dropped degenerate triangles: %zu\n", report.dropped_degenerate_triangles);
+  if (world.objects.empty() || world.TriangleCount() == 0) {
+    std::printf("bounds: empty\n");
+  } else {
+    const Eigen::AlignedBox3d bounds = world.Bounds();
+    std::printf("bounds [m, NED]: min %s max %s\n", Triple(bounds.min()).c_str(),
+                Triple(bounds.max()).c_str());
+  }
+  std::printf("entries:\n");
+  for (const WorldLoadReport::Entry& e : report.entries) {
+    std::printf("  %-12s %-12s %-16s %6zu objects %9zu triangles", e.field.c_str(), e.type.c_str(),
+                e.name.c_str(), e.objects, e.triangles);
+    if (e.seed) std::printf(", seed %llu", static_cast<unsigned long long>(*e.seed));
+    if (!e.mesh_file.empty()) {
+      std::printf(", %s, %zu degenerate dropped", e.mesh_file.c_str(), e.dropped_degenerate);
+    }
+    std::printf("\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddWorldCommand(CLI::App& app, int& exit_code) {
+  auto file = std::make_shared<std::string>();
+  CLI::App* world = app.add_subcommand("world", "Load a world file and print a summary of it");
+  world->add_option("file", *file, "the world file (YAML, see worlds/README.md)")->required();
+  world->callback([file, &exit_code] { exit_code = RunWorld(*file); });
+}
+
+}  // namespace hoverguard

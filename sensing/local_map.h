@@ -1,0 +1,79 @@
+#pragma once
+// The vehicle's local occupancy map: an OctoMap octree that keeps only occupied voxels near
+// the vehicle, so that obstacles which left the field of view are remembered (a tilted or
+// single-direction sensor still knows the wall beside it).
+//
+// Why not OctoMap's insertPointCloud: clearing every ray through the free voxels costs
+// 35-160 ms per 16x1800 scan at 0.1 m on this machine. This map instead
+//   1. builds a range image of the scan (azimuth x elevation bins of the sensor frame, the
+//      minimum range per bin, misses and far returns included as evidence of free space);
+//   2. carves: each occupied voxel within max_range that projects into the image is given a
+//      miss when every non-empty bin of its 3x3 neighbourhood, and its own bin, measured a range
+//      beyond the voxel by carve_margin: a ray passed through it. A voxel on a visible surface
+//      is bracketed by nearer returns and is never carved; one behind an occluder or outside
+//      the field of view is untouched. Voxels whose occupancy drops below OctoMap's threshold
+//      are dropped at the next window rebuild, so the tree holds almost no free space;
+//   3. inserts the returns within max_range as hits, one update per distinct voxel;
+//   4. rebuilds the tree from the occupied voxels within window_radius of the vehicle whenever
+//      it has moved a quarter of (window_radius - max_range) (memory bound).
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace hoverguard {
+
+struct LocalMapParams {
+  double resolution = 0.1;        // [m] > 0, voxel edge
+  double max_range = 15.0;        // [m] > 0: returns beyond are not inserted (d* plus a margin)
+  double window_radius = 25.0;    // [m] >= max_range: voxels farther from the vehicle are dropped
+  double carve_margin = 0.3;      // [m] >= 0: how far beyond a voxel a ray must end to clear it
+  double azimuth_bin_deg = 0.4;   // [deg] > 0, range-image bin (the default suits 1800 columns)
+  double elevation_bin_deg = 2.0; // [deg] > 0 (the default suits a 16-beam +-15 deg lidar)
+  void Validate(const std::string& path = "local_map") const;
+};
+
+struct LocalMapStats {
+  std::size_t occupied_voxels = 0;  // leaves in the tree
+  std::size_t inserted = 0;         // distinct voxels hit by the last scan
+  std::size_t carved = 0;           // voxels given a miss by the last scan
+  std::size_t deleted = 0;          // voxels freed by carving or dropped from the window
+  std::size_t memory_bytes = 0;     // octree's own estimate
+};
+
+class LocalMap {
+ public:
+  explicit LocalMap(const LocalMapParams& params);  // validates
+  ~LocalMap();
+  LocalMap(LocalMap&&) noexcept;
+  LocalMap& operator=(LocalMap&&) noexcept;
+
+  // One scan: the sensor pose T_IS (sensor to world), its returns in the world frame, and
+  // optionally the unit directions (sensor frame) of rays that returned nothing within
+  // `miss_range` (free space up to there). Returns statistics of the update.
+  LocalMapStats InsertScan(const Eigen::Isometry3d& T_IS, const std::vector<Eigen::Vector3f>& points_I,
+                           const std::vector<Eigen::Vector3f>& miss_directions_S = {},
+                           double miss_range = 0.0);
+
+  // Centres of occupied voxels within `radius` of `center_I`.
+  std::vector<Eigen::Vector3d> OccupiedVoxels(const Eigen::Vector3d& center_I, double radius) const;
+  bool IsOccupied(const Eigen::Vector3d& p_I) const;
+
+  LocalMapStats Stats() const;
+  // Writes the map as an OctoMap binary tree (.bt) for octovis. Throws std::runtime_error
+  // naming the path when it cannot be written.
+  void WriteBinary(const std::string& path) const;
+
+  const LocalMapParams& params() const { return params_; }
+
+ private:
+  struct Impl;
+  LocalMapParams params_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hoverguard

@@ -1,0 +1,53 @@
+#pragma once
+// Mesh files read with assimp (OBJ, STL, PLY, glTF, ... anything assimp reads) into world
+// objects in NED. assimp stays inside mesh_import.cc: consumers never see its headers.
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "src/world/frames.h"
+#include "src/world/world_model.h"
+
+namespace hoverguard {
+
+// A mesh file that cannot be used: unreadable, not a mesh, no triangles, non-finite vertices.
+// The message starts with the file's path.
+class MeshImportError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct MeshImportConfig {
+  std::string file;                                 // path of the mesh file
+  // File units to metres, per file axis, applied before the frame conversion; each > 0.
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  MeshFrame frame = MeshFrame::kNed;                // the axes the file is written in
+  // Placement of the converted mesh in I: v_I = pose_IO * R_IF * (scale .* (T_node * v_file)),
+  // T_node the file's own node transforms (file units).
+  Eigen::Isometry3d pose_IO = Eigen::Isometry3d::Identity();
+  bool split_nodes = false;          // false: one object per file; true: one per assimp node
+  double min_triangle_area = 1e-12;  // [m^2], >= 0: smaller triangles (after scaling) are dropped
+
+  void Validate(const std::string& path) const;
+};
+
+struct MeshImportResult {
+  std::vector<WorldObject> objects;  // kind kMesh, pose_IO and size unset
+  std::size_t triangles_read = 0;    // triangles in the file, before dropping
+  std::size_t dropped_degenerate = 0;
+  std::size_t ignored_points = 0;    // point and line primitives in the file (not obstacles)
+  std::size_t ignored_lines = 0;
+};
+
+// Reads `config.file`. Objects are named `name` (one per file) or `name/<node name>`
+// (`name/<k>` for unnamed nodes) with split_nodes. Degenerate triangles are dropped with a
+// spdlog warning naming the file and count. Throws MeshImportError for a file that cannot be
+// used, std::invalid_argument for a bad config.
+MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& name);
+
+}  // namespace hoverguard

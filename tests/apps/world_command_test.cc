@@ -1,0 +1,89 @@
+// `hoverguard world FILE` as a user meets it: the summary of each bundled world, and exit code 2
+// with the loader's message on bad input.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult RunCli(const std::string& arguments) {
+  const std::string command = std::string(HOVERGUARD_BINARY) + " " + arguments + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer;
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+const std::string kRoot = HOVERGUARD_SOURCE_DIR;
+
+void ExpectContains(const CommandResult& result, const std::string& part) {
+  EXPECT_NE(result.output.find(part), std::string::npos) << "no \"" << part << "\" in:\n"
+                                                         << result.output;
+}
+
+TEST(WorldCommand, WallSummaryGivesKindsTrianglesAndBounds) {
+  const CommandResult r = RunCli("world " + kRoot + "/worlds/wall.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ExpectContains(r, "world \"wall\" from " + kRoot + "/worlds/wall.yaml: seed 0");
+  ExpectContains(r, "objects: 1\n");
+  ExpectContains(r, "  box            1 objects        12 triangles\n");
+  ExpectContains(r, "triangles: 12\n");
+  ExpectContains(r, "dropped degenerate triangles: 0\n");
+  ExpectContains(r, "bounds [m, NED]: min (0.000, -100.000, -100.000) max (1.000, 100.000, 100.000)");
+}
+
+TEST(WorldCommand, EveryBundledWorldLoads) {
+  for (const char* name : {"wall", "forest", "corridor", "room", "town"}) {
+    const CommandResult r = RunCli("world " + kRoot + "/worlds/" + name + ".yaml");
+    EXPECT_EQ(r.exit_code, 0) << name << ":\n" << r.output;
+    ExpectContains(r, std::string("world \"") + name + "\"");
+  }
+  const CommandResult forest = RunCli("world " + kRoot + "/worlds/forest.yaml");
+  ExpectContains(forest, "  ground         1 objects         2 triangles\n");
+  ExpectContains(forest, "objects[1]   forest       trees");
+  ExpectContains(forest, ", seed ");
+}
+
+TEST(WorldCommand, DroppedDegenerateTrianglesAreCountedAndWarned) {
+  const CommandResult r = RunCli("world " + kRoot + "/tests/world/data/degenerate_mesh.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ExpectContains(r, "dropped degenerate triangles: 2\n");
+  ExpectContains(r, "degenerate.obj: dropped 2 degenerate triangles of 4");
+}
+
+TEST(WorldCommand, BadInputExitsWithCodeTwoAndTheLoadersMessage) {
+  const std::string data = kRoot + "/tests/world/data/";
+  struct Case {
+    std::string file, part;
+  };
+  for (const Case& c : {Case{data + "negative_scale.yaml", "negative_scale.yaml:6:12: objects[2].scale = -1"},
+                        Case{data + "mesh_garbage_stl.yaml", "objects[0].path = garbage.stl"},
+                        Case{data + "tab_indent.yaml", "malformed YAML"},
+                        Case{data + "no_such_world.yaml", "no_such_world.yaml: no such file"}}) {
+    const CommandResult r = RunCli("world " + c.file);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    ExpectContains(r, "error: " + c.file);
+    ExpectContains(r, c.part);
+  }
+}
+
+TEST(WorldCommand, MissingFileArgumentIsRefused) {
+  const CommandResult r = RunCli("world");
+  EXPECT_NE(r.exit_code, 0);
+  ExpectContains(r, "file");
+}
+
+}  // namespace

@@ -1,0 +1,165 @@
+#include "src/world/mesh_import.h"
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/world/test_geometry.h"
+
+namespace hoverguard {
+namespace {
+
+const std::string kData = std::string(HOVERGUARD_SOURCE_DIR) + "/tests/world/data/";
+
+MeshImportConfig Config(const std::string& file) {
+  MeshImportConfig config;
+  config.file = kData + file;
+  return config;
+}
+
+// The MeshImportError message for `file`, or "(no error)".
+std::string ImportError(const std::string& file) {
+  try {
+    ImportMesh(Config(file), "m");
+  } catch (const MeshImportError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+Eigen::Vector3d Normal(const TriangleMesh& mesh, int k) {
+  const Eigen::Vector3i& t = mesh.triangles[k];
+  return (mesh.vertices_I[t[1]] - mesh.vertices_I[t[0]])
+      .cross(mesh.vertices_I[t[2]] - mesh.vertices_I[t[0]])
+      .normalized();
+}
+
+TEST(ImportMesh, YUpTriangleLandsWhereTheFrameConventionSays) {
+  MeshImportConfig config = Config("y_up_triangle.obj");  // (0,0,0), (1,0,0), (0,2,0), normal +z
+  config.frame = MeshFrame::kYUp;
+  const MeshImportResult r = ImportMesh(config, "tri");
+  ASSERT_EQ(r.objects.size(), 1u);
+  const TriangleMesh& mesh = r.objects[0].mesh;
+  ASSERT_EQ(mesh.triangles.size(), 1u);
+  const Eigen::Vector3i& t = mesh.triangles[0];
+  // x right -> east (+y), y up -> -z, z toward the viewer -> south (-x).
+  EXPECT_TRUE(mesh.vertices_I[t[0]].isApprox(Eigen::Vector3d(0, 0, 0)));
+  EXPECT_TRUE(mesh.vertices_I[t[1]].isApprox(Eigen::Vector3d(0, 1, 0)));
+  EXPECT_TRUE(mesh.vertices_I[t[2]].isApprox(Eigen::Vector3d(0, 0, -2)));
+  // It faced the viewer (+z in the file); it faces south in NED.
+  EXPECT_TRUE(Normal(mesh, 0).isApprox(Eigen::Vector3d(-1, 0, 0)));
+  EXPECT_EQ(r.objects[0].name, "tri");
+  EXPECT_EQ(r.objects[0].kind, ObjectKind::kMesh);
+}
+
+TEST(ImportMesh, ScaleIsInFileAxesThenFrameThenPose) {
+  MeshImportConfig config = Config("y_up_triangle.obj");
+  config.frame = MeshFrame::kYUp;
+  config.scale = Eigen::Vector3d(3, 0.5, 1);  // file x times 3, file y (up) halved
+  config.pose_IO = Eigen::Isometry3d::Identity();
+  config.pose_IO.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  config.pose_IO.translation() = Eigen::Vector3d(10, 20, -5);
+  const TriangleMesh mesh = ImportMesh(config, "tri").objects[0].mesh;
+  const Eigen::Vector3i& t = mesh.triangles[0];
+  // (1,0,0)_F -> scaled (3,0,0) -> NED (0,3,0) -> yaw 90: (-3,0,0) -> + p.
+  EXPECT_TRUE(mesh.vertices_I[t[1]].isApprox(Eigen::Vector3d(7, 20, -5)));
+  // (0,2,0)_F -> (0,1,0) -> NED (0,0,-1) -> yaw leaves z -> + p.
+  EXPECT_TRUE(mesh.vertices_I[t[2]].isApprox(Eigen::Vector3d(10, 20, -6)));
+}
+
+TEST(ImportMesh, MirroringNodeTransformKeepsTrianglesFacingOutward) {
+  // glTF node: scale (-1, 1, 1), translation (0, 0, 2); the triangle (0,0,0), (1,0,0), (0,1,0)
+  // faces +z in the file before the mirror, and still must afterwards.
+  const MeshImportResult r = ImportMesh(Config("mirrored_triangle.gltf"), "g");
+  const TriangleMesh& mesh = r.objects[0].mesh;
+  ASSERT_EQ(mesh.triangles.size(), 1u);
+  EXPECT_TRUE(Normal(mesh, 0).isApprox(Eigen::Vector3d(0, 0, 1)));
+  const Eigen::AlignedBox3d b = mesh.Bounds();
+  EXPECT_TRUE(b.min().isApprox(Eigen::Vector3d(-1, 0, 2)));
+  EXPECT_TRUE(b.max().isApprox(Eigen::Vector3d(0, 1, 2)));
+}
+
+TEST(ImportMesh, OneObjectPerFileOrPerNode) {
+  const MeshImportResult whole = ImportMesh(Config("two_parts.obj"), "parts");
+  ASSERT_EQ(whole.objects.size(), 1u);
+  EXPECT_EQ(whole.objects[0].mesh.triangles.size(), 3u);
+  MeshImportConfig config = Config("two_parts.obj");
+  config.split_nodes = true;
+  const MeshImportResult split = ImportMesh(config, "parts");
+  ASSERT_EQ(split.objects.size(), 2u);
+  EXPECT_EQ(split.objects[0].name, "parts/left");
+  EXPECT_EQ(split.objects[0].mesh.triangles.size(), 1u);
+  EXPECT_EQ(split.objects[1].name, "parts/right");
+  EXPECT_EQ(split.objects[1].mesh.triangles.size(), 2u);
+  EXPECT_NEAR(split.objects[1].mesh.Bounds().min().x(), 5.0, 1e-12);
+}
+
+TEST(ImportMesh, DegenerateTrianglesAreDroppedAndCounted) {
+  const MeshImportResult r = ImportMesh(Config("degenerate.obj"), "d");
+  EXPECT_EQ(r.triangles_read, 4u);
+  EXPECT_EQ(r.dropped_degenerate, 2u);
+  EXPECT_EQ(r.objects[0].mesh.triangles.size(), 2u);
+  // A larger threshold drops the small ones too: scaled by 0.1 the good ones have 0.005 m^2.
+  MeshImportConfig config = Config("degenerate.obj");
+  config.scale = Eigen::Vector3d::Constant(0.1);
+  config.min_triangle_area = 0.01;
+  EXPECT_THROW(
+      {
+        try {
+          ImportMesh(config, "d");
+        } catch (const MeshImportError& e) {
+          EXPECT_NE(std::string(e.what()).find("all 4 triangles are degenerate"), std::string::npos);
+          throw;
+        }
+      },
+      MeshImportError);
+}
+
+TEST(ImportMesh, UnusableFilesAreRefusedWithTheFileAndTheReason) {
+  struct Case {
+    const char* file;
+    const char* reason;
+  };
+  for (const Case& c : {
+           Case{"truncated.obj", "assimp cannot read it"},  // a face cut to two indices
+           Case{"garbage.stl", "assimp cannot read it"},
+           Case{"not_a_mesh.stl", "assimp cannot read it"},
+           Case{"empty.obj", "empty file"},
+           Case{"no_faces.obj", "contains no faces"},
+           Case{"points_lines.obj", "only points and lines (3 points, 2 lines), no triangles"},
+           Case{"truncated.ply", "only points and lines (1 points, 0 lines)"},
+           Case{"nan_vertex.obj", "non-finite vertex coordinate (nan, 0, 0)"},
+           Case{"bad_index.obj", "vertex index out of range"},
+           Case{"missing.obj", "no such file"},
+           // assimp 5.2.5 never returns on these; refused before it sees them.
+           // (files found by fuzzing).
+           Case{"ply_header_truncated.ply", "PLY header without an end_header line"},
+           Case{"ply_header_unterminated.ply", "PLY header line 8 'property ement face 1': malformed"},
+           Case{"ply_header_truncated.mesh", "PLY header without an end_header line"},  // by signature
+           Case{"ply_header_nul.ply", "PLY header line 11 '\\x00end_header': a control character"},
+           Case{"ply_header_mangled.ply", "PLY header line 3 'element vertex\\x103': a control character"},
+           // assimp 5.2.5 aborts on an assertion in aiProcess_Triangulate for this one.
+           Case{"ply_face_without_indices.ply", "of mesh 0 has no vertex indices"},
+           Case{"", "not a regular file"},  // the data folder itself
+       }) {
+    const std::string message = ImportError(c.file);
+    EXPECT_EQ(message.rfind(kData + c.file + ": ", 0), 0u) << message;
+    EXPECT_NE(message.find(c.reason), std::string::npos) << c.file << ": " << message;
+  }
+}
+
+TEST(ImportMesh, BadConfigIsRefusedWithItsPath) {
+  MeshImportConfig config = Config("two_parts.obj");
+  config.scale = Eigen::Vector3d(1, -2, 1);
+  try {
+    ImportMesh(config, "objects[1]");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("objects[1].scale[1] = -2"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace hoverguard
