@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.20)
-project(hoverguard VERSION 0.1.0 LANGUAGES CXX)
+# C is enabled only because PCL's segmentation config runs find_package(VTK), which needs
+# MPI::MPI_C; with CXX alone the generate step fails. All of hoverguard is C++.
+project(hoverguard VERSION 0.1.0 LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

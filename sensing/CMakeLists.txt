@@ -2,7 +2,7 @@
 # Public headers include Eigen and our own headers only: Embree and PCL are PRIVATE, so targets
 # that link hoverguard_sensing never compile their headers.
 find_package(embree 3 REQUIRED)  # Debian 12: embree-config.cmake 3.13.5, imported target `embree`
-find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io search kdtree segmentation features)
 find_package(octomap REQUIRED)  # OCTOMAP_INCLUDE_DIRS, OCTOMAP_LIBRARIES
 
 add_library(hoverguard_sensing
@@ -13,6 +13,8 @@ add_library(hoverguard_sensing
   optical_flow_sensor.cc
   scan_export.cc
   local_map.cc
+  plane_extraction.cc
+  plane_tracker.cc
 )
 target_include_directories(hoverguard_sensing PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_sensing
@@ -20,14 +22,15 @@ target_link_libraries(hoverguard_sensing
   PRIVATE embree ${OCTOMAP_LIBRARIES})
 target_include_directories(hoverguard_sensing SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
-# PCL only in scan_export.cc. Linked by file so that consumers in other directories need none of
+# PCL only in scan_export.cc and plane_extraction.cc. Linked by file so that consumers in other directories need none of
 # PCL's imported targets (pcl_io's interface names VTK:: and Boost:: targets defined only here).
 # (/usr/include itself is dropped from PCL's list: as -isystem it breaks libstdc++'s #include_next.)
 set(hoverguard_pcl_includes ${PCL_COMMON_INCLUDE_DIRS})
 list(FILTER hoverguard_pcl_includes EXCLUDE REGEX "^/usr/include/?$")
 list(TRANSFORM hoverguard_pcl_includes PREPEND "-isystem")  # PCL's headers warn under -Wpedantic
 list(TRANSFORM PCL_DEFINITIONS REPLACE "^-D" "" OUTPUT_VARIABLE hoverguard_pcl_definitions)
-set_source_files_properties(scan_export.cc PROPERTIES
+set_source_files_properties(scan_export.cc plane_extraction.cc PROPERTIES
   COMPILE_OPTIONS "${hoverguard_pcl_includes}"
   COMPILE_DEFINITIONS "${hoverguard_pcl_definitions}")
-target_link_libraries(hoverguard_sensing PRIVATE ${PCL_IO_LIBRARY} ${PCL_COMMON_LIBRARY})
+target_link_libraries(hoverguard_sensing PRIVATE ${PCL_IO_LIBRARY} ${PCL_SEGMENTATION_LIBRARY} ${PCL_FEATURES_LIBRARY}
+  ${PCL_SEARCH_LIBRARY} ${PCL_KDTREE_LIBRARY} ${PCL_COMMON_LIBRARY})

@@ -27,3 +27,8 @@ target_include_directories(local_map_benchmark SYSTEM PRIVATE ${OCTOMAP_INCLUDE_
 # The plain-OctoMap reference costs seconds per scan: run one iteration of each.
 add_test(NAME local_map_benchmark_runs
          COMMAND local_map_benchmark --benchmark_min_time=0.001 --benchmark_filter=LocalMap)
+
+#   ./build/tests/benchmarks/plane_benchmark                 (plane extraction + tracking, 50 trunks)
+add_executable(plane_benchmark plane_benchmark.cc)
+target_link_libraries(plane_benchmark PRIVATE hoverguard_sensing benchmark::benchmark)
+add_test(NAME plane_benchmark_runs COMMAND plane_benchmark --benchmark_min_time=0.001)

@@ -4,6 +4,8 @@ hoverguard_add_test(sensor_mount_test sensor_mount_test.cc hoverguard_sensing)
 hoverguard_add_test(beam_pattern_test beam_pattern_test.cc hoverguard_sensing)
 hoverguard_add_test(lidar_test lidar_test.cc hoverguard_sensing)
 hoverguard_add_test(optical_flow_sensor_test optical_flow_sensor_test.cc hoverguard_sensing)
+hoverguard_add_test(plane_extraction_test plane_extraction_test.cc hoverguard_sensing)
+hoverguard_add_test(plane_tracker_test plane_tracker_test.cc hoverguard_sensing)
 
 # The export test reads the files back with PCL's own readers, so it compiles PCL headers too.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
@@ -19,3 +21,7 @@ target_compile_definitions(scan_export_test PRIVATE ${hoverguard_pcl_definitions
 find_package(octomap REQUIRED)
 hoverguard_add_test(local_map_test local_map_test.cc hoverguard_sensing ${OCTOMAP_LIBRARIES})
 target_include_directories(local_map_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+
+# End to end against FCL's ground truth, on the bundled worlds.
+hoverguard_add_test(sensing_pipeline_test sensing_pipeline_test.cc hoverguard_sensing hoverguard_validation)
+target_compile_definitions(sensing_pipeline_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")

@@ -1,0 +1,760 @@
+#include "sensing/plane_extraction.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <unordered_map>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <pcl/common/centroid.h>
+#include <pcl/common/eigen.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+
+#include "control/parameter_checks.h"
+
+namespace hoverguard {
+
+namespace {
+
+void RequireAtLeast(const std::string& path, int value, int lo) {
+  if (value < lo) {
+    throw std::invalid_argument(path + " = " + std::to_string(value) + ": must be >= " +
+                                std::to_string(lo));
+  }
+}
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
+}
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+// Grid cell coordinates packed in 3 x 14 bits (+-8191 cells: the crop is tens of metres), and a
+// 20-bit obstacle label above them for the per-obstacle cell map.
+constexpr int kAxisBits = 14;
+constexpr int64_t kAxisOffset = int64_t{1} << (kAxisBits - 1);
+inline uint64_t PackCell(int ix, int iy, int iz) {
+  return (static_cast<uint64_t>(ix + kAxisOffset) << (2 * kAxisBits)) |
+         (static_cast<uint64_t>(iy + kAxisOffset) << kAxisBits) |
+         static_cast<uint64_t>(iz + kAxisOffset);
+}
+inline uint64_t WithLabel(uint64_t cell, int label) {
+  return cell | (static_cast<uint64_t>(label) << (3 * kAxisBits));
+}
+
+struct UnionFind {
+  std::vector<int> parent;
+  void Reset(int n) {
+    parent.resize(n);
+    std::iota(parent.begin(), parent.end(), 0);
+  }
+  int Find(int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  }
+  void Unite(int a, int b) {
+    a = Find(a);
+    b = Find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+// A plane during extraction, in coordinates relative to the vehicle (p at the origin), so that
+// d = -c_rel.
+struct LocalPlane {
+  Eigen::Vector3d n = Eigen::Vector3d::UnitX();
+  double c_rel = 0.0;
+  SurfaceKind kind = SurfaceKind::kPlanar;
+  Eigen::Vector3d contact = Eigen::Vector3d::Zero();
+  Eigen::Vector3d box_min = Eigen::Vector3d::Zero(), box_max = Eigen::Vector3d::Zero();
+  std::vector<int> support;  // point indices (planar only: for the merge's refit)
+  int support_points = 0;
+  double rms = 0.0;
+  int obstacle = -1;
+  int patches = 1;
+  bool alive = true;
+  double Distance() const { return -c_rel; }
+};
+
+double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+double BoxGap(const LocalPlane& a, const LocalPlane& b) {
+  const Eigen::Vector3d gap =
+      (a.box_min - b.box_max).cwiseMax(b.box_min - a.box_max).cwiseMax(0.0);
+  return gap.norm();
+}
+
+}  // namespace
+
+const char* SurfaceKindName(SurfaceKind kind) {
+  switch (kind) {
+    case SurfaceKind::kPlanar: return "planar";
+    case SurfaceKind::kCurved: return "curved";
+  }
+  return "unknown";
+}
+
+void PlaneExtractionParams::Validate(const std::string& path) const {
+  RequirePositive(path + ".d_star", d_star);
+  RequireNonNegative(path + ".range_margin", range_margin);
+  if (clustering != ClusteringMethod::kVoxelGrid && clustering != ClusteringMethod::kPclEuclidean) {
+    throw std::invalid_argument(path + ".clustering = " + std::to_string(static_cast<int>(clustering)) +
+                                ": must be kVoxelGrid or kPclEuclidean");
+  }
+  RequirePositive(path + ".cluster_cell", cluster_cell);
+  RequireAtLeast(path + ".min_cluster_points", min_cluster_points, 1);
+  RequirePositive(path + ".fit_radius_min", fit_radius_min);
+  RequireNonNegative(path + ".fit_radius_per_m", fit_radius_per_m);
+  RequirePositive(path + ".fit_radius_max", fit_radius_max);
+  if (fit_radius_max < fit_radius_min) {
+    throw std::invalid_argument(path + ".fit_radius_max = " + FormatValue(fit_radius_max) +
+                                ": must be >= " + path + ".fit_radius_min = " +
+                                FormatValue(fit_radius_min));
+  }
+  RequireAtLeast(path + ".min_fit_points", min_fit_points, 3);
+  RequirePositive(path + ".planar_rms_max", planar_rms_max);
+  RequirePositive(path + ".min_planar_extent", min_planar_extent);
+  RequireAtLeast(path + ".min_planar_points", min_planar_points, 3);
+  RequirePositive(path + ".core_depth", core_depth);
+  RequireInRange(path + ".axis_curvature_ratio", axis_curvature_ratio, 0.0, 1.0);
+  RequireFinite(path + ".core_bias", core_bias);
+  RequireNonNegative(path + ".explain_offset", explain_offset);
+  RequireNonNegative(path + ".explain_radius", explain_radius);
+  RequireInRange(path + ".explain_angle_deg", explain_angle_deg, 0.0, 45.0);
+  RequireInRange(path + ".merge_angle_deg", merge_angle_deg, 0.0, 90.0);
+  RequireNonNegative(path + ".merge_offset", merge_offset);
+  RequireNonNegative(path + ".merge_max_gap", merge_max_gap);
+  // The cell grid packs +-8191 cells per axis around the vehicle.
+  const double crop = d_star + range_margin + fit_radius_max;
+  if (crop / cluster_cell >= static_cast<double>(kAxisOffset - 2)) {
+    throw std::invalid_argument(path + ".cluster_cell = " + FormatValue(cluster_cell) +
+                                ": too small for a crop radius of " + FormatValue(crop) + " m");
+  }
+}
+
+struct PlaneExtractor::Impl {
+  explicit Impl(const PlaneExtractionParams& p) : params(p), cloud(new pcl::PointCloud<pcl::PointXYZ>) {}
+
+  const PlaneExtractionParams params;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;  // cropped points relative to the vehicle
+  std::vector<int> grow_scratch, axis_scratch;
+  int axis_seed = -1;        // the contact of the current Tangent fit, for the axis' larger ball
+  double axis_radius = 0.0;
+  std::vector<float> range;
+  std::vector<int> label;  // obstacle per point, -1 for noise
+
+  // Cells: keyed by (cell, obstacle label) so that each holds the points of one obstacle.
+  std::unordered_map<uint64_t, int> cell_map;
+  std::vector<uint64_t> cell_key;
+  std::vector<int> cell_xyz;    // 3 per cell
+  std::vector<int> cell_label;  // -1 before labelling
+  std::vector<int> cell_start, cell_count, cell_nearest;
+  std::vector<int> point_cell, sorted_points;
+  std::vector<int> obstacle_start, obstacle_count, obstacle_points;
+  UnionFind uf;
+  std::vector<int> scratch, cap;
+  pcl::Indices pcl_indices;
+
+  template <typename Vec>
+  void Crop(const std::vector<Vec>& points_I, const Eigen::Vector3d& p_I, double radius) {
+    cloud->clear();
+    range.clear();
+    const double r2 = radius * radius;
+    for (const Vec& q : points_I) {
+      const Eigen::Vector3d rel = q.template cast<double>() - p_I;
+      const double d2 = rel.squaredNorm();
+      if (!(d2 <= r2)) continue;  // also drops NaN
+      cloud->push_back(pcl::PointXYZ(static_cast<float>(rel.x()), static_cast<float>(rel.y()),
+                                     static_cast<float>(rel.z())));
+      range.push_back(static_cast<float>(std::sqrt(d2)));
+    }
+  }
+
+  Eigen::Vector3d Point(int i) const {
+    const pcl::PointXYZ& q = (*cloud)[i];
+    return Eigen::Vector3d(q.x, q.y, q.z);
+  }
+
+  void CellOf(int i, int* xyz) const {
+    const pcl::PointXYZ& q = (*cloud)[i];
+    const double s = params.cluster_cell;
+    xyz[0] = static_cast<int>(std::floor(q.x / s));
+    xyz[1] = static_cast<int>(std::floor(q.y / s));
+    xyz[2] = static_cast<int>(std::floor(q.z / s));
+  }
+
+  // Builds the cell map keyed by (cell, label of the point), points sorted by cell, and each
+  // cell's nearest point.
+  void BuildCells() {
+    const int n = static_cast<int>(cloud->size());
+    cell_map.clear();
+    cell_key.clear();
+    cell_xyz.clear();
+    cell_label.clear();
+    point_cell.resize(n);
+    for (int i = 0; i < n; ++i) {
+      int xyz[3];
+      CellOf(i, xyz);
+      const int lab = label.empty() ? -1 : label[i];
+      const uint64_t key = WithLabel(PackCell(xyz[0], xyz[1], xyz[2]), lab < 0 ? 0 : lab + 1);
+      auto [it, inserted] = cell_map.try_emplace(key, static_cast<int>(cell_key.size()));
+      if (inserted) {
+        cell_key.push_back(key);
+        cell_xyz.insert(cell_xyz.end(), xyz, xyz + 3);
+        cell_label.push_back(lab);
+      }
+      point_cell[i] = it->second;
+    }
+    const int cells = static_cast<int>(cell_key.size());
+    cell_count.assign(cells, 0);
+    for (int i = 0; i < n; ++i) ++cell_count[point_cell[i]];
+    cell_start.assign(cells + 1, 0);
+    for (int c = 0; c < cells; ++c) cell_start[c + 1] = cell_start[c] + cell_count[c];
+    sorted_points.resize(n);
+    scratch.assign(cell_start.begin(), cell_start.end() - 1);
+    cell_nearest.assign(cells, -1);
+    for (int i = 0; i < n; ++i) {
+      const int c = point_cell[i];
+      sorted_points[scratch[c]++] = i;
+      if (cell_nearest[c] < 0 || range[i] < range[cell_nearest[c]]) cell_nearest[c] = i;
+    }
+  }
+
+  int FindCell(int x, int y, int z, int lab) const {
+    const auto it = cell_map.find(WithLabel(PackCell(x, y, z), lab < 0 ? 0 : lab + 1));
+    return it == cell_map.end() ? -1 : it->second;
+  }
+
+  // Obstacles: connected components of occupied cells (26-neighbourhood).
+  void ClusterVoxelGrid() {
+    label.clear();
+    BuildCells();  // unlabelled: one cell per grid cell
+    const int cells = static_cast<int>(cell_key.size());
+    uf.Reset(cells);
+    for (int c = 0; c < cells; ++c) {
+      const int* xyz = &cell_xyz[3 * c];
+      for (int dx = -1; dx <= 1; ++dx) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dz = -1; dz <= 1; ++dz) {
+            // Each pair once: only the 13 "forward" neighbours.
+            if (dx * 9 + dy * 3 + dz <= 0) continue;
+            const int o = FindCell(xyz[0] + dx, xyz[1] + dy, xyz[2] + dz, -1);
+            if (o >= 0) uf.Unite(c, o);
+          }
+        }
+      }
+    }
+    std::vector<int>& size = scratch;
+    size.assign(cells, 0);
+    for (int c = 0; c < cells; ++c) size[uf.Find(c)] += cell_count[c];
+    std::vector<int> compact(cells, -1);
+    int obstacles = 0;
+    for (int c = 0; c < cells; ++c) {
+      const int root = uf.Find(c);
+      if (size[root] < params.min_cluster_points) continue;
+      if (compact[root] < 0) compact[root] = obstacles++;
+      cell_label[c] = compact[root];
+    }
+    // Relabel the cell keys with their obstacle so that FindCell(.., label) works.
+    cell_map.clear();
+    for (int c = 0; c < cells; ++c) {
+      const int lab = cell_label[c];
+      const int* xyz = &cell_xyz[3 * c];
+      cell_key[c] = WithLabel(PackCell(xyz[0], xyz[1], xyz[2]), lab < 0 ? 0 : lab + 1);
+      cell_map.emplace(cell_key[c], c);
+    }
+    label.resize(cloud->size());
+    for (std::size_t i = 0; i < cloud->size(); ++i) label[i] = cell_label[point_cell[i]];
+    GroupObstacles(obstacles);
+  }
+
+  void ClusterPclEuclidean() {
+    label.assign(cloud->size(), -1);
+    int obstacles = 0;
+    if (!cloud->empty()) {
+      pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+      tree->setInputCloud(cloud);
+      std::vector<pcl::PointIndices> clusters;
+      pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+      ec.setClusterTolerance(params.cluster_cell);
+      ec.setMinClusterSize(params.min_cluster_points);
+      ec.setMaxClusterSize(std::numeric_limits<int>::max());
+      ec.setSearchMethod(tree);
+      ec.setInputCloud(cloud);
+      ec.extract(clusters);
+      for (const pcl::PointIndices& cluster : clusters) {
+        for (const auto i : cluster.indices) label[i] = obstacles;
+        ++obstacles;
+      }
+    }
+    BuildCells();
+    GroupObstacles(obstacles);
+  }
+
+  void GroupObstacles(int obstacles) {
+    obstacle_count.assign(obstacles, 0);
+    for (int lab : label) {
+      if (lab >= 0) ++obstacle_count[lab];
+    }
+    obstacle_start.assign(obstacles + 1, 0);
+    for (int o = 0; o < obstacles; ++o) obstacle_start[o + 1] = obstacle_start[o] + obstacle_count[o];
+    obstacle_points.resize(obstacle_start[obstacles]);
+    scratch.assign(obstacle_start.begin(), obstacle_start.end() - 1);
+    for (std::size_t i = 0; i < label.size(); ++i) {
+      if (label[i] >= 0) obstacle_points[scratch[label[i]]++] = static_cast<int>(i);
+    }
+  }
+
+  // Cells whose nearest point is nearer than the nearest point of every neighbouring cell of the
+  // same obstacle (ties broken by index): local minima of the distance, nearest first.
+  std::vector<int> Candidates() const {
+    std::vector<int> out;
+    const int cells = static_cast<int>(cell_key.size());
+    for (int c = 0; c < cells; ++c) {
+      const int lab = cell_label[c];
+      if (lab < 0) continue;
+      const float r = range[cell_nearest[c]];
+      const int* xyz = &cell_xyz[3 * c];
+      bool minimum = true;
+      for (int dx = -1; dx <= 1 && minimum; ++dx) {
+        for (int dy = -1; dy <= 1 && minimum; ++dy) {
+          for (int dz = -1; dz <= 1 && minimum; ++dz) {
+            if (dx == 0 && dy == 0 && dz == 0) continue;
+            const int o = FindCell(xyz[0] + dx, xyz[1] + dy, xyz[2] + dz, lab);
+            if (o < 0) continue;
+            const float ro = range[cell_nearest[o]];
+            if (ro < r || (ro == r && o < c)) minimum = false;
+          }
+        }
+      }
+      if (minimum) out.push_back(cell_nearest[c]);
+    }
+    std::sort(out.begin(), out.end(), [&](int a, int b) { return range[a] < range[b]; });
+    return out;
+  }
+
+  // The obstacle's points within `radius` of point q0.
+  void Neighbourhood(int q0, double radius, std::vector<int>* out) const {
+    out->clear();
+    const int lab = label[q0];
+    const Eigen::Vector3d c = Point(q0);
+    const double r2 = radius * radius;
+    const int k = static_cast<int>(std::ceil(radius / params.cluster_cell));
+    const int lookups = (2 * k + 1) * (2 * k + 1) * (2 * k + 1);
+    if (obstacle_count[lab] <= 4 * lookups) {
+      for (int idx = obstacle_start[lab]; idx < obstacle_start[lab + 1]; ++idx) {
+        const int i = obstacle_points[idx];
+        if ((Point(i) - c).squaredNorm() <= r2) out->push_back(i);
+      }
+      return;
+    }
+    int xyz[3];
+    CellOf(q0, xyz);
+    for (int dx = -k; dx <= k; ++dx) {
+      for (int dy = -k; dy <= k; ++dy) {
+        for (int dz = -k; dz <= k; ++dz) {
+          const int o = FindCell(xyz[0] + dx, xyz[1] + dy, xyz[2] + dz, lab);
+          if (o < 0) continue;
+          for (int idx = cell_start[o]; idx < cell_start[o + 1]; ++idx) {
+            const int i = sorted_points[idx];
+            if ((Point(i) - c).squaredNorm() <= r2) out->push_back(i);
+          }
+        }
+      }
+    }
+  }
+
+  struct Pca {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // columns: eigenvectors, ascending
+    Eigen::Vector3d values = Eigen::Vector3d::Zero();
+  };
+  Pca ComputePca(const std::vector<int>& indices) {
+    pcl_indices.assign(indices.begin(), indices.end());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    Eigen::Vector4d centroid = Eigen::Vector4d::Zero();
+    pcl::computeMeanAndCovarianceMatrix(*cloud, pcl_indices, cov, centroid);
+    Pca pca;
+    pca.mean = centroid.head<3>();
+    pcl::eigen33(cov, pca.axes, pca.values);
+    pca.values = pca.values.cwiseMax(0.0);
+    return pca;
+  }
+
+  // The plane at contact q0 (see the header, step 4).
+  LocalPlane Fit(int q0) {
+    const PlaneExtractionParams& P = params;
+    LocalPlane plane;
+    plane.obstacle = label[q0];
+    const double r_q0 = range[q0];
+    const double radius =
+        std::clamp(P.fit_radius_min + P.fit_radius_per_m * r_q0, P.fit_radius_min, P.fit_radius_max);
+    std::vector<int> ball;
+    Neighbourhood(q0, radius, &ball);
+    double r0 = r_q0;
+    for (int i : ball) r0 = std::min<double>(r0, range[i]);
+    Eigen::Vector3d box_min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector3d box_max = -box_min;
+    for (int i : ball) {
+      box_min = box_min.cwiseMin(Point(i));
+      box_max = box_max.cwiseMax(Point(i));
+    }
+    plane.box_min = box_min;
+    plane.box_max = box_max;
+    plane.support_points = static_cast<int>(ball.size());
+    if (static_cast<int>(ball.size()) < P.min_fit_points) return Tangent(ball, r0, nullptr, &plane);
+    // PCA of the radius neighbourhood. (A cap of the points nearest in range would be centred
+    // on the true closest point, but on voxel centres it selects the voxels in front of the
+    // surface: 3.6 cm of bias and 1.3 deg median normal error on a wall, against 0.2 cm and
+    // 0.5 deg for the ball.)
+    const Pca pca = ComputePca(ball);
+    Eigen::Vector3d n = pca.axes.col(0);
+    if (n.dot(pca.mean) > 0.0) n = -n;  // toward the vehicle (at the origin)
+    plane.rms = std::sqrt(pca.values[0]);
+    if (plane.rms <= P.planar_rms_max && std::sqrt(pca.values[1]) >= P.min_planar_extent &&
+        static_cast<int>(ball.size()) >= P.min_planar_points) {
+      plane.kind = SurfaceKind::kPlanar;
+      plane.n = n;
+      plane.c_rel = n.dot(pca.mean);
+      plane.contact = n * plane.c_rel;  // foot of the vehicle on the plane
+      plane.support = ball;
+      // A thin trunk's front strip reads flat at range, with a normal that errs by 5-15 deg; grown
+      // over the visible surface it stays a narrow vertical strip, where a wall widens.
+      if (Grow(pca.mean, std::sqrt(pca.values[1]), &plane) >= kMinGrownExtent) return plane;
+      plane.support.clear();
+      plane.box_min = box_min;
+      plane.box_max = box_max;
+      plane.support_points = static_cast<int>(ball.size());
+      plane.rms = std::sqrt(pca.values[0]);
+    }
+    axis_seed = q0;
+    axis_radius = radius;
+    return Tangent(ball, r0, &pca, &plane);
+  }
+
+  // Refits a planar patch on every cropped point near its plane, in growing discs around the
+  // patch's centroid: a wall's normal from a 1 m ball errs by up to ~5 deg at close range (few
+  // rings), from the whole visible wall by a fraction of a degree; the ground is one plane.
+  static constexpr double kMinGrownExtent = 0.15;  // [m]
+  // Returns the middle spread sqrt(lambda1) of the final support.
+  double Grow(const Eigen::Vector3d& centre, double extent, LocalPlane* plane) {
+    const PlaneExtractionParams& P = params;
+    const int n_points = static_cast<int>(cloud->size());
+    std::vector<int>& sel = grow_scratch;
+    for (const double lateral_max : {3.0, 6.0, 1e9}) {
+      sel.clear();
+      const double l2 = lateral_max * lateral_max;
+      for (int i = 0; i < n_points; ++i) {
+        const Eigen::Vector3d q = Point(i);
+        const double off = plane->n.dot(q) - plane->c_rel;
+        if (std::abs(off) > P.explain_offset) continue;
+        if ((q - centre - (plane->n.dot(q - centre)) * plane->n).squaredNorm() > l2) continue;
+        sel.push_back(i);
+      }
+      if (static_cast<int>(sel.size()) <= plane->support_points) continue;
+      const Pca pca = ComputePca(sel);
+      if (!(std::sqrt(pca.values[0]) <= P.planar_rms_max)) return extent;
+      Eigen::Vector3d nn = pca.axes.col(0);
+      if (nn.dot(pca.mean) > 0.0) nn = -nn;
+      if (AngleBetween(nn, plane->n) > P.merge_angle_deg * kDegToRad) return extent;
+      extent = std::sqrt(pca.values[1]);
+      plane->n = nn;
+      plane->c_rel = nn.dot(pca.mean);
+      plane->contact = nn * plane->c_rel;
+      plane->rms = std::sqrt(pca.values[0]);
+      plane->support = sel;
+      plane->support_points = static_cast<int>(sel.size());
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+      Eigen::Vector3d hi = -lo;
+      for (int i : sel) {
+        lo = lo.cwiseMin(Point(i));
+        hi = hi.cwiseMax(Point(i));
+      }
+      plane->box_min = lo;
+      plane->box_max = hi;
+    }
+    return extent;
+  }
+
+  // The axis of a cylinder-like neighbourhood (a trunk's generator, a box's edge): the in-plane
+  // direction of least curvature of the quadric h = a + b.x + x'Kx/2 fitted in the PCA frame,
+  // when it is clearly less curved than the other. Zero when there is none (a sphere, a vertex).
+  Eigen::Vector3d Axis(const std::vector<int>& ball, const Pca& pca) const {
+    const Eigen::Vector3d u = pca.axes.col(1), v = pca.axes.col(2), w = pca.axes.col(0);
+    Eigen::Matrix<double, 6, 6> AtA = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> Atb = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int i : ball) {
+      const Eigen::Vector3d x = Point(i) - pca.mean;
+      const double t = x.dot(u), s = x.dot(v);
+      Eigen::Matrix<double, 6, 1> row;
+      row << 1.0, t, s, 0.5 * t * t, t * s, 0.5 * s * s;
+      AtA.selfadjointView<Eigen::Lower>().rankUpdate(row);
+      Atb += row * x.dot(w);
+    }
+    AtA = AtA.selfadjointView<Eigen::Lower>();
+    AtA.diagonal().array() += 1e-9;
+    const Eigen::Matrix<double, 6, 1> coef = AtA.ldlt().solve(Atb);
+    Eigen::Matrix2d K;
+    K << coef[3], coef[4], coef[4], coef[5];
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(K);
+    const Eigen::Vector2d k = eig.eigenvalues().cwiseAbs();
+    const int flat = k[0] <= k[1] ? 0 : 1;
+    if (!(k[flat] <= params.axis_curvature_ratio * k[1 - flat])) return Eigen::Vector3d::Zero();
+    const Eigen::Vector2d e = eig.eigenvectors().col(flat);
+    return (e[0] * u + e[1] * v).normalized();
+  }
+
+  // The tangent plane at the closest point of a curved or non-smooth surface, from the core.
+  LocalPlane Tangent(const std::vector<int>& ball, double r0, const Pca* pca, LocalPlane* plane) {
+    const PlaneExtractionParams& P = params;
+    std::vector<int>& core = cap;
+    core.clear();
+    for (int i : ball) {
+      if (range[i] <= r0 + P.core_depth) core.push_back(i);
+    }
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();
+    for (int i : core) q += Point(i);
+    q /= static_cast<double>(core.size());
+    Eigen::Vector3d n = -q.normalized();
+    if (pca != nullptr && static_cast<int>(ball.size()) >= 10) {
+      // Along a trunk's generator or a box's edge the normal at the closest point is
+      // perpendicular to it: remove the core direction's component along the axis (the core's
+      // vertical extent follows the tilted rings, the axis does not).
+      // The axis from a ball twice as large (on the same obstacle): the generator's direction
+      // from a 1 m ball errs by 2-4 deg, which tilts the normal by as much.
+      Eigen::Vector3d a = Axis(ball, *pca);
+      if (axis_seed >= 0) {
+        std::vector<int>& big = axis_scratch;
+        Neighbourhood(axis_seed, 2.0 * axis_radius, &big);
+        if (big.size() > ball.size()) {
+          const Pca pb = ComputePca(big);
+          const Eigen::Vector3d ab = Axis(big, pb);
+          // Only a refinement: a box's edge seen with both faces in the larger ball may give
+          // another direction of least curvature.
+          if (ab.squaredNorm() > 0.5 && a.squaredNorm() > 0.5 &&
+              std::abs(ab.dot(a)) >= std::cos(5.0 * kDegToRad)) {
+            a = ab;
+          }
+        }
+      }
+      axis_seed = -1;
+      const Eigen::Vector3d np = n - n.dot(a) * a;
+      if (np.norm() > 0.5) n = np.normalized();
+    }
+    double d = 0.0;
+    for (int i : core) d -= n.dot(Point(i));
+    d = d / static_cast<double>(core.size()) - P.core_bias;
+    plane->kind = SurfaceKind::kCurved;
+    plane->n = n;
+    plane->c_rel = -d;
+    plane->contact = -n * d;
+    plane->support.clear();
+    return *plane;
+  }
+
+  // True when a new plane repeats an accepted plane of its obstacle: normals within
+  // merge_angle_deg and each contact within explain_offset of the other plane, near each other
+  // (noise makes several local minima around one closest point).
+  bool Duplicate(const LocalPlane& plane, const std::vector<LocalPlane>& accepted) const {
+    const double max_angle = params.merge_angle_deg * kDegToRad;
+    for (const LocalPlane& pl : accepted) {
+      if (pl.obstacle != plane.obstacle) continue;
+      if (AngleBetween(pl.n, plane.n) > max_angle) continue;
+      if (std::abs(pl.n.dot(plane.contact) - pl.c_rel) > params.explain_offset) continue;
+      if (std::abs(plane.n.dot(pl.contact) - plane.c_rel) > params.explain_offset) continue;
+      if ((pl.contact - plane.contact).norm() <= params.explain_radius ||
+          (pl.kind == SurfaceKind::kPlanar && plane.kind == SurfaceKind::kPlanar)) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // True when point i is explained by an accepted plane of its obstacle.
+  bool Explained(int i, const std::vector<LocalPlane>& accepted) const {
+    const Eigen::Vector3d q = Point(i);
+    for (const LocalPlane& pl : accepted) {
+      const double offset = std::abs(pl.n.dot(q) - pl.c_rel);
+      // A planar patch explains points of any obstacle: slivers of one wall seen at grazing
+      // incidence are separate components.
+      if (pl.kind == SurfaceKind::kPlanar) {
+        // A planar patch's normal error tilts it by up to explain_angle far from its contact.
+        const double lateral = (q - pl.contact - pl.n.dot(q - pl.contact) * pl.n).norm();
+        if (offset <= params.explain_offset + lateral * std::tan(params.explain_angle_deg * kDegToRad)) return true;
+        continue;
+      }
+      if (pl.obstacle != label[i] || offset > params.explain_offset) continue;
+      if ((q - pl.contact).norm() <= params.explain_radius) return true;
+    }
+    return false;
+  }
+
+  template <typename Vec>
+  PlaneExtractionResult Run(const std::vector<Vec>& points_I, const Eigen::Vector3d& p_I,
+                            double crop_radius);
+
+  // Drops the curved planes whose contact lies on a (merged) planar plane: the rim of a window
+  // or the end of a wall is nearer than the wall's own first candidate when the vehicle faces
+  // the opening, and its sliver of rings reads curved, tilted toward the vehicle by 10-15 deg.
+  void DropCurvedOnPlanar(std::vector<LocalPlane>* planes) const {
+    const double tan_a = std::tan(params.explain_angle_deg * kDegToRad);
+    const double max_angle = 30.0 * kDegToRad;
+    for (LocalPlane& C : *planes) {
+      if (!C.alive || C.kind != SurfaceKind::kCurved) continue;
+      for (const LocalPlane& pl : *planes) {
+        if (!pl.alive || pl.kind != SurfaceKind::kPlanar) continue;
+        if (AngleBetween(pl.n, C.n) > max_angle) continue;
+        const Eigen::Vector3d q = C.contact;
+        const double offset = std::abs(pl.n.dot(q) - pl.c_rel);
+        const double lateral = (q - pl.contact - pl.n.dot(q - pl.contact) * pl.n).norm();
+        if (offset <= params.explain_offset + lateral * tan_a) {
+          C.alive = false;
+          break;
+        }
+      }
+    }
+  }
+
+  // Merges coplanar planar patches (union-find over pairs) and refits each merged set.
+  void Merge(std::vector<LocalPlane>* planes) {
+    const int n = static_cast<int>(planes->size());
+    const double max_angle = params.merge_angle_deg * kDegToRad;
+    uf.Reset(n);
+    for (int a = 0; a < n; ++a) {
+      const LocalPlane& A = (*planes)[a];
+      if (A.kind != SurfaceKind::kPlanar) continue;
+      for (int b = a + 1; b < n; ++b) {
+        const LocalPlane& B = (*planes)[b];
+        if (B.kind != SurfaceKind::kPlanar) continue;
+        if (AngleBetween(A.n, B.n) > max_angle) continue;
+        if (std::abs(A.c_rel - B.c_rel) > params.merge_offset) continue;
+        if (BoxGap(A, B) > params.merge_max_gap) continue;
+        uf.Unite(a, b);
+      }
+    }
+    for (int a = 0; a < n; ++a) {
+      const int root = uf.Find(a);
+      if (root == a) continue;
+      LocalPlane& R = (*planes)[root];
+      LocalPlane& A = (*planes)[a];
+      R.support.insert(R.support.end(), A.support.begin(), A.support.end());
+      R.box_min = R.box_min.cwiseMin(A.box_min);
+      R.box_max = R.box_max.cwiseMax(A.box_max);
+      R.patches += A.patches;
+      A.alive = false;
+    }
+    for (LocalPlane& R : *planes) {
+      if (!R.alive || R.patches == 1) continue;
+      std::sort(R.support.begin(), R.support.end());
+      R.support.erase(std::unique(R.support.begin(), R.support.end()), R.support.end());
+      const Pca pca = ComputePca(R.support);
+      Eigen::Vector3d nn = pca.axes.col(0);
+      if (nn.dot(pca.mean) > 0.0) nn = -nn;
+      R.n = nn;
+      R.c_rel = nn.dot(pca.mean);
+      R.contact = nn * R.c_rel;
+      R.rms = std::sqrt(pca.values[0]);
+      R.support_points = static_cast<int>(R.support.size());
+    }
+  }
+};
+
+template <typename Vec>
+PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I,
+                                                const Eigen::Vector3d& p_I, double crop_radius) {
+  Impl& impl = *this;
+  const PlaneExtractionParams& P = impl.params;
+  PlaneExtractionResult result;
+  PlaneExtractionStats& stats = result.stats;
+  stats.input_points = points_I.size();
+  if (!p_I.allFinite()) {
+    throw std::invalid_argument("PlaneExtractor::Extract: vehicle position is not finite");
+  }
+  auto t0 = Clock::now();
+  impl.Crop(points_I, p_I, crop_radius);
+  stats.cropped_points = impl.cloud->size();
+  stats.crop_ms = Ms(t0);
+
+  t0 = Clock::now();
+  if (P.clustering == ClusteringMethod::kPclEuclidean) {
+    impl.ClusterPclEuclidean();
+  } else {
+    impl.ClusterVoxelGrid();
+  }
+  stats.obstacles = impl.obstacle_count.size();
+  stats.cluster_ms = Ms(t0);
+
+  t0 = Clock::now();
+  const std::vector<int> candidates = impl.Candidates();
+  stats.candidates = candidates.size();
+  std::vector<LocalPlane> planes;
+  for (int q0 : candidates) {
+    if (impl.Explained(q0, planes)) continue;
+    ++stats.fits;
+    LocalPlane plane = impl.Fit(q0);
+    if (!impl.Duplicate(plane, planes)) planes.push_back(std::move(plane));
+  }
+  stats.fit_ms = Ms(t0);
+
+  t0 = Clock::now();
+  impl.Merge(&planes);
+  impl.DropCurvedOnPlanar(&planes);
+  const double d_report = P.d_star + P.range_margin;
+  for (const LocalPlane& pl : planes) {
+    if (!pl.alive || !(pl.Distance() <= d_report) || !pl.n.allFinite()) continue;
+    ExtractedPlane out;
+    out.plane.id = 0;
+    out.plane.n_I = pl.n;
+    out.plane.c = pl.c_rel + pl.n.dot(p_I);
+    out.kind = pl.kind;
+    out.contact_I = pl.contact + p_I;
+    out.distance = pl.Distance();
+    out.support_min_I = pl.box_min + p_I;
+    out.support_max_I = pl.box_max + p_I;
+    out.support_points = pl.support_points;
+    out.rms = pl.rms;
+    out.obstacle = pl.obstacle;
+    out.patches = pl.patches;
+    result.planes.push_back(out);
+  }
+  std::sort(result.planes.begin(), result.planes.end(),
+            [](const ExtractedPlane& a, const ExtractedPlane& b) { return a.distance < b.distance; });
+  stats.planes = result.planes.size();
+  stats.merge_ms = Ms(t0);
+  return result;
+}
+
+PlaneExtractor::PlaneExtractor(const PlaneExtractionParams& params) : params_(params) {
+  params_.Validate();
+  impl_ = std::make_unique<Impl>(params_);
+}
+PlaneExtractor::~PlaneExtractor() = default;
+PlaneExtractor::PlaneExtractor(PlaneExtractor&&) noexcept = default;
+PlaneExtractor& PlaneExtractor::operator=(PlaneExtractor&&) noexcept = default;
+
+double PlaneExtractor::CropRadius() const {
+  return params_.d_star + params_.range_margin + params_.fit_radius_max;
+}
+
+PlaneExtractionResult PlaneExtractor::Extract(const std::vector<Eigen::Vector3d>& points_I,
+                                              const Eigen::Vector3d& p_I) {
+  return impl_->Run(points_I, p_I, CropRadius());
+}
+
+PlaneExtractionResult PlaneExtractor::Extract(const std::vector<Eigen::Vector3f>& points_I,
+                                              const Eigen::Vector3d& p_I) {
+  return impl_->Run(points_I, p_I, CropRadius());
+}
+
+}  // namespace hoverguard

@@ -1,0 +1,166 @@
+#pragma once
+// Per-obstacle planes for the avoidance law (Section III, eq. (10)): for every obstacle near the
+// vehicle, a plane with unit normal n_I pointing away from the obstacle toward the vehicle and an
+// offset c such that d = <p_I, n_I> - c is the distance from the vehicle to the obstacle's local
+// surface (control/plane.h). Input: occupied voxel centres of the local map (or raw returns) in
+// the inertial NED frame, and the vehicle position p_I. PCL is confined to plane_extraction.cc.
+//
+// The algorithm, per update (all geometry relative to p_I):
+//  1. Crop to the points within d_star + range_margin + fit_radius_max of the vehicle.
+//  2. Obstacles: connected components of the occupied cells of a grid of edge cluster_cell
+//     (26-neighbourhood, union-find). Points closer than cluster_cell always join, points farther
+//     than 2 sqrt(3) cluster_cell never do. PCL's EuclideanClusterExtraction gives the same
+//     partition on separated obstacles but costs ~30x more (measured in plane_benchmark.cc).
+//  3. Contacts: one obstacle may need several planes (a room corner, or everything standing on
+//     the ground, which connects into one component), so each cell whose nearest point is nearer
+//     than the nearest point of every neighbouring cell of the same obstacle is a contact
+//     candidate: a local minimum of the distance. Candidates are taken nearest first; one lying
+//     within explain_offset of a plane already accepted for its obstacle (planar: anywhere;
+//     curved: within explain_radius of its contact) is that plane's, and is skipped.
+//  4. Fit at each contact q0, with PCA (PCL computeMeanAndCovarianceMatrix + eigen33) of the
+//     obstacle's points within fit_radius(range) of q0 — a radius neighbourhood, never k-NN
+//     (DESIGN.md: k-NN on lidar rings errs by ~15 deg):
+//     - planar (RMS off the PCA plane <= planar_rms_max, 2-D spread sqrt(lambda1) >=
+//       min_planar_extent, >= min_planar_points points): n = the PCA normal oriented toward
+//       the vehicle, c = <centroid, n>. Walls, box faces, the ground. The patch is then grown:
+//       refitted on every cropped point within explain_offset of its plane, within 3 m, 6 m,
+//       then any lateral distance of the ball's centroid (stopping when the refit is not planar
+//       or turns by > merge_angle_deg), so a wall's or the ground's normal comes from all of it,
+//       not from a few rings. A patch whose grown support stays narrower than 0.15 m (sqrt of
+//       the middle eigenvalue: a thin trunk's front strip at range) is curved instead.
+//     - otherwise (a cylinder, a box edge or vertex, a pole or a wire): the tangent plane at the
+//       closest point. q = the mean of the "core" (the points within core_depth of the nearest
+//       range), n = (p - q)/|p - q| with its component along the neighbourhood's axis removed
+//       (the direction of least curvature of a quadric fitted in the PCA frame, when it is
+//       less than axis_curvature_ratio x the other: a trunk's generator, a box's edge; the
+//       normal at the closest point is perpendicular to it), d = the core's mean depth along n
+//       minus core_bias, c = <p, n> - d. The axis is refined from a ball twice as large
+//       when that agrees within 5 deg (a thin trunk's generator from few rings errs by 2-4 deg).
+//  5. Coplanar planar patches (of one obstacle, or of several, or pieces of a wall split by an
+//     opening) are merged when their normals differ by <= merge_angle_deg, their offsets by
+//     <= merge_offset and their supports' bounding boxes come within merge_max_gap; the merged
+//     plane is refitted on the union of the supports. Curved planes are never merged.
+//  6. Curved planes whose contact lies on a planar plane (within explain_offset + tan(
+//     explain_angle_deg) x lateral, normals within 30 deg) are dropped: facing a window, the
+//     rim's sliver of rings is nearer than any candidate of the wall proper and reads curved.
+//  7. Planes with d > d_star + range_margin are dropped.
+//
+// A box corner gives the tangent plane at its closest point: the face's plane when the vehicle
+// faces a face (only that face is then visible), the plane through the edge (or vertex)
+// perpendicular to the direction from it to the vehicle when the vehicle is in the edge (vertex)
+// region. Why it is safe: for a convex obstacle K with closest point q to the vehicle p, every
+// x in K satisfies <x - q, p - q> <= 0 (projection onto a convex set), so K lies behind the
+// plane, d equals the true distance at p, and from any other position in front of the plane the
+// plane's distance never exceeds the true clearance: between updates the law only errs on the
+// safe side. It is also continuous in p (the plane rotates with the vehicle around the edge;
+// the "nearest face" choice jumps by 90 deg at the diagonal, which resets a sigma filter), and
+// the face plane, which extends beyond the box, never reports d -> 0 when the vehicle only flies
+// past the box's side. A planar patch's plane is used even where the vehicle's foot falls
+// outside the patch (a window opening: the wall stays one plane; flying through the window is
+// refused, conservatively).
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "control/plane.h"
+
+namespace hoverguard {
+
+enum class ClusteringMethod {
+  kVoxelGrid,     // connected components of occupied cells (the default: ~0.1 ms per update)
+  kPclEuclidean,  // pcl::EuclideanClusterExtraction with tolerance cluster_cell (for comparison)
+};
+
+struct PlaneExtractionParams {
+  double d_star = 10.0;       // [m] > 0: chi's threshold (eq. (13)); farther planes do nothing
+  double range_margin = 1.0;  // [m] >= 0: planes are reported while d <= d_star + range_margin
+  ClusteringMethod clustering = ClusteringMethod::kVoxelGrid;
+  double cluster_cell = 0.4;  // [m] > 0: grid edge; bridges lidar ring gaps (0.35 m at 10 m for 2 deg)
+  int min_cluster_points = 3;  // >= 1: smaller components are noise
+  // Fit neighbourhood radius around a contact at range r: clamp(fit_radius_min +
+  // fit_radius_per_m * r, fit_radius_min, fit_radius_max); larger far away where rings are sparse.
+  double fit_radius_min = 0.4;     // [m] > 0
+  double fit_radius_per_m = 0.06;  // [m/m] >= 0
+  double fit_radius_max = 1.0;     // [m] >= fit_radius_min
+  int min_fit_points = 6;          // >= 3: fewer gives the tangent plane from the core alone
+  double planar_rms_max = 0.062;   // [m] > 0: planarity test (voxel centres of a plane: 3-5 cm)
+  double min_planar_extent = 0.12; // [m] > 0: sqrt of PCA's middle eigenvalue for a planar patch
+  int min_planar_points = 15;      // >= 3: a smaller patch (a grazing sliver) tilts: tangent plane
+  double core_depth = 0.1;         // [m] > 0: the core is the points within this of the nearest range
+  double axis_curvature_ratio = 1.0;  // [-] in [0, 1]: a neighbourhood is cylinder-like (has an
+                                      // axis) when its least curvature is below this x the other
+  double core_bias = 0.0;          // [m]: subtracted from the core's mean depth (see the .cc)
+  double explain_offset = 0.15;    // [m] >= 0: candidates this close to an accepted plane are its
+  double explain_radius = 2.0;     // [m] >= 0: ... for a curved plane, within this of its contact
+  double explain_angle_deg = 3.0;  // [deg] in [0, 45]: ... for a planar one, plus tan(this) x the
+                                   // lateral distance from its contact (its normal's error)
+  double merge_angle_deg = 8.0;    // [deg] in [0, 90]
+  double merge_offset = 0.15;      // [m] >= 0
+  double merge_max_gap = 2.0;      // [m] >= 0: a street between aligned facades is not a window
+  void Validate(const std::string& path = "plane_extraction") const;
+};
+
+enum class SurfaceKind {
+  kPlanar,  // PCA plane of a planar patch (possibly merged from several)
+  kCurved,  // tangent plane at the closest point of a curved or non-smooth surface
+};
+const char* SurfaceKindName(SurfaceKind kind);  // "planar", "curved"
+
+struct ExtractedPlane {
+  Plane plane;                 // id = 0: ids are the tracker's (sensing/plane_tracker.h)
+  SurfaceKind kind = SurfaceKind::kPlanar;
+  Eigen::Vector3d contact_I = Eigen::Vector3d::Zero();  // estimated closest surface point
+  double distance = 0.0;       // [m] plane.Distance(p_I) at the extraction
+  Eigen::Vector3d support_min_I = Eigen::Vector3d::Zero();  // bounding box of the fitted points
+  Eigen::Vector3d support_max_I = Eigen::Vector3d::Zero();
+  int support_points = 0;      // points in the fit (summed over merged patches)
+  double rms = 0.0;            // [m] RMS distance of the support to the plane (planar only)
+  int obstacle = -1;           // index of the obstacle (component) of its contact
+  int patches = 1;             // planar patches merged into this plane
+};
+
+struct PlaneExtractionStats {
+  std::size_t input_points = 0;
+  std::size_t cropped_points = 0;
+  std::size_t obstacles = 0;    // components with >= min_cluster_points
+  std::size_t candidates = 0;   // local minima of the distance
+  std::size_t fits = 0;         // candidates not explained by an accepted plane
+  std::size_t planes = 0;       // reported
+  double crop_ms = 0.0, cluster_ms = 0.0, fit_ms = 0.0, merge_ms = 0.0;  // wall time per stage
+};
+
+struct PlaneExtractionResult {
+  std::vector<ExtractedPlane> planes;  // nearest first
+  PlaneExtractionStats stats;
+};
+
+class PlaneExtractor {
+ public:
+  explicit PlaneExtractor(const PlaneExtractionParams& params);  // validates
+  ~PlaneExtractor();
+  PlaneExtractor(PlaneExtractor&&) noexcept;
+  PlaneExtractor& operator=(PlaneExtractor&&) noexcept;
+
+  // Points in the inertial frame (voxel centres from LocalMap::OccupiedVoxels, or raw returns)
+  // and the vehicle position. Not thread-safe on one instance (it reuses scratch buffers).
+  PlaneExtractionResult Extract(const std::vector<Eigen::Vector3d>& points_I,
+                                const Eigen::Vector3d& p_I);
+  PlaneExtractionResult Extract(const std::vector<Eigen::Vector3f>& points_I,
+                                const Eigen::Vector3d& p_I);
+
+  // Radius of every point considered: d_star + range_margin + fit_radius_max. Pass it to
+  // LocalMap::OccupiedVoxels(p_I, CropRadius()).
+  double CropRadius() const;
+  const PlaneExtractionParams& params() const { return params_; }
+
+ private:
+  struct Impl;
+  PlaneExtractionParams params_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hoverguard

@@ -1,0 +1,543 @@
+#include "sensing/plane_extraction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+namespace hoverguard {
+namespace {
+
+using Eigen::Vector3d;
+
+// ---------------------------------------------------------------------------------------------
+// Analytic scene: a spinning lidar's rays intersected exactly with oriented boxes, finite
+// cylinders and thin panels (with rectangular openings), Gaussian range noise, voxelisation.
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDeg = M_PI / 180.0;
+
+struct Shape {
+  virtual ~Shape() = default;
+  virtual double Ray(const Vector3d& o, const Vector3d& d) const = 0;  // kInf on a miss
+};
+
+struct Box : Shape {
+  Eigen::Isometry3d T_IB = Eigen::Isometry3d::Identity();
+  Vector3d half = Vector3d::Ones();
+  double Ray(const Vector3d& o_I, const Vector3d& d_I) const override {
+    const Vector3d o = T_IB.inverse() * o_I, d = T_IB.linear().transpose() * d_I;
+    double t0 = 0.0, t1 = kInf;
+    for (int k = 0; k < 3; ++k) {
+      double a = (-half[k] - o[k]) / d[k], b = (half[k] - o[k]) / d[k];
+      if (a > b) std::swap(a, b);
+      t0 = std::max(t0, a);
+      t1 = std::min(t1, b);
+      if (t0 > t1) return kInf;
+    }
+    return t0 > 0.0 ? t0 : kInf;
+  }
+  Vector3d Closest(const Vector3d& p_I) const {
+    const Vector3d p = T_IB.inverse() * p_I;
+    return T_IB * p.cwiseMax(-half).cwiseMin(half);
+  }
+};
+
+struct Cylinder : Shape {
+  Vector3d center = Vector3d::Zero();
+  Vector3d axis = Vector3d::UnitZ();
+  double radius = 0.3, half_height = 5.0;
+  double Ray(const Vector3d& o, const Vector3d& d) const override {
+    const Vector3d w = o - center;
+    const Vector3d dp = d - d.dot(axis) * axis, wp = w - w.dot(axis) * axis;
+    const double a = dp.squaredNorm(), b = 2.0 * dp.dot(wp), c = wp.squaredNorm() - radius * radius;
+    const double disc = b * b - 4 * a * c;
+    if (a < 1e-12 || disc < 0.0) return kInf;
+    for (double t : {(-b - std::sqrt(disc)) / (2 * a), (-b + std::sqrt(disc)) / (2 * a)}) {
+      if (t > 0.0 && std::abs((w + t * d).dot(axis)) <= half_height) return t;
+    }
+    return kInf;
+  }
+};
+
+// A thin rectangle through `center` spanned by unit u, v, with openings [u0,u1] x [v0,v1].
+struct Panel : Shape {
+  Vector3d center = Vector3d::Zero(), u = Vector3d::UnitX(), v = Vector3d::UnitZ();
+  double half_u = 10.0, half_v = 5.0;
+  std::vector<Eigen::Vector4d> holes;
+  Vector3d Normal() const { return u.cross(v).normalized(); }
+  double Ray(const Vector3d& o, const Vector3d& d) const override {
+    const Vector3d n = Normal();
+    const double den = d.dot(n);
+    if (std::abs(den) < 1e-12) return kInf;
+    const double t = (center - o).dot(n) / den;
+    if (t <= 0.0) return kInf;
+    const Vector3d x = o + t * d - center;
+    const double a = x.dot(u), b = x.dot(v);
+    if (std::abs(a) > half_u || std::abs(b) > half_v) return kInf;
+    for (const Eigen::Vector4d& h : holes) {
+      if (a > h[0] && a < h[1] && b > h[2] && b < h[3]) return kInf;
+    }
+    return t;
+  }
+};
+
+struct Lidar {
+  int beams = 16, columns = 1800;
+  double half_fov_deg = 15.0, max_range = 60.0, sigma = 0.02;
+};
+
+// Sensor frame x forward, z down (NED-like), elevation positive up, as tests/sensing/synthetic_scan.h.
+std::vector<Vector3d> Scan(const Eigen::Isometry3d& T_IS, const std::vector<const Shape*>& shapes,
+                           std::mt19937_64& rng, const Lidar& lidar = {}) {
+  std::normal_distribution<double> noise(0.0, lidar.sigma);
+  std::vector<Vector3d> points;
+  const Vector3d o = T_IS.translation();
+  for (int b = 0; b < lidar.beams; ++b) {
+    const double el = (-lidar.half_fov_deg + 2.0 * lidar.half_fov_deg * b / (lidar.beams - 1)) * kDeg;
+    for (int c = 0; c < lidar.columns; ++c) {
+      const double az = (-180.0 + 360.0 * (c + 0.5) / lidar.columns) * kDeg;
+      const Vector3d d = T_IS.linear() * Vector3d(std::cos(el) * std::cos(az),
+                                                  std::cos(el) * std::sin(az), -std::sin(el));
+      double t = kInf;
+      for (const Shape* s : shapes) t = std::min(t, s->Ray(o, d));
+      if (t <= lidar.max_range) points.push_back(o + (t + noise(rng)) * d);
+    }
+  }
+  return points;
+}
+
+// Occupied voxel centres, as LocalMap::OccupiedVoxels returns them (OctoMap keys: voxel
+// boundaries at multiples of the resolution).
+std::vector<Vector3d> Voxelise(const std::vector<Vector3d>& points, double res = 0.1) {
+  std::set<std::tuple<long, long, long>> keys;
+  for (const Vector3d& p : points) {
+    keys.emplace(std::lround(std::floor(p.x() / res)), std::lround(std::floor(p.y() / res)),
+                 std::lround(std::floor(p.z() / res)));
+  }
+  std::vector<Vector3d> centres;
+  for (const auto& [x, y, z] : keys) centres.emplace_back((x + 0.5) * res, (y + 0.5) * res, (z + 0.5) * res);
+  return centres;
+}
+
+// A level sensor (gyro-stabilised, as the paper's [18]) by default. Tilted +-10 deg, the curved
+// shapes' 95th percentiles grow to 4.3 deg (cylinder) and 4.4 deg (box corner): see the report.
+constexpr double kTiltDeg = 0.0;
+// A sensor at p with yaw uniform and roll, pitch within +-tilt_deg (the vehicle tilts to fly).
+Eigen::Isometry3d RandomPose(const Vector3d& p, std::mt19937_64& rng, double tilt_deg = kTiltDeg) {
+  std::uniform_real_distribution<double> yaw(-M_PI, M_PI), tilt(-tilt_deg * kDeg, tilt_deg * kDeg);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translate(p);
+  T.rotate(Eigen::AngleAxisd(yaw(rng), Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt(rng), Vector3d::UnitY()) *
+           Eigen::AngleAxisd(tilt(rng), Vector3d::UnitX()));
+  return T;
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - i;
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+double AngleDeg(const Vector3d& a, const Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b)) / kDeg;
+}
+
+// Errors of one geometry over many poses: the normal error [deg] and the distance error as a
+// fraction of the allowed max(0.1 m, 2% of d) (so <= 1 passes).
+struct Errors {
+  std::vector<double> normal_deg, distance_ratio, distance_m;
+  int poses = 0, wrong_count = 0;
+  void Add(const ExtractedPlane& plane, const Vector3d& n_true, double d_true) {
+    normal_deg.push_back(AngleDeg(plane.plane.n_I, n_true));
+    const double err = plane.distance - d_true;
+    distance_m.push_back(std::abs(err));
+    distance_ratio.push_back(std::abs(err) / std::max(0.1, 0.02 * d_true));
+  }
+  void Report(const char* name) const {
+    std::printf("[%s] poses %d, wrong plane count %d; normal error p50 %.2f p95 %.2f max %.2f deg; "
+                "distance error p50 %.3f p95 %.3f max %.3f m; p95 of error/allowed %.2f\n",
+                name, poses, wrong_count, Percentile(normal_deg, 0.5), Percentile(normal_deg, 0.95),
+                Percentile(normal_deg, 1.0), Percentile(distance_m, 0.5), Percentile(distance_m, 0.95),
+                Percentile(distance_m, 1.0), Percentile(distance_ratio, 0.95));
+  }
+  void Expect() const {
+    ASSERT_FALSE(normal_deg.empty());
+    EXPECT_LE(Percentile(normal_deg, 0.95), 3.0);
+    EXPECT_LE(Percentile(distance_ratio, 0.95), 1.0);
+    EXPECT_LE(wrong_count, poses / 20);  // the right number of planes in >= 95% of poses
+  }
+};
+
+// Prints the planes of a result (for the first few failures of a test).
+void Dump(const char* what, const PlaneExtractionResult& r, const Vector3d& n_true, double d_true) {
+  static int printed = 0;
+  if (++printed > 12) return;
+  std::printf("  %s: truth n = (%.3f %.3f %.3f), d = %.3f; %zu planes (%zu obstacles, %zu candidates, %zu fits)\n",
+              what, n_true.x(), n_true.y(), n_true.z(), d_true, r.planes.size(), r.stats.obstacles,
+              r.stats.candidates, r.stats.fits);
+  for (const ExtractedPlane& p : r.planes) {
+    std::printf("    %s n = (%.3f %.3f %.3f) d = %.3f err %.2f deg, support %d, rms %.3f, patches %d\n",
+                SurfaceKindName(p.kind), p.plane.n_I.x(), p.plane.n_I.y(), p.plane.n_I.z(), p.distance,
+                std::atan2(p.plane.n_I.cross(n_true).norm(), p.plane.n_I.dot(n_true)) / kDeg,
+                p.support_points, p.rms, p.patches);
+  }
+}
+
+// The extracted plane nearest (in normal) to the truth, or null.
+const ExtractedPlane* Nearest(const PlaneExtractionResult& r, const Vector3d& n_true) {
+  const ExtractedPlane* best = nullptr;
+  for (const ExtractedPlane& p : r.planes) {
+    if (!best || AngleDeg(p.plane.n_I, n_true) < AngleDeg(best->plane.n_I, n_true)) best = &p;
+  }
+  return best;
+}
+
+Vector3d Horizontal(double yaw) { return Vector3d(std::cos(yaw), std::sin(yaw), 0.0); }
+
+constexpr int kPoses = 150;
+
+// ---------------------------------------------------------------------------------------------
+
+TEST(PlaneExtraction, WallGivesItsPlaneOverRandomPoses) {
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> yaw(-M_PI, M_PI), dist(0.5, 10.5), lateral(-5, 5), height(-2, 2);
+  PlaneExtractor extractor({});
+  Errors errors, raw_errors;
+  for (int k = 0; k < kPoses; ++k) {
+    Panel wall;
+    wall.u = Horizontal(yaw(rng));
+    wall.v = Vector3d::UnitZ();
+    wall.half_u = 20.0;
+    wall.half_v = 10.0;
+    const Vector3d n = wall.Normal();
+    const double d = dist(rng);
+    const Vector3d p = d * n + lateral(rng) * wall.u + height(rng) * wall.v;
+    const auto points = Scan(RandomPose(p, rng), {&wall}, rng);
+    const auto result = extractor.Extract(Voxelise(points), p);
+    ++errors.poses;
+    if (result.planes.size() != 1) {
+      ++errors.wrong_count;
+      Dump("wall", result, n, d);
+    }
+    if (const ExtractedPlane* plane = Nearest(result, n)) errors.Add(*plane, n, d);
+    // The same from the raw returns.
+    const auto raw = extractor.Extract(points, p);
+    ++raw_errors.poses;
+    if (raw.planes.size() != 1) ++raw_errors.wrong_count;
+    if (const ExtractedPlane* plane = Nearest(raw, n)) raw_errors.Add(*plane, n, d);
+  }
+  errors.Report("wall, voxels");
+  raw_errors.Report("wall, raw points");
+  errors.Expect();
+  raw_errors.Expect();
+}
+
+TEST(PlaneExtraction, BoxCornerGivesTheTangentPlaneAtItsClosestPoint) {
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> yaw(-M_PI, M_PI), uv(-1.5, 8.0), height(-2, 2);
+  PlaneExtractor extractor({});
+  Errors errors;
+  int edge_region = 0;
+  while (errors.poses < kPoses) {
+    Box box;
+    box.half = Vector3d(2.0, 2.0, 6.0);
+    box.T_IB.rotate(Eigen::AngleAxisd(yaw(rng), Vector3d::UnitZ()));
+    // Around the vertical edge at (+2, +2) of the box frame.
+    const Vector3d p_B(2.0 + uv(rng), 2.0 + uv(rng), height(rng));
+    const Vector3d p = box.T_IB * p_B;
+    const Vector3d q = box.Closest(p);
+    const double d = (p - q).norm();
+    if (d < 0.5 || d > 10.5) continue;
+    const Vector3d n = (p - q) / d;
+    if (p_B.x() > 2.0 && p_B.y() > 2.0) ++edge_region;
+    const auto result = extractor.Extract(Voxelise(Scan(RandomPose(p, rng), {&box}, rng)), p);
+    ++errors.poses;
+    if (result.planes.size() != 1) {
+      ++errors.wrong_count;
+      Dump("box", result, n, d);
+    }
+    if (const ExtractedPlane* plane = Nearest(result, n)) {
+      errors.Add(*plane, n, d);
+      if (errors.normal_deg.back() > 3.0 || errors.distance_ratio.back() > 1.0) Dump("box error", result, n, d);
+    }
+  }
+  errors.Report("box corner");
+  std::printf("[box corner] %d of %d poses in the edge region\n", edge_region, errors.poses);
+  EXPECT_GT(edge_region, kPoses / 4);
+  errors.Expect();
+}
+
+TEST(PlaneExtraction, CylinderGivesItsTangentPlaneWithARadialNormal) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> azimuth(-M_PI, M_PI), dist(0.5, 10.5), radius(0.15, 0.5),
+      height(-2, 2);
+  PlaneExtractor extractor({});
+  Errors errors;
+  for (int k = 0; k < kPoses; ++k) {
+    Cylinder trunk;
+    trunk.radius = radius(rng);
+    trunk.half_height = 6.0;
+    const Vector3d n = Horizontal(azimuth(rng));
+    const double d = dist(rng);
+    const Vector3d p = (trunk.radius + d) * n + height(rng) * Vector3d::UnitZ();
+    const auto result = extractor.Extract(Voxelise(Scan(RandomPose(p, rng), {&trunk}, rng)), p);
+    ++errors.poses;
+    if (result.planes.size() != 1) {
+      ++errors.wrong_count;
+      Dump("cylinder", result, n, d);
+    }
+    if (const ExtractedPlane* plane = Nearest(result, n)) {
+      errors.Add(*plane, n, d);
+      if (errors.normal_deg.back() > 3.0 || errors.distance_ratio.back() > 1.0) {
+        std::printf("  R = %.2f\n", trunk.radius);
+        Dump("cylinder error", result, n, d);
+      }
+    }
+  }
+  errors.Report("cylinder");
+  errors.Expect();
+}
+
+TEST(PlaneExtraction, CorridorGivesTwoPlanesWithOppositeNormals) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> yaw(-M_PI, M_PI), width(2.0, 8.0), unit(0.0, 1.0), height(-2, 2);
+  PlaneExtractor extractor({});
+  Errors errors;
+  for (int k = 0; k < kPoses; ++k) {
+    const double w = width(rng);
+    const Vector3d axis = Horizontal(yaw(rng));
+    const Vector3d across = Vector3d::UnitZ().cross(axis);
+    Panel left, right;
+    for (Panel* wall : {&left, &right}) {
+      wall->u = axis;
+      wall->v = Vector3d::UnitZ();
+      wall->half_u = 30.0;
+      wall->half_v = 8.0;
+    }
+    left.center = -0.5 * w * across;
+    right.center = 0.5 * w * across;
+    const double y = -0.5 * w + 0.5 + (w - 1.0) * unit(rng);  // >= 0.5 m from both walls
+    const Vector3d p = y * across + height(rng) * Vector3d::UnitZ();
+    const auto result = extractor.Extract(Voxelise(Scan(RandomPose(p, rng), {&left, &right}, rng)), p);
+    ++errors.poses;
+    const ExtractedPlane* a = Nearest(result, across);
+    const ExtractedPlane* b = Nearest(result, -across);
+    if (result.planes.size() != 2 || a == b) {
+      ++errors.wrong_count;
+      Dump("corridor", result, across, y + 0.5 * w);
+      continue;
+    }
+    EXPECT_LT(a->plane.n_I.dot(b->plane.n_I), -0.99);
+    errors.Add(*a, across, y + 0.5 * w);
+    errors.Add(*b, -across, 0.5 * w - y);
+  }
+  errors.Report("corridor (both walls)");
+  errors.Expect();
+}
+
+TEST(PlaneExtraction, WallWithAWindowIsOnePlane) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> dist(1.0, 8.0), lateral(-3.0, 3.0), height(-1.0, 1.0);
+  PlaneExtractor extractor({});
+  Panel wall;  // 12 x 6 m, normal -y; a 2 m x 1.5 m window centred on the sensor's heights
+  wall.u = Vector3d::UnitX();
+  wall.v = Vector3d::UnitZ();
+  wall.half_u = 6.0;
+  wall.half_v = 3.0;
+  wall.holes = {Eigen::Vector4d(-1.0, 1.0, -0.75, 0.75)};
+  const Vector3d n = wall.Normal();
+  int one_plane = 0, poses = 0, facing_window = 0;
+  std::vector<double> normal_deg;
+  for (; poses < 60; ++poses) {
+    const double d = dist(rng);
+    // Half the poses straight in front of the window, the foot in the opening.
+    const double x = poses % 2 == 0 ? 0.5 * lateral(rng) / 3.0 : lateral(rng);
+    if (std::abs(x) < 1.0) ++facing_window;
+    const Vector3d p = d * n + x * wall.u + 0.5 * height(rng) * wall.v;
+    const auto result = extractor.Extract(Voxelise(Scan(RandomPose(p, rng), {&wall}, rng)), p);
+    if (result.planes.size() == 1) {
+      ++one_plane;
+      normal_deg.push_back(AngleDeg(result.planes[0].plane.n_I, n));
+      EXPECT_NEAR(result.planes[0].distance, d, std::max(0.1, 0.02 * d));
+    }
+  }
+  std::printf("[window] one plane in %d of %d poses (%d facing the opening); normal p95 %.2f deg\n",
+              one_plane, poses, facing_window, Percentile(normal_deg, 0.95));
+  EXPECT_GE(one_plane, poses * 95 / 100);
+  EXPECT_GT(facing_window, poses / 3);
+  EXPECT_LE(Percentile(normal_deg, 0.95), 3.0);
+}
+
+TEST(PlaneExtraction, PlanesBeyondDStarPlusMarginAreNotReported) {
+  std::mt19937_64 rng(6);
+  PlaneExtractionParams params;  // d* + margin = 11 m
+  PlaneExtractor extractor(params);
+  Panel wall;
+  wall.u = Vector3d::UnitX();
+  wall.v = Vector3d::UnitZ();
+  wall.half_u = 20.0;
+  const Vector3d n = wall.Normal();
+  for (const double d : {10.5, 11.5}) {
+    const Vector3d p = d * n;
+    const auto result = extractor.Extract(Voxelise(Scan(RandomPose(p, rng, 0.0), {&wall}, rng)), p);
+    EXPECT_EQ(result.planes.size(), d < 11.0 ? 1u : 0u) << "wall at " << d;
+    for (const ExtractedPlane& plane : result.planes) EXPECT_LE(plane.distance, 11.0);
+  }
+  // Trunks at 10.6 m and at 11.4 m from the vehicle: only the first.
+  Cylinder near, far;
+  near.center = Vector3d(10.6 + near.radius, 0, 0);
+  far.center = Vector3d(0, 11.4 + far.radius, 0);
+  const auto result = extractor.Extract(
+      Voxelise(Scan(RandomPose(Vector3d::Zero(), rng, 0.0), {&near, &far}, rng)), Vector3d::Zero());
+  ASSERT_EQ(result.planes.size(), 1u);
+  EXPECT_LT(AngleDeg(result.planes[0].plane.n_I, -Vector3d::UnitX()), 3.0);
+  // Shrinking d* drops it too.
+  params.d_star = 5.0;
+  EXPECT_TRUE(PlaneExtractor(params).Extract(
+      Voxelise(Scan(RandomPose(Vector3d::Zero(), rng, 0.0), {&near, &far}, rng)), Vector3d::Zero())
+                  .planes.empty());
+}
+
+// Everything standing on the ground is one connected component; every trunk still gets its own
+// plane (a local minimum of the distance), and the ground one plane.
+TEST(PlaneExtraction, TrunksStandingOnTheGroundEachGetAPlane) {
+  std::mt19937_64 rng(7);
+  Box ground;
+  ground.half = Vector3d(30, 30, 0.25);
+  ground.T_IB.translate(Vector3d(0, 0, 2.25));  // top at z = 2 (NED: 2 m below the vehicle)
+  std::vector<std::unique_ptr<Cylinder>> trunks;
+  std::vector<const Shape*> shapes = {&ground};
+  std::vector<Vector3d> centres = {{3, 0, 0}, {0, 4, 0}, {-5, -2, 0}, {2, -6, 0}, {-3, 6, 0}, {7, 5, 0}};
+  for (const Vector3d& c : centres) {
+    trunks.push_back(std::make_unique<Cylinder>());
+    trunks.back()->center = c + Vector3d(0, 0, -2.0);  // from z = -8 to 4 (into the ground)
+    trunks.back()->half_height = 6.0;
+    trunks.back()->radius = 0.25;
+    shapes.push_back(trunks.back().get());
+  }
+  PlaneExtractor extractor({});
+  const Vector3d p = Vector3d::Zero();
+  // 64 beams: a 16-beam lidar's rings are > 1 m apart on the ground beyond 7.5 m from 2 m up,
+  // each an isolated circle, from which no ground plane can be fitted.
+  Lidar lidar;
+  lidar.beams = 64;
+  const auto result = extractor.Extract(Voxelise(Scan(RandomPose(p, rng, 0.0), shapes, rng, lidar)), p);
+  // A level +-15 deg lidar 2 m up first sees the ground 2 / tan 15 = 7.46 m away, so the feet of
+  // the nearer trunks are never seen and nothing joins them to the ground: only the trunk at
+  // 8.6 m shares the ground's component. 6 obstacles: the ground (with it) and five trunks.
+  EXPECT_EQ(result.stats.obstacles, 6u);
+  int ground_planes = 0;
+  for (const ExtractedPlane& plane : result.planes) {
+    if (AngleDeg(plane.plane.n_I, -Vector3d::UnitZ()) < 3.0) {
+      ++ground_planes;
+      EXPECT_NEAR(plane.distance, 2.0, 0.1);
+    }
+  }
+  EXPECT_EQ(ground_planes, 1);
+  for (const Vector3d& c : centres) {
+    const Vector3d n_true = -Vector3d(c.x(), c.y(), 0).normalized();
+    const double d_true = c.norm() - 0.25;
+    const ExtractedPlane* plane = Nearest(result, n_true);
+    ASSERT_NE(plane, nullptr);
+    EXPECT_LT(AngleDeg(plane->plane.n_I, n_true), 3.0) << "trunk at " << c.transpose();
+    EXPECT_NEAR(plane->distance, d_true, std::max(0.1, 0.02 * d_true)) << "trunk at " << c.transpose();
+  }
+  EXPECT_EQ(result.planes.size(), centres.size() + 1);
+}
+
+TEST(PlaneExtraction, PclEuclideanClusteringAgreesOnSeparatedObstacles) {
+  std::mt19937_64 rng(8);
+  std::vector<std::unique_ptr<Cylinder>> trunks;
+  std::vector<const Shape*> shapes;
+  for (int k = 0; k < 8; ++k) {
+    trunks.push_back(std::make_unique<Cylinder>());
+    trunks.back()->center = (2.0 + k) * Horizontal(0.8 * k);
+    shapes.push_back(trunks.back().get());
+  }
+  const auto voxels = Voxelise(Scan(RandomPose(Vector3d::Zero(), rng), shapes, rng));
+  PlaneExtractionParams params;
+  const auto grid = PlaneExtractor(params).Extract(voxels, Vector3d::Zero());
+  params.clustering = ClusteringMethod::kPclEuclidean;
+  const auto pcl = PlaneExtractor(params).Extract(voxels, Vector3d::Zero());
+  EXPECT_EQ(grid.stats.obstacles, 8u);
+  EXPECT_EQ(pcl.stats.obstacles, 8u);
+  ASSERT_EQ(grid.planes.size(), 8u);
+  ASSERT_EQ(pcl.planes.size(), 8u);
+  for (std::size_t i = 0; i < 8; ++i) {
+    EXPECT_LT(AngleDeg(grid.planes[i].plane.n_I, pcl.planes[i].plane.n_I), 1e-6);
+    EXPECT_NEAR(grid.planes[i].distance, pcl.planes[i].distance, 1e-9);
+  }
+}
+
+TEST(PlaneExtraction, EmptyAndDegenerateInputGiveNoPlaneOrAFinitePlane) {
+  PlaneExtractor extractor({});
+  EXPECT_TRUE(extractor.Extract(std::vector<Vector3d>{}, Vector3d::Zero()).planes.empty());
+  // A single voxel (a wire seen end-on): the direction to it.
+  const auto one = extractor.Extract(std::vector<Vector3d>(3, Vector3d(2, 0, 0)), Vector3d::Zero());
+  ASSERT_EQ(one.planes.size(), 1u);
+  EXPECT_LT(AngleDeg(one.planes[0].plane.n_I, -Vector3d::UnitX()), 1e-6);
+  EXPECT_NEAR(one.planes[0].distance, 2.0, 1e-6);
+  // A wire along y at x = 3: a line of voxels, the plane faces the vehicle.
+  std::vector<Vector3d> wire;
+  for (double y = -3; y <= 3; y += 0.1) wire.emplace_back(3.05, y, 0.05);
+  const auto line = extractor.Extract(wire, Vector3d(0, 0, 0.05));
+  ASSERT_EQ(line.planes.size(), 1u);
+  EXPECT_LT(AngleDeg(line.planes[0].plane.n_I, -Vector3d::UnitX()), 3.0);
+  EXPECT_NEAR(line.planes[0].distance, 3.05, 0.1);
+  EXPECT_THROW(extractor.Extract(wire, Vector3d(NAN, 0, 0)), std::invalid_argument);
+}
+
+TEST(PlaneExtraction, BadParametersAreRefusedWithFieldAndValue) {
+  const auto message = [](const PlaneExtractionParams& p) {
+    try {
+      p.Validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  PlaneExtractionParams p;
+  EXPECT_EQ(message(p), "accepted");
+  p.d_star = -1.0;
+  EXPECT_EQ(message(p), "plane_extraction.d_star = -1: must be finite and > 0");
+  p = {};
+  p.cluster_cell = 0.0;
+  EXPECT_EQ(message(p), "plane_extraction.cluster_cell = 0: must be finite and > 0");
+  p = {};
+  p.fit_radius_max = 0.2;
+  EXPECT_EQ(message(p),
+            "plane_extraction.fit_radius_max = 0.2: must be >= plane_extraction.fit_radius_min = 0.4");
+  p = {};
+  p.merge_angle_deg = 120.0;
+  EXPECT_EQ(message(p), "plane_extraction.merge_angle_deg = 120: must be in [0, 90]");
+  p = {};
+  p.min_fit_points = 2;
+  EXPECT_EQ(message(p), "plane_extraction.min_fit_points = 2: must be >= 3");
+  p = {};
+  p.range_margin = NAN;
+  EXPECT_EQ(message(p), "plane_extraction.range_margin = nan: must be finite and >= 0");
+  p = {};
+  p.cluster_cell = 1e-4;
+  EXPECT_NE(message(p).find("plane_extraction.cluster_cell = 0.0001: too small"), std::string::npos);
+  p = {};
+  p.planar_rms_max = -0.05;
+  EXPECT_THROW(PlaneExtractor{p}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hoverguard
