@@ -6,3 +6,5 @@ hoverguard_add_test(world_command_test world_command_test.cc)
 target_compile_definitions(world_command_test PRIVATE
   HOVERGUARD_BINARY="$<TARGET_FILE:hoverguard>" HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
 add_dependencies(world_command_test hoverguard)
+target_include_directories(hoverguard_cli_test PRIVATE ${HOVERGUARD_ROOT})
+target_include_directories(world_command_test PRIVATE ${HOVERGUARD_ROOT})

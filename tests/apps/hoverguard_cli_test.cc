@@ -1,6 +1,4 @@
 // The command line as a user meets it: exit codes, messages, files written.
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -8,26 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/apps/run_cli.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult RunCli(const std::string& arguments) {
-  const std::string command = std::string(HOVERGUARD_BINARY) + " " + arguments + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using hoverguard::testing::CommandResult;
+using hoverguard::testing::RunCli;
 
 fs::path TempPath(const std::string& name) {
   const fs::path path = fs::temp_directory_path() / ("hoverguard_cli_" + name);

@@ -1,31 +1,17 @@
 // `hoverguard world FILE` as a user meets it: the summary of each bundled world, and exit code 2
 // with the loader's message on bad input.
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "tests/apps/run_cli.h"
+
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult RunCli(const std::string& arguments) {
-  const std::string command = std::string(HOVERGUARD_BINARY) + " " + arguments + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using hoverguard::testing::CommandResult;
+using hoverguard::testing::RunCli;
 
 const std::string kRoot = HOVERGUARD_SOURCE_DIR;
 
