@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/paper_command.h"
+#include "apps/run_command.h"
 #include "apps/world_command.h"
 
 int main(int argc, char** argv) {
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   hoverguard::AddPaperCommand(app, exit_code);
   hoverguard::AddWorldCommand(app, exit_code);
+  hoverguard::AddRunCommand(app, exit_code);
   if (argc < 2) {  // no subcommand: show what there is
     std::cerr << app.help();
     return 2;

@@ -10,6 +10,9 @@ add_library(hoverguard_control
   inner_rate_loop.cc
   external_force_observer.cc
   section_v_pilot.cc
+  multi_plane_avoidance.cc
+  braking_envelope.cc
+  pilot.cc
 )
 target_include_directories(hoverguard_control PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_control PUBLIC Eigen3::Eigen)

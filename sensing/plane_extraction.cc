@@ -114,6 +114,7 @@ void PlaneExtractionParams::Validate(const std::string& path) const {
   }
   RequirePositive(path + ".cluster_cell", cluster_cell);
   RequireAtLeast(path + ".min_cluster_points", min_cluster_points, 1);
+  RequireInRange(path + ".facing_angle_deg", facing_angle_deg, 0.0, 90.0);
   RequirePositive(path + ".fit_radius_min", fit_radius_min);
   RequireNonNegative(path + ".fit_radius_per_m", fit_radius_per_m);
   RequirePositive(path + ".fit_radius_max", fit_radius_max);
@@ -126,8 +127,23 @@ void PlaneExtractionParams::Validate(const std::string& path) const {
   RequirePositive(path + ".planar_rms_max", planar_rms_max);
   RequirePositive(path + ".min_planar_extent", min_planar_extent);
   RequireAtLeast(path + ".min_planar_points", min_planar_points, 3);
+  for (std::size_t k = 0; k < grow_lateral_steps.size(); ++k) {
+    const std::string field = path + ".grow_lateral_steps[" + std::to_string(k) + "]";
+    RequirePositive(field, grow_lateral_steps[k]);
+    if (k > 0) {
+      RequireLess(path + ".grow_lateral_steps[" + std::to_string(k - 1) + "]", grow_lateral_steps[k - 1],
+                  field, grow_lateral_steps[k]);
+    }
+  }
+  RequireNonNegative(path + ".min_grown_extent", min_grown_extent);
   RequirePositive(path + ".core_depth", core_depth);
   RequireInRange(path + ".axis_curvature_ratio", axis_curvature_ratio, 0.0, 1.0);
+  RequireAtLeast(path + ".min_axis_points", min_axis_points, 6);
+  if (!(std::isfinite(axis_refine_scale) && axis_refine_scale >= 1.0)) {
+    throw std::invalid_argument(path + ".axis_refine_scale = " + FormatValue(axis_refine_scale) +
+                                ": must be finite and >= 1");
+  }
+  RequireInRange(path + ".axis_refine_angle_deg", axis_refine_angle_deg, 0.0, 90.0);
   RequireFinite(path + ".core_bias", core_bias);
   RequireNonNegative(path + ".explain_offset", explain_offset);
   RequireNonNegative(path + ".explain_radius", explain_radius);
@@ -135,6 +151,7 @@ void PlaneExtractionParams::Validate(const std::string& path) const {
   RequireInRange(path + ".merge_angle_deg", merge_angle_deg, 0.0, 90.0);
   RequireNonNegative(path + ".merge_offset", merge_offset);
   RequireNonNegative(path + ".merge_max_gap", merge_max_gap);
+  RequireInRange(path + ".curved_on_planar_angle_deg", curved_on_planar_angle_deg, 0.0, 90.0);
   // The cell grid packs +-8191 cells per axis around the vehicle.
   const double crop = d_star + range_margin + fit_radius_max;
   if (crop / cluster_cell >= static_cast<double>(kAxisOffset - 2)) {
@@ -149,6 +166,7 @@ struct PlaneExtractor::Impl {
   const PlaneExtractionParams params;
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;  // cropped points relative to the vehicle
   std::vector<int> grow_scratch, axis_scratch;
+  std::vector<unsigned char> surface_minimum;  // per point: a candidate by SurfaceMinimum
   int axis_seed = -1;        // the contact of the current Tangent fit, for the axis' larger ball
   double axis_radius = 0.0;
   std::vector<float> range;
@@ -318,9 +336,10 @@ struct PlaneExtractor::Impl {
 
   // Cells whose nearest point is nearer than the nearest point of every neighbouring cell of the
   // same obstacle (ties broken by index): local minima of the distance, nearest first.
-  std::vector<int> Candidates() const {
+  std::vector<int> Candidates() {
     std::vector<int> out;
     const int cells = static_cast<int>(cell_key.size());
+    surface_minimum.assign(cloud->size(), 0);
     for (int c = 0; c < cells; ++c) {
       const int lab = cell_label[c];
       if (lab < 0) continue;
@@ -338,10 +357,78 @@ struct PlaneExtractor::Impl {
           }
         }
       }
+      if (!minimum && SurfaceMinimum(c)) {
+        minimum = true;
+        surface_minimum[cell_nearest[c]] = 1;
+      }
       if (minimum) out.push_back(cell_nearest[c]);
     }
     std::sort(out.begin(), out.end(), [&](int a, int b) { return range[a] < range[b]; });
     return out;
+  }
+
+  // A cell that is no local minimum among the cells may still hold one of its surface: facing
+  // the far wall of a corridor from near a side wall, the side wall's points next to the corner
+  // are nearer and lie in the cells next to the far wall's nearest cell. True when no point of
+  // the obstacle within cluster_cell of the cell's nearest point q is nearer than q, and the
+  // points of q's fit ball that are not nearer than q (SurfacePatch) form a planar patch facing
+  // the vehicle within facing_angle_deg: not the nearest point of one ring of a surface seen at
+  // a slant (its rings lie farther apart than cluster_cell), nor a trunk's front.
+  bool SurfaceMinimum(int c) {
+    if (params.facing_angle_deg <= 0.0) return false;
+    if (!PointMinimum(c)) return false;
+    const int q = cell_nearest[c];
+    std::vector<int>& patch = axis_scratch;
+    SurfacePatch(q, FitRadius(range[q]), &patch);
+    if (static_cast<int>(patch.size()) < params.min_planar_points) return false;
+    const Pca pca = ComputePca(patch);
+    if (!(std::sqrt(pca.values[0]) <= params.planar_rms_max && std::sqrt(pca.values[1]) >= params.min_planar_extent)) {
+      return false;
+    }
+    const Eigen::Vector3d u = Point(q).normalized();  // from the vehicle (at the origin)
+    return std::abs(pca.axes.col(0).dot(u)) >= std::cos(params.facing_angle_deg * kDegToRad);
+  }
+
+  // The points of the obstacle within `radius` of q that are not nearer than q.
+  void SurfacePatch(int q, double radius, std::vector<int>* out) const {
+    Neighbourhood(q, radius, out);
+    const float r = range[q];
+    out->erase(std::remove_if(out->begin(), out->end(), [&](int i) { return range[i] < r; }), out->end());
+  }
+
+  double FitRadius(double r) const {
+    return std::clamp(params.fit_radius_min + params.fit_radius_per_m * r, params.fit_radius_min,
+                      params.fit_radius_max);
+  }
+
+  // True when no point of the obstacle within cluster_cell of cell c's nearest point is nearer.
+  bool PointMinimum(int c) const {
+    const int q = cell_nearest[c];
+    const float r = range[q];
+    const Eigen::Vector3d x = Point(q);
+    const double r2 = params.cluster_cell * params.cluster_cell;
+    const int* xyz = &cell_xyz[3 * c];
+    int nearer[26];
+    int count = 0;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int o = FindCell(xyz[0] + dx, xyz[1] + dy, xyz[2] + dz, cell_label[c]);
+          if (o < 0 || o == c || !(range[cell_nearest[o]] < r)) continue;
+          // Usually the nearer cell's own nearest point is within reach: no scan of its points.
+          if ((Point(cell_nearest[o]) - x).squaredNorm() <= r2) return false;
+          nearer[count++] = o;
+        }
+      }
+    }
+    for (int k = 0; k < count; ++k) {
+      const int o = nearer[k];
+      for (int idx = cell_start[o]; idx < cell_start[o + 1]; ++idx) {
+        const int i = sorted_points[idx];
+        if (range[i] < r && (Point(i) - x).squaredNorm() <= r2) return false;
+      }
+    }
+    return true;
   }
 
   // The obstacle's points within `radius` of point q0.
@@ -398,10 +485,15 @@ struct PlaneExtractor::Impl {
     LocalPlane plane;
     plane.obstacle = label[q0];
     const double r_q0 = range[q0];
-    const double radius =
-        std::clamp(P.fit_radius_min + P.fit_radius_per_m * r_q0, P.fit_radius_min, P.fit_radius_max);
+    const double radius = FitRadius(r_q0);
     std::vector<int> ball;
-    Neighbourhood(q0, radius, &ball);
+    // A surface minimum's ball leaves out the nearer surface beside it (the corridor's side
+    // wall), which would make it read as a corner.
+    if (surface_minimum[q0]) {
+      SurfacePatch(q0, radius, &ball);
+    } else {
+      Neighbourhood(q0, radius, &ball);
+    }
     double r0 = r_q0;
     for (int i : ball) r0 = std::min<double>(r0, range[i]);
     Eigen::Vector3d box_min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -431,7 +523,7 @@ struct PlaneExtractor::Impl {
       plane.support = ball;
       // A thin trunk's front strip reads flat at range, with a normal that errs by 5-15 deg; grown
       // over the visible surface it stays a narrow vertical strip, where a wall widens.
-      if (Grow(pca.mean, std::sqrt(pca.values[1]), &plane) >= kMinGrownExtent) return plane;
+      if (Grow(pca.mean, std::sqrt(pca.values[1]), &plane) >= P.min_grown_extent) return plane;
       plane.support.clear();
       plane.box_min = box_min;
       plane.box_max = box_max;
@@ -444,15 +536,16 @@ struct PlaneExtractor::Impl {
   }
 
   // Refits a planar patch on every cropped point near its plane, in growing discs around the
-  // patch's centroid: a wall's normal from a 1 m ball errs by up to ~5 deg at close range (few
-  // rings), from the whole visible wall by a fraction of a degree; the ground is one plane.
-  static constexpr double kMinGrownExtent = 0.15;  // [m]
-  // Returns the middle spread sqrt(lambda1) of the final support.
+  // patch's centroid (grow_lateral_steps, then unbounded): a wall's normal from a 1 m ball errs
+  // by up to ~5 deg at close range (few rings), from the whole visible wall by a fraction of a
+  // degree; the ground is one plane. Returns the middle spread sqrt(lambda1) of the final support.
   double Grow(const Eigen::Vector3d& centre, double extent, LocalPlane* plane) {
     const PlaneExtractionParams& P = params;
     const int n_points = static_cast<int>(cloud->size());
     std::vector<int>& sel = grow_scratch;
-    for (const double lateral_max : {3.0, 6.0, 1e9}) {
+    const std::size_t steps = P.grow_lateral_steps.size();
+    for (std::size_t step = 0; step <= steps; ++step) {
+      const double lateral_max = step < steps ? P.grow_lateral_steps[step] : 1e9;
       sel.clear();
       const double l2 = lateral_max * lateral_max;
       for (int i = 0; i < n_points; ++i) {
@@ -527,23 +620,23 @@ struct PlaneExtractor::Impl {
     for (int i : core) q += Point(i);
     q /= static_cast<double>(core.size());
     Eigen::Vector3d n = -q.normalized();
-    if (pca != nullptr && static_cast<int>(ball.size()) >= 10) {
+    if (pca != nullptr && static_cast<int>(ball.size()) >= P.min_axis_points) {
       // Along a trunk's generator or a box's edge the normal at the closest point is
       // perpendicular to it: remove the core direction's component along the axis (the core's
       // vertical extent follows the tilted rings, the axis does not).
-      // The axis from a ball twice as large (on the same obstacle): the generator's direction
-      // from a 1 m ball errs by 2-4 deg, which tilts the normal by as much.
+      // The axis from a ball axis_refine_scale (2) x as large (on the same obstacle): the
+      // generator's direction from a 1 m ball errs by 2-4 deg, which tilts the normal by as much.
       Eigen::Vector3d a = Axis(ball, *pca);
-      if (axis_seed >= 0) {
+      if (axis_seed >= 0 && P.axis_refine_scale > 1.0) {
         std::vector<int>& big = axis_scratch;
-        Neighbourhood(axis_seed, 2.0 * axis_radius, &big);
+        Neighbourhood(axis_seed, P.axis_refine_scale * axis_radius, &big);
         if (big.size() > ball.size()) {
           const Pca pb = ComputePca(big);
           const Eigen::Vector3d ab = Axis(big, pb);
           // Only a refinement: a box's edge seen with both faces in the larger ball may give
           // another direction of least curvature.
           if (ab.squaredNorm() > 0.5 && a.squaredNorm() > 0.5 &&
-              std::abs(ab.dot(a)) >= std::cos(5.0 * kDegToRad)) {
+              std::abs(ab.dot(a)) >= std::cos(P.axis_refine_angle_deg * kDegToRad)) {
             a = ab;
           }
         }
@@ -609,7 +702,7 @@ struct PlaneExtractor::Impl {
   // the opening, and its sliver of rings reads curved, tilted toward the vehicle by 10-15 deg.
   void DropCurvedOnPlanar(std::vector<LocalPlane>* planes) const {
     const double tan_a = std::tan(params.explain_angle_deg * kDegToRad);
-    const double max_angle = 30.0 * kDegToRad;
+    const double max_angle = params.curved_on_planar_angle_deg * kDegToRad;
     for (LocalPlane& C : *planes) {
       if (!C.alive || C.kind != SurfaceKind::kCurved) continue;
       for (const LocalPlane& pl : *planes) {

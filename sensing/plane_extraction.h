@@ -14,7 +14,12 @@
 //  3. Contacts: one obstacle may need several planes (a room corner, or everything standing on
 //     the ground, which connects into one component), so each cell whose nearest point is nearer
 //     than the nearest point of every neighbouring cell of the same obstacle is a contact
-//     candidate: a local minimum of the distance. Candidates are taken nearest first; one lying
+//     candidate: a local minimum of the distance. So is a cell's nearest point q that no point
+//     of the obstacle within cluster_cell of it undercuts, when the points of its fit ball
+//     (step 4) not nearer than q form a planar patch (planar_rms_max, min_planar_extent,
+//     min_planar_points) facing the vehicle within facing_angle_deg: a corridor's far wall seen
+//     from near a side wall, whose cells touch the side wall's nearer ones at the corner (such a
+//     candidate is fitted on those points only). Candidates are taken nearest first; one lying
 //     within explain_offset of a plane already accepted for its obstacle (planar: anywhere;
 //     curved: within explain_radius of its contact) is that plane's, and is skipped.
 //  4. Fit at each contact q0, with PCA (PCL computeMeanAndCovarianceMatrix + eigen33) of the
@@ -23,26 +28,30 @@
 //     - planar (RMS off the PCA plane <= planar_rms_max, 2-D spread sqrt(lambda1) >=
 //       min_planar_extent, >= min_planar_points points): n = the PCA normal oriented toward
 //       the vehicle, c = <centroid, n>. Walls, box faces, the ground. The patch is then grown:
-//       refitted on every cropped point within explain_offset of its plane, within 3 m, 6 m,
-//       then any lateral distance of the ball's centroid (stopping when the refit is not planar
-//       or turns by > merge_angle_deg), so a wall's or the ground's normal comes from all of it,
-//       not from a few rings. A patch whose grown support stays narrower than 0.15 m (sqrt of
-//       the middle eigenvalue: a thin trunk's front strip at range) is curved instead.
+//       refitted on every cropped point within explain_offset of its plane, within each of
+//       grow_lateral_steps (3 m, 6 m), then any lateral distance of the ball's centroid
+//       (stopping when the refit is not planar or turns by > merge_angle_deg), so a wall's or
+//       the ground's normal comes from all of it, not from a few rings. A patch whose grown
+//       support stays narrower than min_grown_extent (0.15 m; sqrt of the middle eigenvalue: a
+//       thin trunk's front strip at range) is curved instead.
 //     - otherwise (a cylinder, a box edge or vertex, a pole or a wire): the tangent plane at the
 //       closest point. q = the mean of the "core" (the points within core_depth of the nearest
 //       range), n = (p - q)/|p - q| with its component along the neighbourhood's axis removed
-//       (the direction of least curvature of a quadric fitted in the PCA frame, when it is
-//       less than axis_curvature_ratio x the other: a trunk's generator, a box's edge; the
-//       normal at the closest point is perpendicular to it), d = the core's mean depth along n
-//       minus core_bias, c = <p, n> - d. The axis is refined from a ball twice as large
-//       when that agrees within 5 deg (a thin trunk's generator from few rings errs by 2-4 deg).
+//       (the direction of least curvature of a quadric fitted in the PCA frame of a
+//       neighbourhood of >= min_axis_points points, when it is less than axis_curvature_ratio x
+//       the other: a trunk's generator, a box's edge; the normal at the closest point is
+//       perpendicular to it), d = the core's mean depth along n minus core_bias,
+//       c = <p, n> - d. The axis is refined from a ball axis_refine_scale (2) x as large when
+//       that agrees within axis_refine_angle_deg (5 deg): a thin trunk's generator from few
+//       rings errs by 2-4 deg.
 //  5. Coplanar planar patches (of one obstacle, or of several, or pieces of a wall split by an
 //     opening) are merged when their normals differ by <= merge_angle_deg, their offsets by
 //     <= merge_offset and their supports' bounding boxes come within merge_max_gap; the merged
 //     plane is refitted on the union of the supports. Curved planes are never merged.
 //  6. Curved planes whose contact lies on a planar plane (within explain_offset + tan(
-//     explain_angle_deg) x lateral, normals within 30 deg) are dropped: facing a window, the
-//     rim's sliver of rings is nearer than any candidate of the wall proper and reads curved.
+//     explain_angle_deg) x lateral, normals within curved_on_planar_angle_deg = 30 deg) are
+//     dropped: facing a window, the rim's sliver of rings is nearer than any candidate of the
+//     wall proper and reads curved.
 //  7. Planes with d > d_star + range_margin are dropped.
 //
 // A box corner gives the tangent plane at its closest point: the face's plane when the vehicle
@@ -81,6 +90,10 @@ struct PlaneExtractionParams {
   ClusteringMethod clustering = ClusteringMethod::kVoxelGrid;
   double cluster_cell = 0.4;  // [m] > 0: grid edge; bridges lidar ring gaps (0.35 m at 10 m for 2 deg)
   int min_cluster_points = 3;  // >= 1: smaller components are noise
+  double facing_angle_deg = 10.0;  // [deg] in [0, 90]: a cell's nearest point that is no local
+                                   // minimum among the cells is still a contact when nothing
+                                   // within cluster_cell is nearer and the planar patch there
+                                   // faces the vehicle within this (step 3; 0: off)
   // Fit neighbourhood radius around a contact at range r: clamp(fit_radius_min +
   // fit_radius_per_m * r, fit_radius_min, fit_radius_max); larger far away where rings are sparse.
   double fit_radius_min = 0.4;     // [m] > 0
@@ -90,9 +103,18 @@ struct PlaneExtractionParams {
   double planar_rms_max = 0.062;   // [m] > 0: planarity test (voxel centres of a plane: 3-5 cm)
   double min_planar_extent = 0.12; // [m] > 0: sqrt of PCA's middle eigenvalue for a planar patch
   int min_planar_points = 15;      // >= 3: a smaller patch (a grazing sliver) tilts: tangent plane
+  // Growth of a planar patch (step 4): refitted within each of these lateral distances [m] of
+  // its ball's centroid in turn (each > 0, increasing), then on the whole plane.
+  std::vector<double> grow_lateral_steps = {3.0, 6.0};
+  double min_grown_extent = 0.15;  // [m] >= 0: a grown patch narrower than this (sqrt of PCA's
+                                   // middle eigenvalue: a thin trunk's front strip) is curved
   double core_depth = 0.1;         // [m] > 0: the core is the points within this of the nearest range
   double axis_curvature_ratio = 1.0;  // [-] in [0, 1]: a neighbourhood is cylinder-like (has an
                                       // axis) when its least curvature is below this x the other
+  int min_axis_points = 10;           // >= 6: fewer points in the ball: no axis is estimated
+  double axis_refine_scale = 2.0;     // [-] >= 1: the axis is re-estimated from a ball this x the
+                                      // fit radius (1: never) ...
+  double axis_refine_angle_deg = 5.0; // [deg] in [0, 90]: ... and used when within this of the first
   double core_bias = 0.0;          // [m]: subtracted from the core's mean depth (see the .cc)
   double explain_offset = 0.15;    // [m] >= 0: candidates this close to an accepted plane are its
   double explain_radius = 2.0;     // [m] >= 0: ... for a curved plane, within this of its contact
@@ -101,6 +123,8 @@ struct PlaneExtractionParams {
   double merge_angle_deg = 8.0;    // [deg] in [0, 90]
   double merge_offset = 0.15;      // [m] >= 0
   double merge_max_gap = 2.0;      // [m] >= 0: a street between aligned facades is not a window
+  double curved_on_planar_angle_deg = 30.0;  // [deg] in [0, 90]: a curved plane whose contact
+                                   // lies on a planar one with a normal within this is dropped
   void Validate(const std::string& path = "plane_extraction") const;
 };
 

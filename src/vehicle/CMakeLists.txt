@@ -4,6 +4,7 @@ add_library(hoverguard_vehicle
   external_force.cc
   actuator_limits.cc
   rigid_body_dynamics.cc
+  flight_stack_config.cc
 )
 target_include_directories(hoverguard_vehicle PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_vehicle PUBLIC hoverguard_control Eigen3::Eigen)

@@ -1,22 +1,11 @@
 #include "src/world/world_loader.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
-#include <cstdio>
-#include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <functional>
-#include <map>
 #include <random>
-#include <sstream>
-#include <system_error>
 #include <utility>
 
-#include <yaml-cpp/anchor.h>
-#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "control/parameter_checks.h"
@@ -24,309 +13,18 @@
 #include "src/world/generators.h"
 #include "src/world/mesh_import.h"
 #include "src/world/primitives.h"
+#include "src/world/yaml_reader.h"
 
 namespace hoverguard {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace strict_yaml;  // Context, MapReader and the scalar readers (yaml_reader.h)
 
 constexpr std::uintmax_t kMaxWorldFileBytes = 16u << 20;
 
 const char* const kTypes[] = {"mesh",   "box",          "cylinder", "sphere",
                               "ground", "forest", "random_boxes", "corridor", "room"};
-
-std::string JoinKnown(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name;
-  return out;
-}
-
-// How a node reads in a message: a scalar as written, anything else by its kind.
-std::string Describe(const YAML::Node& node) {
-  if (!node.IsDefined() || node.IsNull()) return "null";
-  if (node.IsScalar()) {
-    std::string text;  // printable, at most 60 characters
-    for (char c : node.Scalar()) {
-      if (text.size() >= 60) { text += "..."; break; }
-      const unsigned char u = static_cast<unsigned char>(c);
-      if (u >= 0x20 && u < 0x7f) text += c;
-      else { char hex[8]; std::snprintf(hex, sizeof(hex), "\\x%02x", u); text += hex; }
-    }
-    return node.Tag() == "!" ? "\"" + text + "\"" : text;
-  }
-  if (node.IsSequence()) return "a sequence";
-  return "a mapping";
-}
-
-struct Context {
-  std::string file;
-  YAML::Node root;
-
-  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& field,
-                         const std::string& message) const {
-    const bool has_position = mark.line >= 0 && mark.pos >= 0;
-    throw WorldLoadError(file, has_position ? mark.line + 1 : 0,
-                         has_position ? mark.column + 1 : 0, field, message);
-  }
-  // "<field> = <value>: <reason>" at the node.
-  [[noreturn]] void FailValue(const YAML::Node& node, const std::string& field,
-                              const std::string& reason) const {
-    Fail(node.Mark(), field, field + " = " + Describe(node) + ": " + reason);
-  }
-
-  // The node a field path such as "objects[3].openings[1].at" names, or the deepest existing
-  // node on the way: where a Validate() message points.
-  // (Node::reset, not operator=: yaml-cpp's assignment writes through to the referenced node.)
-  YAML::Mark MarkOf(const std::string& path, const YAML::Mark& fallback) const {
-    YAML::Node node;
-    node.reset(root);
-    YAML::Mark mark = fallback;
-    std::size_t i = 0;
-    while (i < path.size()) {
-      if (path[i] == '.') { ++i; continue; }
-      if (path[i] == '[') {
-        const std::size_t close = path.find(']', i);
-        if (close == std::string::npos) break;
-        const long index = std::strtol(path.c_str() + i + 1, nullptr, 10);
-        if (!node.IsSequence() || index < 0 || static_cast<std::size_t>(index) >= node.size()) break;
-        node.reset(node[static_cast<std::size_t>(index)]);
-        mark = node.Mark();
-        i = close + 1;
-        continue;
-      }
-      std::size_t end = path.find_first_of(".[", i);
-      if (end == std::string::npos) end = path.size();
-      const std::string key = path.substr(i, end - i);
-      if (!node.IsMap()) break;
-      bool found = false;
-      for (const auto& entry : node) {
-        if (entry.first.IsScalar() && entry.first.Scalar() == key) {
-          node.reset(entry.second);
-          mark = node.Mark();
-          found = true;
-          break;
-        }
-      }
-      if (!found) break;
-      i = end;
-    }
-    return mark;
-  }
-
-  // Runs `body`; a std::invalid_argument from a Validate() or a builder (its message starts with
-  // the field path) becomes a WorldLoadError at that field.
-  template <typename F>
-  auto Checked(const YAML::Node& at, F&& body) const -> decltype(body()) {
-    try {
-      return body();
-    } catch (const std::invalid_argument& e) {
-      const std::string message = e.what();
-      const std::size_t end = message.find_first_not_of(
-          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_[].");
-      const std::string field = message.substr(0, end);
-      Fail(MarkOf(field, at.Mark()), field, message);
-    }
-  }
-};
-
-// Checks a mapping's keys: no duplicates, and (at Finish) none that was not asked for.
-class MapReader {
- public:
-  MapReader(const Context& ctx, const YAML::Node& node, std::string field)
-      : ctx_(ctx), node_(node), field_(std::move(field)) {
-    if (!node.IsMap()) ctx_.FailValue(node, field_.empty() ? "(top level)" : field_, "expected a mapping");
-    for (const auto& entry : node) {
-      if (!entry.first.IsScalar()) {
-        ctx_.Fail(entry.first.Mark(), field_, Prefix() + "<key>: keys must be plain names");
-      }
-      const std::string key = entry.first.Scalar();
-      if (values_.count(key)) {
-        ctx_.Fail(entry.first.Mark(), Field(key), Field(key) + ": duplicate key");
-      }
-      values_.emplace(key, entry.second);
-      keys_.emplace_back(key, entry.first.Mark());
-    }
-  }
-
-  std::string Field(const std::string& key) const { return Prefix() + key; }
-  const YAML::Node& node() const { return node_; }
-  const Context& ctx() const { return ctx_; }
-
-  // The value of `key`, or nullopt when absent; either way `key` becomes known.
-  std::optional<YAML::Node> Take(const std::string& key) {
-    known_.push_back(key);
-    const auto it = values_.find(key);
-    if (it == values_.end()) return std::nullopt;
-    return it->second;
-  }
-
-  void Finish() const {
-    for (const auto& [key, mark] : keys_) {
-      if (std::find(known_.begin(), known_.end(), key) == known_.end()) {
-        ctx_.Fail(mark, Field(key),
-                  Field(key) + ": unknown key (known here: " + JoinKnown(known_) + ")");
-      }
-    }
-  }
-
- private:
-  std::string Prefix() const { return field_.empty() ? "" : field_ + "."; }
-
-  const Context& ctx_;
-  YAML::Node node_;
-  std::string field_;
-  std::map<std::string, YAML::Node> values_;
-  std::vector<std::pair<std::string, YAML::Mark>> keys_;
-  std::vector<std::string> known_;
-};
-
-// ---- scalar readers: each refuses a wrong type, and reports the node's position ----
-
-// A scalar written as a string: quoted ("3", tag "!") or tagged !!str.
-bool IsStringScalar(const YAML::Node& node) {
-  return node.Tag() == "!" || node.Tag() == "tag:yaml.org,2002:str";
-}
-
-double ToNumber(const Context& ctx, const YAML::Node& node, const std::string& field) {
-  if (!node.IsScalar() || IsStringScalar(node)) ctx.FailValue(node, field, "expected a number");
-  double value = 0;
-  try {
-    value = node.as<double>();
-  } catch (const YAML::Exception&) {
-    ctx.FailValue(node, field, "expected a number");
-  }
-  if (!std::isfinite(value)) ctx.FailValue(node, field, "must be a finite number");
-  return value;
-}
-
-enum class Sign { kAny, kPositive, kNonNegative };
-
-double CheckSign(const Context& ctx, const YAML::Node& node, const std::string& field, double value,
-                 Sign sign) {
-  if (sign == Sign::kPositive && !(value > 0)) ctx.FailValue(node, field, "must be > 0");
-  if (sign == Sign::kNonNegative && !(value >= 0)) ctx.FailValue(node, field, "must be >= 0");
-  return value;
-}
-
-double Number(MapReader& r, const std::string& key, double fallback, Sign sign = Sign::kAny) {
-  const auto node = r.Take(key);
-  if (!node) return fallback;
-  return CheckSign(r.ctx(), *node, r.Field(key), ToNumber(r.ctx(), *node, r.Field(key)), sign);
-}
-
-long long Integer(MapReader& r, const std::string& key, long long fallback, long long lo,
-                  long long hi) {
-  const auto node = r.Take(key);
-  if (!node) return fallback;
-  const std::string field = r.Field(key);
-  if (!node->IsScalar() || IsStringScalar(*node)) r.ctx().FailValue(*node, field, "expected an integer");
-  // Decimal digits only (yaml-cpp would read "010" as octal 8 and "0x10" as 16).
-  const std::string& text = node->Scalar();
-  const std::size_t digits = text.size() > 0 && text[0] == '-' ? 1 : 0;
-  if (text.size() == digits || text.size() > 18 ||
-      text.find_first_not_of("0123456789", digits) != std::string::npos) {
-    r.ctx().FailValue(*node, field, "expected an integer");
-  }
-  const long long value = std::strtoll(text.c_str(), nullptr, 10);
-  if (value < lo || value > hi) {
-    r.ctx().FailValue(*node, field,
-                      "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  return value;
-}
-
-std::uint64_t Seed(const Context& ctx, const YAML::Node& node, const std::string& field) {
-  const std::string text = node.IsScalar() ? node.Scalar() : "";
-  if (!node.IsScalar() || IsStringScalar(node) || text.empty() ||
-      text.find_first_not_of("0123456789") != std::string::npos || text.size() > 20) {
-    ctx.FailValue(node, field, "expected an integer in [0, 2^64 - 1]");
-  }
-  errno = 0;
-  const unsigned long long value = std::strtoull(text.c_str(), nullptr, 10);
-  if (errno == ERANGE) ctx.FailValue(node, field, "expected an integer in [0, 2^64 - 1]");
-  return value;
-}
-
-bool Bool(MapReader& r, const std::string& key, bool fallback) {
-  const auto node = r.Take(key);
-  if (!node) return fallback;
-  if (!node->IsScalar() || IsStringScalar(*node)) {
-    r.ctx().FailValue(*node, r.Field(key), "expected true or false");
-  }
-  bool value = false;
-  try {
-    value = node->as<bool>();
-  } catch (const YAML::Exception&) {
-    r.ctx().FailValue(*node, r.Field(key), "expected true or false");
-  }
-  return value;
-}
-
-std::string String(const Context& ctx, const YAML::Node& node, const std::string& field) {
-  if (!node.IsScalar()) ctx.FailValue(node, field, "expected a string");
-  return node.Scalar();
-}
-
-std::string String(MapReader& r, const std::string& key, const std::string& fallback) {
-  const auto node = r.Take(key);
-  return node ? String(r.ctx(), *node, r.Field(key)) : fallback;
-}
-
-// One of `choices`.
-std::string Choice(MapReader& r, const std::string& key, const std::string& fallback,
-                   const std::vector<std::string>& choices) {
-  const auto node = r.Take(key);
-  if (!node) return fallback;
-  const std::string value = String(r.ctx(), *node, r.Field(key));
-  if (std::find(choices.begin(), choices.end(), value) == choices.end()) {
-    r.ctx().FailValue(*node, r.Field(key), "must be one of " + JoinKnown(choices));
-  }
-  return value;
-}
-
-// A sequence of exactly N numbers.
-template <int N>
-Eigen::Matrix<double, N, 1> ToVector(const Context& ctx, const YAML::Node& node,
-                                     const std::string& field, Sign sign) {
-  if (!node.IsSequence() || node.size() != static_cast<std::size_t>(N)) {
-    ctx.FailValue(node, field, "expected a sequence of " + std::to_string(N) + " numbers");
-  }
-  Eigen::Matrix<double, N, 1> v;
-  for (int i = 0; i < N; ++i) {
-    const std::string element = field + "[" + std::to_string(i) + "]";
-    const YAML::Node item = node[static_cast<std::size_t>(i)];
-    v[i] = CheckSign(ctx, item, element, ToNumber(ctx, item, element), sign);
-  }
-  return v;
-}
-
-template <int N>
-Eigen::Matrix<double, N, 1> Vector(MapReader& r, const std::string& key,
-                                   const Eigen::Matrix<double, N, 1>& fallback,
-                                   Sign sign = Sign::kAny) {
-  const auto node = r.Take(key);
-  return node ? ToVector<N>(r.ctx(), *node, r.Field(key), sign) : fallback;
-}
-
-// A number (used for every component) or a sequence of N numbers.
-template <int N>
-Eigen::Matrix<double, N, 1> NumberOrVector(MapReader& r, const std::string& key,
-                                           const Eigen::Matrix<double, N, 1>& fallback, Sign sign) {
-  const auto node = r.Take(key);
-  if (!node) return fallback;
-  if (node->IsSequence()) return ToVector<N>(r.ctx(), *node, r.Field(key), sign);
-  const double value = CheckSign(r.ctx(), *node, r.Field(key), ToNumber(r.ctx(), *node, r.Field(key)), sign);
-  return Eigen::Matrix<double, N, 1>::Constant(value);
-}
-
-std::vector<YAML::Node> Sequence(MapReader& r, const std::string& key) {
-  const auto node = r.Take(key);
-  if (!node) return {};
-  if (!node->IsSequence()) r.ctx().FailValue(*node, r.Field(key), "expected a sequence");
-  std::vector<YAML::Node> items;
-  for (std::size_t i = 0; i < node->size(); ++i) items.push_back((*node)[i]);
-  return items;
-}
 
 Eigen::Isometry3d ReadPose(MapReader& r) {
   const Eigen::Vector3d position = Vector<3>(r, "position", Eigen::Vector3d::Zero());
@@ -361,46 +59,6 @@ void ReadOpening(MapReader& r, WallOpening& opening) {
   opening.width = Number(r, "width", opening.width, Sign::kPositive);
   opening.bottom = Number(r, "bottom", opening.bottom, Sign::kNonNegative);
   opening.height = Number(r, "height", opening.height, Sign::kPositive);
-}
-
-// Counts the documents in `text` that hold anything, stopping at 3. yaml-cpp 0.7's LoadAll never
-// returns on some malformed input (a leading ','): its parser keeps reporting empty documents
-// without consuming anything. Each HandleNextDocument call terminates (YAML::Load makes the
-// same call), so a bounded loop of them does too.
-int CountDocuments(const std::string& text, YAML::Mark* second_start) {
-  struct Counter : YAML::EventHandler {
-    int events = 0;
-    YAML::Mark start;
-    void OnDocumentStart(const YAML::Mark& mark) override { start = mark; }
-    void OnDocumentEnd() override {}
-    void OnNull(const YAML::Mark&, YAML::anchor_t) override { ++events; }
-    void OnAlias(const YAML::Mark&, YAML::anchor_t) override { ++events; }
-    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  const std::string&) override {
-      ++events;
-    }
-    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                         YAML::EmitterStyle::value) override { ++events; }
-    void OnSequenceEnd() override {}
-    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                    YAML::EmitterStyle::value) override { ++events; }
-    void OnMapEnd() override {}
-  };
-  std::istringstream in(text);
-  int documents = 0;
-  try {
-    YAML::Parser parser(in);
-    for (int i = 0; i < 3; ++i) {
-      Counter counter;
-      if (!parser.HandleNextDocument(counter)) break;
-      if (counter.events == 0) continue;
-      if (++documents == 2) *second_start = counter.start;
-    }
-  } catch (const YAML::Exception&) {
-    // A later document is malformed: it is still a second document.
-    if (documents >= 1) ++documents;
-  }
-  return documents;
 }
 
 // ---- one item of `objects` ----
@@ -641,72 +299,43 @@ WorldModel LoadWorldFromString(const std::string& yaml, const std::string& sourc
   WorldLoadReport& out = report != nullptr ? *report : local_report;
   out = WorldLoadReport();
 
-  Loader loader;
-  loader.ctx.file = source;
-  loader.base_dir = base_dir;
-  YAML::Node document;
   try {
-    document = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    loader.ctx.Fail(e.mark, "", "malformed YAML: " + e.msg);
-  }
-  if (document.IsNull()) {
-    // yaml-cpp also returns null, silently, for some malformed text (a leading ',').
-    const bool blank = [&] {
-      std::istringstream lines(yaml);
-      for (std::string line; std::getline(lines, line);) {
-        const std::size_t first = line.find_first_not_of(" \t\r");
-        if (first != std::string::npos && line[first] != '#') return false;
-      }
-      return true;
-    }();
-    loader.ctx.Fail(YAML::Mark::null_mark(), "",
-                    blank ? "empty world file: expected a mapping with `objects` (write {} for "
-                            "an empty world)"
-                          : "malformed YAML: no document could be read from it");
-  }
-  YAML::Mark second;
-  if (CountDocuments(yaml, &second) > 1) {
-    loader.ctx.Fail(second, "", "holds more than one YAML document, expected one");
-  }
-  loader.ctx.root.reset(document);
-  const YAML::Node& root = document;
+    Loader loader;
+    loader.ctx.file = source;
+    loader.base_dir = base_dir;
+    const YAML::Node root = ParseDocument(
+        loader.ctx, yaml,
+        "empty world file: expected a mapping with `objects` (write {} for an empty world)");
 
-  MapReader top(loader.ctx, root, "");
-  WorldModel world;
-  world.source = source;
-  out.name = String(top, "name", fs::path(source).stem().string());
-  const auto seed = top.Take("seed");
-  loader.world_seed = seed ? Seed(loader.ctx, *seed, "seed") : 0;
-  out.seed = loader.world_seed;
-  const std::vector<YAML::Node> objects = Sequence(top, "objects");
-  top.Finish();
+    MapReader top(loader.ctx, root, "");
+    WorldModel world;
+    world.source = source;
+    out.name = String(top, "name", fs::path(source).stem().string());
+    const auto seed = top.Take("seed");
+    loader.world_seed = seed ? Seed(loader.ctx, *seed, "seed") : 0;
+    out.seed = loader.world_seed;
+    const std::vector<YAML::Node> objects = Sequence(top, "objects");
+    top.Finish();
 
-  loader.world = &world;
-  loader.report = &out;
-  for (std::size_t i = 0; i < objects.size(); ++i) loader.ReadObject(objects[i], i);
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return world;
+    loader.world = &world;
+    loader.report = &out;
+    for (std::size_t i = 0; i < objects.size(); ++i) loader.ReadObject(objects[i], i);
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return world;
+  } catch (const ReadError& e) {
+    throw WorldLoadError(e.file(), e.line(), e.column(), e.field(), e.message());
+  }
 }
 
 WorldModel LoadWorld(const std::string& path, WorldLoadReport& report) {
-  std::error_code error;
-  const fs::file_status status = fs::status(path, error);
-  if (!fs::exists(status)) throw WorldLoadError(path, 0, 0, "", "no such file");
-  if (!fs::is_regular_file(status)) throw WorldLoadError(path, 0, 0, "", "not a regular file");
-  const std::uintmax_t bytes = fs::file_size(path, error);
-  if (error) throw WorldLoadError(path, 0, 0, "", "cannot be read: " + error.message());
-  if (bytes > kMaxWorldFileBytes) {
-    throw WorldLoadError(path, 0, 0, "", std::to_string(bytes) + " bytes, more than a world file's limit of " +
-                                             std::to_string(kMaxWorldFileBytes));
+  std::string text;
+  try {
+    text = ReadFileText(path, kMaxWorldFileBytes, "world");
+  } catch (const ReadError& e) {
+    throw WorldLoadError(e.file(), e.line(), e.column(), e.field(), e.message());
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw WorldLoadError(path, 0, 0, "", "cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw WorldLoadError(path, 0, 0, "", "read error");
   const fs::path base = fs::path(path).parent_path();
-  return LoadWorldFromString(text.str(), path, base.empty() ? "." : base.string(), &report);
+  return LoadWorldFromString(text, path, base.empty() ? "." : base.string(), &report);
 }
 
 WorldModel LoadWorld(const std::string& path) {

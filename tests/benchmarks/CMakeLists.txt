@@ -32,3 +32,10 @@ add_test(NAME local_map_benchmark_runs
 add_executable(plane_benchmark plane_benchmark.cc)
 target_link_libraries(plane_benchmark PRIVATE hoverguard_sensing benchmark::benchmark)
 add_test(NAME plane_benchmark_runs COMMAND plane_benchmark --benchmark_min_time=0.001)
+
+#   ./build/tests/benchmarks/mission_benchmark               (the default forest mission, full stack and oracle)
+add_executable(mission_benchmark mission_benchmark.cc)
+target_link_libraries(mission_benchmark PRIVATE hoverguard_mission_io benchmark::benchmark)
+target_compile_definitions(mission_benchmark PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
+add_test(NAME mission_benchmark_runs
+         COMMAND mission_benchmark --benchmark_min_time=0.001 --benchmark_filter=Oracle)

@@ -3,56 +3,22 @@
 // 1.5-10 m of a 5 m path, scanned by a level 16 x 1800 lidar (2 cm range noise) at 20 poses
 // along it and voxelised at 0.1 m, as LocalMap::OccupiedVoxels returns them. Counters give the
 // per-stage breakdown (crop, clustering, contacts + fits, merge) from PlaneExtractionStats.
+#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <random>
-#include <set>
-#include <tuple>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "sensing/plane_extraction.h"
 #include "sensing/plane_tracker.h"
+#include "tests/sensing/analytic_scene.h"
 
 namespace hoverguard {
 namespace {
 
 using Eigen::Vector3d;
-
-struct Trunk {
-  Vector3d c;
-  double r;
-};
-
-std::vector<Vector3d> ScanVoxels(const Vector3d& o, const std::vector<Trunk>& trunks, std::mt19937_64& rng) {
-  std::normal_distribution<double> noise(0.0, 0.02);
-  std::set<std::tuple<long, long, long>> keys;
-  for (int b = 0; b < 16; ++b) {
-    const double el = (-15.0 + 2.0 * b) * M_PI / 180.0;
-    for (int k = 0; k < 1800; ++k) {
-      const double az = (-180.0 + 0.2 * (k + 0.5)) * M_PI / 180.0;
-      const Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), -std::sin(el));
-      double t = std::numeric_limits<double>::infinity();
-      for (const Trunk& tr : trunks) {
-        const Eigen::Vector2d w = (o - tr.c).head<2>(), dp = d.head<2>();
-        const double a = dp.squaredNorm(), bb = 2 * dp.dot(w), cc = w.squaredNorm() - tr.r * tr.r;
-        const double disc = bb * bb - 4 * a * cc;
-        if (disc >= 0 && a > 1e-12) {
-          const double t0 = (-bb - std::sqrt(disc)) / (2 * a);
-          if (t0 > 0) t = std::min(t, t0);
-        }
-      }
-      if (t > 60.0) continue;
-      const Vector3d p = o + (t + noise(rng)) * d;
-      keys.emplace(std::lround(std::floor(p.x() / 0.1)), std::lround(std::floor(p.y() / 0.1)),
-                   std::lround(std::floor(p.z() / 0.1)));
-    }
-  }
-  std::vector<Vector3d> centres;
-  for (const auto& [x, y, z] : keys) centres.emplace_back((x + 0.5) * 0.1, (y + 0.5) * 0.1, (z + 0.5) * 0.1);
-  return centres;
-}
+using testing::Trunk;
 
 struct Data {
   std::vector<Vector3d> poses;
@@ -76,7 +42,7 @@ const Data& Forest() {
     Data d;
     for (int k = 0; k < 20; ++k) {
       d.poses.emplace_back(0.25 * k, 0.0, 0.0);
-      d.voxels.push_back(ScanVoxels(d.poses.back(), trunks, rng));
+      d.voxels.push_back(testing::ScanVoxels(d.poses.back(), trunks, {}, rng));
     }
     return d;
   }();

@@ -4,26 +4,29 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <random>
-#include <set>
 #include <stdexcept>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
+#include "tests/sensing/analytic_scene.h"
+
 namespace hoverguard {
 namespace {
 
 using Eigen::Vector3d;
+using testing::VoxelCentres;  // occupied voxel centres, as LocalMap::OccupiedVoxels returns them
 
 // ---------------------------------------------------------------------------------------------
 // Analytic scene: a spinning lidar's rays intersected exactly with oriented boxes, finite
-// cylinders and thin panels (with rectangular openings), Gaussian range noise, voxelisation.
+// cylinders and thin panels (with rectangular openings), Gaussian range noise, voxelisation
+// (VoxelCentres, tests/sensing/analytic_scene.h).
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDeg = M_PI / 180.0;
@@ -118,21 +121,11 @@ std::vector<Vector3d> Scan(const Eigen::Isometry3d& T_IS, const std::vector<cons
   return points;
 }
 
-// Occupied voxel centres, as LocalMap::OccupiedVoxels returns them (OctoMap keys: voxel
-// boundaries at multiples of the resolution).
-std::vector<Vector3d> Voxelise(const std::vector<Vector3d>& points, double res = 0.1) {
-  std::set<std::tuple<long, long, long>> keys;
-  for (const Vector3d& p : points) {
-    keys.emplace(std::lround(std::floor(p.x() / res)), std::lround(std::floor(p.y() / res)),
-                 std::lround(std::floor(p.z() / res)));
-  }
-  std::vector<Vector3d> centres;
-  for (const auto& [x, y, z] : keys) centres.emplace_back((x + 0.5) * res, (y + 0.5) * res, (z + 0.5) * res);
-  return centres;
-}
-
-// A level sensor (gyro-stabilised, as the paper's [18]) by default. Tilted +-10 deg, the curved
-// shapes' 95th percentiles grow to 4.3 deg (cylinder) and 4.4 deg (box corner): see the report.
+// A level sensor (gyro-stabilised, as the paper's [18]) by default. Tilted +-10 deg (measured with
+// kTiltDeg = 10), the wall stays at 0.05 deg and the cylinder at 2.3 deg at the 95th percentile,
+// but the box corner grows to 4.7 deg: its edge's axis from slanted rings errs by several degrees
+// and tilts the tangent plane's normal vertically (sensing_pipeline_test.cc: 5.2-6.3 deg with a
+// body-fixed lidar pitched +-10 deg).
 constexpr double kTiltDeg = 0.0;
 // A sensor at p with yaw uniform and roll, pitch within +-tilt_deg (the vehicle tilts to fly).
 Eigen::Isometry3d RandomPose(const Vector3d& p, std::mt19937_64& rng, double tilt_deg = kTiltDeg) {
@@ -228,7 +221,7 @@ TEST(PlaneExtraction, WallGivesItsPlaneOverRandomPoses) {
     const double d = dist(rng);
     const Vector3d p = d * n + lateral(rng) * wall.u + height(rng) * wall.v;
     const auto points = Scan(RandomPose(p, rng), {&wall}, rng);
-    const auto result = extractor.Extract(Voxelise(points), p);
+    const auto result = extractor.Extract(VoxelCentres(points), p);
     ++errors.poses;
     if (result.planes.size() != 1) {
       ++errors.wrong_count;
@@ -265,7 +258,7 @@ TEST(PlaneExtraction, BoxCornerGivesTheTangentPlaneAtItsClosestPoint) {
     if (d < 0.5 || d > 10.5) continue;
     const Vector3d n = (p - q) / d;
     if (p_B.x() > 2.0 && p_B.y() > 2.0) ++edge_region;
-    const auto result = extractor.Extract(Voxelise(Scan(RandomPose(p, rng), {&box}, rng)), p);
+    const auto result = extractor.Extract(VoxelCentres(Scan(RandomPose(p, rng), {&box}, rng)), p);
     ++errors.poses;
     if (result.planes.size() != 1) {
       ++errors.wrong_count;
@@ -295,7 +288,7 @@ TEST(PlaneExtraction, CylinderGivesItsTangentPlaneWithARadialNormal) {
     const Vector3d n = Horizontal(azimuth(rng));
     const double d = dist(rng);
     const Vector3d p = (trunk.radius + d) * n + height(rng) * Vector3d::UnitZ();
-    const auto result = extractor.Extract(Voxelise(Scan(RandomPose(p, rng), {&trunk}, rng)), p);
+    const auto result = extractor.Extract(VoxelCentres(Scan(RandomPose(p, rng), {&trunk}, rng)), p);
     ++errors.poses;
     if (result.planes.size() != 1) {
       ++errors.wrong_count;
@@ -333,7 +326,7 @@ TEST(PlaneExtraction, CorridorGivesTwoPlanesWithOppositeNormals) {
     right.center = 0.5 * w * across;
     const double y = -0.5 * w + 0.5 + (w - 1.0) * unit(rng);  // >= 0.5 m from both walls
     const Vector3d p = y * across + height(rng) * Vector3d::UnitZ();
-    const auto result = extractor.Extract(Voxelise(Scan(RandomPose(p, rng), {&left, &right}, rng)), p);
+    const auto result = extractor.Extract(VoxelCentres(Scan(RandomPose(p, rng), {&left, &right}, rng)), p);
     ++errors.poses;
     const ExtractedPlane* a = Nearest(result, across);
     const ExtractedPlane* b = Nearest(result, -across);
@@ -369,7 +362,7 @@ TEST(PlaneExtraction, WallWithAWindowIsOnePlane) {
     const double x = poses % 2 == 0 ? 0.5 * lateral(rng) / 3.0 : lateral(rng);
     if (std::abs(x) < 1.0) ++facing_window;
     const Vector3d p = d * n + x * wall.u + 0.5 * height(rng) * wall.v;
-    const auto result = extractor.Extract(Voxelise(Scan(RandomPose(p, rng), {&wall}, rng)), p);
+    const auto result = extractor.Extract(VoxelCentres(Scan(RandomPose(p, rng), {&wall}, rng)), p);
     if (result.planes.size() == 1) {
       ++one_plane;
       normal_deg.push_back(AngleDeg(result.planes[0].plane.n_I, n));
@@ -394,7 +387,7 @@ TEST(PlaneExtraction, PlanesBeyondDStarPlusMarginAreNotReported) {
   const Vector3d n = wall.Normal();
   for (const double d : {10.5, 11.5}) {
     const Vector3d p = d * n;
-    const auto result = extractor.Extract(Voxelise(Scan(RandomPose(p, rng, 0.0), {&wall}, rng)), p);
+    const auto result = extractor.Extract(VoxelCentres(Scan(RandomPose(p, rng, 0.0), {&wall}, rng)), p);
     EXPECT_EQ(result.planes.size(), d < 11.0 ? 1u : 0u) << "wall at " << d;
     for (const ExtractedPlane& plane : result.planes) EXPECT_LE(plane.distance, 11.0);
   }
@@ -403,13 +396,13 @@ TEST(PlaneExtraction, PlanesBeyondDStarPlusMarginAreNotReported) {
   near.center = Vector3d(10.6 + near.radius, 0, 0);
   far.center = Vector3d(0, 11.4 + far.radius, 0);
   const auto result = extractor.Extract(
-      Voxelise(Scan(RandomPose(Vector3d::Zero(), rng, 0.0), {&near, &far}, rng)), Vector3d::Zero());
+      VoxelCentres(Scan(RandomPose(Vector3d::Zero(), rng, 0.0), {&near, &far}, rng)), Vector3d::Zero());
   ASSERT_EQ(result.planes.size(), 1u);
   EXPECT_LT(AngleDeg(result.planes[0].plane.n_I, -Vector3d::UnitX()), 3.0);
   // Shrinking d* drops it too.
   params.d_star = 5.0;
   EXPECT_TRUE(PlaneExtractor(params).Extract(
-      Voxelise(Scan(RandomPose(Vector3d::Zero(), rng, 0.0), {&near, &far}, rng)), Vector3d::Zero())
+      VoxelCentres(Scan(RandomPose(Vector3d::Zero(), rng, 0.0), {&near, &far}, rng)), Vector3d::Zero())
                   .planes.empty());
 }
 
@@ -436,7 +429,7 @@ TEST(PlaneExtraction, TrunksStandingOnTheGroundEachGetAPlane) {
   // each an isolated circle, from which no ground plane can be fitted.
   Lidar lidar;
   lidar.beams = 64;
-  const auto result = extractor.Extract(Voxelise(Scan(RandomPose(p, rng, 0.0), shapes, rng, lidar)), p);
+  const auto result = extractor.Extract(VoxelCentres(Scan(RandomPose(p, rng, 0.0), shapes, rng, lidar)), p);
   // A level +-15 deg lidar 2 m up first sees the ground 2 / tan 15 = 7.46 m away, so the feet of
   // the nearer trunks are never seen and nothing joins them to the ground: only the trunk at
   // 8.6 m shares the ground's component. 6 obstacles: the ground (with it) and five trunks.
@@ -469,7 +462,7 @@ TEST(PlaneExtraction, PclEuclideanClusteringAgreesOnSeparatedObstacles) {
     trunks.back()->center = (2.0 + k) * Horizontal(0.8 * k);
     shapes.push_back(trunks.back().get());
   }
-  const auto voxels = Voxelise(Scan(RandomPose(Vector3d::Zero(), rng), shapes, rng));
+  const auto voxels = VoxelCentres(Scan(RandomPose(Vector3d::Zero(), rng), shapes, rng));
   PlaneExtractionParams params;
   const auto grid = PlaneExtractor(params).Extract(voxels, Vector3d::Zero());
   params.clustering = ClusteringMethod::kPclEuclidean;
@@ -534,6 +527,34 @@ TEST(PlaneExtraction, BadParametersAreRefusedWithFieldAndValue) {
   p = {};
   p.cluster_cell = 1e-4;
   EXPECT_NE(message(p).find("plane_extraction.cluster_cell = 0.0001: too small"), std::string::npos);
+  p = {};
+  p.grow_lateral_steps = {3.0, 2.0};
+  EXPECT_EQ(message(p), "plane_extraction.grow_lateral_steps[0] = 3 must be < "
+                        "plane_extraction.grow_lateral_steps[1] = 2");
+  p.grow_lateral_steps = {-1.0};
+  EXPECT_EQ(message(p), "plane_extraction.grow_lateral_steps[0] = -1: must be finite and > 0");
+  p.grow_lateral_steps = {};  // straight to the whole plane
+  EXPECT_EQ(message(p), "accepted");
+  p = {};
+  p.min_grown_extent = -0.15;
+  EXPECT_EQ(message(p), "plane_extraction.min_grown_extent = -0.15: must be finite and >= 0");
+  p = {};
+  p.min_axis_points = 5;
+  EXPECT_EQ(message(p), "plane_extraction.min_axis_points = 5: must be >= 6");
+  p = {};
+  p.axis_refine_scale = 0.5;
+  EXPECT_EQ(message(p), "plane_extraction.axis_refine_scale = 0.5: must be finite and >= 1");
+  p.axis_refine_scale = NAN;
+  EXPECT_EQ(message(p), "plane_extraction.axis_refine_scale = nan: must be finite and >= 1");
+  p = {};
+  p.axis_refine_angle_deg = 95.0;
+  EXPECT_EQ(message(p), "plane_extraction.axis_refine_angle_deg = 95: must be in [0, 90]");
+  p = {};
+  p.facing_angle_deg = NAN;
+  EXPECT_EQ(message(p), "plane_extraction.facing_angle_deg = nan: must be in [0, 90]");
+  p = {};
+  p.curved_on_planar_angle_deg = -1.0;
+  EXPECT_EQ(message(p), "plane_extraction.curved_on_planar_angle_deg = -1: must be in [0, 90]");
   p = {};
   p.planar_rms_max = -0.05;
   EXPECT_THROW(PlaneExtractor{p}, std::invalid_argument);

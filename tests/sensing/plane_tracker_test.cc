@@ -2,12 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -15,63 +13,16 @@
 #include <Eigen/Geometry>
 
 #include "sensing/plane_extraction.h"
+#include "tests/sensing/analytic_scene.h"
 
 namespace hoverguard {
 namespace {
 
 using Eigen::Vector3d;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using testing::ScanVoxels;
+using testing::Trunk;
+using testing::Wall;
 constexpr double kDeg = M_PI / 180.0;
-
-// A compact analytic scene (vertical cylinders and vertical panels) scanned by a level 16 x 1800
-// lidar with 2 cm range noise, voxelised at 0.1 m (as plane_extraction_test.cc, in brief).
-struct Trunk {
-  Vector3d c;
-  double r;
-};
-struct Wall {  // vertical panel through c, along unit u (horizontal), half length and height
-  Vector3d c, u;
-  double half_u, half_v;
-};
-
-std::vector<Vector3d> ScanVoxels(const Vector3d& o, const std::vector<Trunk>& trunks,
-                                 const std::vector<Wall>& walls, std::mt19937_64& rng) {
-  std::normal_distribution<double> noise(0.0, 0.02);
-  std::set<std::tuple<long, long, long>> keys;
-  for (int b = 0; b < 16; ++b) {
-    const double el = (-15.0 + 2.0 * b) * kDeg;
-    for (int k = 0; k < 1800; ++k) {
-      const double az = (-180.0 + 0.2 * (k + 0.5)) * kDeg;
-      const Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), -std::sin(el));
-      double t = kInf;
-      for (const Trunk& tr : trunks) {
-        const Eigen::Vector2d w = (o - tr.c).head<2>(), dp = d.head<2>();
-        const double a = dp.squaredNorm(), bb = 2 * dp.dot(w), cc = w.squaredNorm() - tr.r * tr.r;
-        const double disc = bb * bb - 4 * a * cc;
-        if (disc >= 0 && a > 1e-12) {
-          const double t0 = (-bb - std::sqrt(disc)) / (2 * a);
-          if (t0 > 0) t = std::min(t, t0);
-        }
-      }
-      for (const Wall& wall : walls) {
-        const Vector3d n = wall.u.cross(Vector3d::UnitZ());
-        const double den = d.dot(n);
-        if (std::abs(den) < 1e-12) continue;
-        const double t0 = (wall.c - o).dot(n) / den;
-        if (t0 <= 0) continue;
-        const Vector3d x = o + t0 * d - wall.c;
-        if (std::abs(x.dot(wall.u)) <= wall.half_u && std::abs(x.z()) <= wall.half_v) t = std::min(t, t0);
-      }
-      if (t > 60.0) continue;
-      const Vector3d p = o + (t + noise(rng)) * d;
-      keys.emplace(std::lround(std::floor(p.x() / 0.1)), std::lround(std::floor(p.y() / 0.1)),
-                   std::lround(std::floor(p.z() / 0.1)));
-    }
-  }
-  std::vector<Vector3d> centres;
-  for (const auto& [x, y, z] : keys) centres.emplace_back((x + 0.5) * 0.1, (y + 0.5) * 0.1, (z + 0.5) * 0.1);
-  return centres;
-}
 
 double AngleDeg(const Vector3d& a, const Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)) / kDeg; }
 

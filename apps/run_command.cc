@@ -1,0 +1,90 @@
+#include "apps/run_command.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "src/mission/mission_loader.h"
+#include "src/mission/mission_report.h"
+#include "src/mission/mission_runner.h"
+#include "src/world/world_loader.h"
+
+namespace hoverguard {
+namespace {
+
+struct RunOptions {
+  std::string mission = HOVERGUARD_DEFAULT_MISSION;
+  std::string out_dir = "out/run";
+  std::optional<std::uint64_t> seed;
+  std::string perception;  // "" keeps the mission's
+  bool assert_no_collision = false;
+};
+
+// Creates DIR and proves it writable before anything is simulated; returns "" or the reason.
+std::string PrepareOutput(const std::string& dir) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) return dir + ": cannot create directory: " + error.message();
+  const std::string probe = dir + "/.hoverguard_write_test";
+  {
+    std::ofstream out(probe);
+    if (!out) return dir + ": directory is not writable";
+  }
+  std::filesystem::remove(probe, error);
+  return "";
+}
+
+int Run(const RunOptions& options) {
+  MissionConfig mission;
+  WorldModel world;
+  try {
+    mission = LoadMission(options.mission);
+    if (options.seed) mission.seed = *options.seed;
+    if (!options.perception.empty()) {
+      mission.perception.mode = ParsePerceptionMode("--perception", options.perception);
+    }
+    world = LoadWorld(mission.world_file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  if (const std::string problem = PrepareOutput(options.out_dir); !problem.empty()) {
+    std::fprintf(stderr, "error: --out %s\n", problem.c_str());
+    return 2;
+  }
+  MissionResult result;
+  try {
+    result = RunMission(mission, world);
+    WriteMissionOutputs(result, options.out_dir);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: %s: %s\n", options.mission.c_str(), e.what());
+    return 2;
+  }
+  std::printf("mission \"%s\" in %s\n%s", result.mission.c_str(), mission.world_file.c_str(),
+              MissionSummaryText(result).c_str());
+  std::printf("wrote %s/telemetry.csv and %s/summary.json\n", options.out_dir.c_str(),
+              options.out_dir.c_str());
+  if (!result.completed) return 4;
+  if (result.collided && options.assert_no_collision) return 3;
+  return 0;
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* run = app.add_subcommand("run", "Fly one mission and validate it against the ground truth");
+  run->add_option("mission", options->mission,
+                  "the mission file (YAML, see worlds/README.md); default: the bundled forest");
+  run->add_option("--out", options->out_dir, "output directory (created if missing)");
+  run->add_option("--seed", options->seed, "overrides the mission's seed");
+  run->add_option("--perception", options->perception, "overrides the mission's: lidar or oracle");
+  run->add_flag("--assert-no-collision", options->assert_no_collision,
+                "exit with code 3 when the run collided");
+  run->callback([options, &exit_code] { exit_code = Run(*options); });
+}
+
+}  // namespace hoverguard

@@ -1,0 +1,66 @@
+#include "src/mission/lidar_perception.h"
+
+#include <chrono>
+
+namespace hoverguard {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+PlaneExtractionParams WithThreshold(PlaneExtractionParams params, double d_star) {
+  params.d_star = d_star;
+  return params;
+}
+
+}  // namespace
+
+LidarPerception::LidarPerception(const EmbreeScene& scene, const PerceptionConfig& config,
+                                 double d_star, std::uint64_t noise_seed)
+    : scene_(scene),
+      lidar_(config.lidar),
+      map_(config.map),
+      extractor_(WithThreshold(config.planes, d_star)),
+      tracker_(config.tracker),
+      rng_(noise_seed) {}
+
+PerceptionUpdate LidarPerception::Update(double t, const Eigen::Vector3d& p_IB,
+                                         const Eigen::Quaterniond& q_IB) {
+  PerceptionUpdate update;
+  update.time = t;
+  const Clock::time_point t0 = Clock::now();
+  lidar_.Scan(scene_, p_IB, q_IB, t, rng_, &scan_);
+  scan_.CopyReturnPoints(true, &points_I_);
+  misses_S_.clear();
+  const std::vector<Eigen::Vector3f>& directions = lidar_.directions_S();
+  for (std::size_t i = 0; i < scan_.size(); ++i) {
+    if (scan_.status[i] == ReturnStatus::kMiss) misses_S_.push_back(directions[i]);
+  }
+  const Clock::time_point t1 = Clock::now();
+  map_.InsertScan(scan_.T_IS, points_I_, misses_S_, lidar_.config().max_range);
+  const Clock::time_point t2 = Clock::now();
+  const PlaneExtractionResult extraction =
+      extractor_.Extract(map_.OccupiedVoxels(p_IB, extractor_.CropRadius()), p_IB);
+  PlaneTrackerOutput tracked = tracker_.Update(tracker_state_, extraction.planes, p_IB);
+  tracker_state_ = std::move(tracked.state);
+  const Clock::time_point t3 = Clock::now();
+
+  update.planes = std::move(tracked.planes);
+  update.contacts_I.reserve(update.planes.size());
+  for (const Plane& plane : update.planes) {
+    Eigen::Vector3d contact = p_IB - plane.Distance(p_IB) * plane.n_I;  // foot on the plane
+    for (const PlaneTrack& track : tracker_state_.tracks) {
+      if (track.plane.id == plane.id) contact = track.contact_I;
+    }
+    update.contacts_I.push_back(contact);
+  }
+  update.returns = points_I_.size();
+  update.lidar_ms = Ms(t0, t1);
+  update.map_ms = Ms(t1, t2);
+  update.planes_ms = Ms(t2, t3);
+  return update;
+}
+
+}  // namespace hoverguard

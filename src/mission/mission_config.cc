@@ -1,0 +1,119 @@
+#include "src/mission/mission_config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "control/parameter_checks.h"
+
+namespace hoverguard {
+
+const char* PerceptionModeName(PerceptionMode mode) {
+  return mode == PerceptionMode::kOracle ? "oracle" : "lidar";
+}
+
+PerceptionMode ParsePerceptionMode(const std::string& path, const std::string& text) {
+  if (text == "lidar") return PerceptionMode::kLidar;
+  if (text == "oracle") return PerceptionMode::kOracle;
+  throw std::invalid_argument(path + " = \"" + text + "\": must be \"lidar\" or \"oracle\"");
+}
+
+LidarConfig PerceptionConfig::MissionLidar() {
+  LidarConfig lidar = Spinning16Lidar();
+  lidar.max_range = 40.0;
+  lidar.noise.range_sigma = 0.02;
+  lidar.mount.mode = MountMode::kGyroStabilised;
+  return lidar;
+}
+
+LocalMapParams PerceptionConfig::MissionMap() {
+  LocalMapParams map;
+  map.max_range = 9.0;
+  map.window_radius = 14.0;
+  return map;
+}
+
+PlaneExtractionParams PerceptionConfig::MissionPlaneExtraction() {
+  PlaneExtractionParams planes;
+  planes.range_margin = 4.0;
+  return planes;
+}
+
+void PerceptionConfig::Validate(const std::string& path) const {
+  lidar.Validate(path + ".lidar");
+  map.Validate(path + ".map");
+  planes.Validate(path + ".planes");
+  tracker.Validate(path + ".tracker");
+  RequireNonNegative(path + ".latency", latency);
+}
+
+void AvoidanceConfig::Validate(const std::string& path) const {
+  sigma.Validate(path + ".sigma");
+  chi.Validate(path + ".chi");
+  RequirePositive(path + ".release_sigma", release_sigma);
+  RequireInRange(path + ".braking_safety_factor", braking_safety_factor, 1e-6, 1.0);
+  RequireNonNegative(path + ".stop_margin", stop_margin);
+  RequireNonNegative(path + ".velocity_loop_lag", velocity_loop_lag);
+  if (!derive_braking) braking.Validate(path + ".braking");
+}
+
+void ValidationConfig::Validate(const std::string& path) const {
+  shape.Validate(path + ".shape");
+  RequirePositive(path + ".clearance_radius", clearance_radius);
+}
+
+FlightStackConfig MissionConfig::MissionFlightStack() {
+  FlightStackConfig stack;
+  stack.vehicle.limits.enabled = true;
+  stack.controller.mass = stack.vehicle.mass;
+  stack.observer.mass = stack.vehicle.mass;
+  stack.inner_loop.inertia_diagonal = stack.vehicle.inertia_diagonal;
+  stack.control_decimation = 2;
+  stack.log_interval = 0.02;
+  return stack;
+}
+
+void MissionConfig::Validate(const std::string& path) const {
+  if (world_file.empty()) throw std::invalid_argument(path + ".world: must name a world file");
+  stack.Validate(path + ".stack");
+  perception.Validate(path + ".perception");
+  avoidance.Validate(path + ".avoidance");
+  pilot.Validate(path + ".pilot");
+  for (int i = 0; i < 3; ++i) {
+    RequireFinite(path + ".start.position[" + std::to_string(i) + "]", start.p_I[i]);
+    RequireFinite(path + ".goal.position[" + std::to_string(i) + "]", goal.p_I[i]);
+  }
+  RequireFinite(path + ".start.yaw", start.yaw_deg);
+  RequirePositive(path + ".goal.radius", goal.radius);
+  RequirePositive(path + ".duration", duration);
+  if (duration / stack.dt > 1e9) {
+    throw std::invalid_argument(path + ".duration = " + FormatValue(duration) +
+                                ": more than 1e9 dynamics steps");
+  }
+  validation.Validate(path + ".validation");
+}
+
+BrakingEnvelopeParams ResolveBrakingEnvelope(const MissionConfig& mission) {
+  const AvoidanceConfig& avoidance = mission.avoidance;
+  if (!avoidance.derive_braking) return avoidance.braking;
+  const FlightStackConfig& stack = mission.stack;
+  BrakingEnvelopeParams braking = avoidance.braking;
+  const double thrust_max =
+      stack.vehicle.limits.enabled ? stack.vehicle.limits.thrust_max
+                                    : 2.0 * stack.vehicle.mass * stack.vehicle.gravity;
+  braking.deceleration =
+      AvailableDeceleration(thrust_max, stack.vehicle.mass, stack.vehicle.gravity,
+                            stack.controller.alpha, avoidance.braking_safety_factor);
+  braking.latency = 1.0 / mission.perception.lidar.rate_hz + mission.perception.latency +
+                    3.0 / stack.reference_filter.bandwidth + avoidance.velocity_loop_lag;
+  braking.stop_distance = mission.validation.shape.BoundingRadius() + avoidance.stop_margin;
+  return braking;
+}
+
+double SensingRange(const MissionConfig& mission) {
+  const double reported = mission.avoidance.chi.d_star + mission.perception.planes.range_margin;
+  if (mission.perception.mode == PerceptionMode::kOracle) return reported;
+  return std::min({mission.perception.lidar.max_range, mission.perception.map.max_range, reported});
+}
+
+}  // namespace hoverguard

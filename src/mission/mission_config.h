@@ -1,0 +1,126 @@
+#pragma once
+// A mission: a world, a vehicle with its flight stack and limits, a perception chain, an
+// avoidance law, a pilot, a start and a goal. Every field is defaulted (a minimal mission file
+// only names its world); the YAML schema is documented in worlds/README.md and read by
+// mission_loader.h. Validate() checks everything a run relies on, naming the field.
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "control/braking_envelope.h"
+#include "control/chi_function.h"
+#include "control/pilot.h"
+#include "control/sigma_filter.h"
+#include "sensing/lidar.h"
+#include "sensing/local_map.h"
+#include "sensing/plane_extraction.h"
+#include "sensing/plane_tracker.h"
+#include "src/validation/vehicle_shape.h"
+#include "src/vehicle/flight_stack_config.h"
+
+namespace hoverguard {
+
+enum class PerceptionMode {
+  kLidar,   // lidar -> local map -> plane extraction -> tracker (sensing/)
+  kOracle,  // planes from the ground truth: each obstacle's true tangent plane at its closest point
+};
+const char* PerceptionModeName(PerceptionMode mode);  // "lidar", "oracle"
+PerceptionMode ParsePerceptionMode(const std::string& path, const std::string& text);
+
+struct PerceptionConfig {
+  PerceptionMode mode = PerceptionMode::kLidar;
+  LidarConfig lidar = MissionLidar();  // its rate_hz is the perception update rate in both modes
+  LocalMapParams map = MissionMap();
+  // d_star is overwritten by the avoidance law's chi.d_star (one threshold); range_margin sets
+  // how far beyond d* planes are still reported (the braking envelope uses them).
+  PlaneExtractionParams planes = MissionPlaneExtraction();
+  PlaneTrackerParams tracker;
+  double latency = 0.0;  // [s] >= 0: a scan's planes reach the controller this much later
+  // A 16x1800 lidar with 2 cm range noise, 0.5-40 m, gyro-stabilised (the paper's option i).
+  static LidarConfig MissionLidar();
+  // 0.1 m voxels within 9 m (the planes' crop radius d* + range_margin + fit_radius_max = 8 m,
+  // plus a voxel row), remembered within 14 m: the map's cost grows with the ground area in range.
+  static LocalMapParams MissionMap();
+  // The sensing issue's defaults with range_margin = 4 m.
+  static PlaneExtractionParams MissionPlaneExtraction();
+  void Validate(const std::string& path) const;
+};
+
+struct AvoidanceConfig {
+  SigmaFilterParams sigma;  // mode and kappa (eq. (15)); one filter per plane
+  // Eq. (18). Missions fly among obstacles a few metres apart: d* = 2.5 m, kappa* = 24 puts
+  // Lemma 1's equilibrium chi^{-1}(kappa eta) at 1.83 m for eta = 2 m/s and 1.17 m for 4 m/s.
+  // (Measured in the bundled forest, oracle planes, careless pilot 60 m north at 4 m/s: d* = 3 m
+  // with kappa* >= 24 holds the vehicle in front of a pair of trunks; 2.5 m lets it through.)
+  PiecewiseChi::Params chi{24.0, 2.5};
+  bool measure_d_dot = true;   // H.1 (false: Simulation 2's sigma_ddot = 0 case)
+  bool measure_d_ddot = true;  // static mode only
+  double release_sigma = 1e-4;  // > 0: a lost plane's filter is dropped below this sigma
+  // The braking envelope (control/braking_envelope.h). When derive_braking is true, its
+  // deceleration, latency and stop_distance are derived from the vehicle, the perception and the
+  // shape by ResolveBrakingEnvelope() (mission_config.cc), whatever the fields hold.
+  BrakingEnvelopeParams braking;
+  bool derive_braking = true;
+  double braking_safety_factor = 0.7;  // in (0, 1]: share of the available deceleration used
+  double stop_margin = 0.25;           // [m] >= 0: stop_distance = bounding radius + this
+  double velocity_loop_lag = 0.3;      // [s] >= 0: the velocity loop's response time (measured)
+  // Clamp the stick's norm to MaxSafeStickSpeed (any direction is then safe); false lets the
+  // pilot fly faster in the open and relies on the envelope near obstacles it has seen.
+  bool clamp_stick_speed = true;
+  void Validate(const std::string& path) const;
+};
+
+struct StartPose {
+  Eigen::Vector3d p_I = Eigen::Vector3d(0.0, 0.0, -2.0);  // [m] NED, at rest
+  double yaw_deg = 0.0;                                    // [deg] heading, finite
+};
+
+struct GoalConfig {
+  bool enabled = true;
+  Eigen::Vector3d p_I = Eigen::Vector3d(60.0, 0.0, -2.0);  // [m] NED
+  double radius = 2.0;                                     // [m] > 0: reached within this
+  bool stop_at_goal = true;  // end the run when the goal is reached
+};
+
+struct ValidationConfig {
+  VehicleShape shape;       // the vehicle's collision shape (sphere 0.35 m by default)
+  bool swept = true;        // also check the step's swept volume (thin walls)
+  bool skip_rule = true;    // skip checks that the last clearance proves unnecessary (skip_rule.h)
+  double clearance_radius = 5.0;  // [m] > 0: clearance queries look this far (beyond: "far")
+  bool stop_on_collision = true;  // the first collision ends the run
+  void Validate(const std::string& path) const;
+};
+
+struct MissionConfig {
+  std::string name = "mission";
+  std::string world_file;  // resolved path of the world file (required)
+  std::string source;      // the mission file it came from ("" when built in code)
+  FlightStackConfig stack = MissionFlightStack();
+  PerceptionConfig perception;
+  AvoidanceConfig avoidance;
+  PilotParams pilot;       // a careless pilot's goal defaults to the mission's goal
+  StartPose start;
+  GoalConfig goal;
+  ValidationConfig validation;
+  double duration = 60.0;  // [s] > 0
+  std::uint64_t seed = 1;  // sensor noise and the random pilot derive their streams from it
+
+  // Actuator limits on, controller at 500 Hz (decimation 2 of the 1 kHz dynamics), 50 Hz log.
+  static FlightStackConfig MissionFlightStack();
+  // Throws std::invalid_argument naming the field path, e.g. "mission.duration = -1: ...".
+  void Validate(const std::string& path = "mission") const;
+};
+
+// The braking envelope the run uses: `avoidance.braking` as given, or derived (derive_braking):
+//   a     = safety_factor * min(sqrt((T_max/m)^2 - g^2), alpha)       (braking_envelope.h)
+//   tau   = 1/lidar rate + perception latency + 3/bandwidth (the joystick prefilter's mean delay)
+//           + velocity_loop_lag
+//   d_stop = shape bounding radius + stop_margin
+BrakingEnvelopeParams ResolveBrakingEnvelope(const MissionConfig& mission);
+// The range within which planes are known to the controller: min(lidar max range, map max
+// range, d* + planes.range_margin) in lidar mode, d* + range_margin in oracle mode.
+double SensingRange(const MissionConfig& mission);
+
+}  // namespace hoverguard

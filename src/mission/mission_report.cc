@@ -1,0 +1,162 @@
+#include "src/mission/mission_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "src/output/csv_writer.h"
+
+namespace hoverguard {
+namespace {
+
+nlohmann::json Number(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json Vector(const Eigen::Vector3d& v) { return {Number(v.x()), Number(v.y()), Number(v.z())}; }
+
+void Commit(const std::string& tmp, const std::string& path) {
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot be written (rename from " + tmp + " failed)");
+  }
+}
+
+nlohmann::json SummaryObject(const MissionResult& r) {
+  nlohmann::json s;
+  s["mission"] = r.mission;
+  s["world"] = r.world;
+  s["seed"] = r.seed;
+  s["perception_mode"] = r.perception;
+  s["duration_s"] = Number(r.duration);
+  s["completed"] = r.completed;
+  s["collided"] = r.collided;
+  if (r.collided) {
+    s["collision"] = {{"time_s", Number(r.collision.time)},
+                      {"position", Vector(r.collision.p_I)},
+                      {"contact", Vector(r.collision.contact_I)},
+                      {"obstacle_id", r.collision.object_id},
+                      {"obstacle", r.collision_object},
+                      {"swept_only", r.collision.swept_only}};
+  } else {
+    s["collision"] = nullptr;
+  }
+  s["min_clearance_m"] = Number(r.min_clearance_m);
+  s["min_clearance_time_s"] = Number(r.min_clearance_time);
+  s["goal_reached"] = r.goal_reached;
+  s["time_to_goal_s"] = r.goal_reached ? Number(r.time_to_goal_s) : nlohmann::json(nullptr);
+  s["intent_rms_mps"] = Number(r.intent_rms_mps);
+  s["intervention_fraction"] = Number(r.intervention_fraction);
+  s["max_tilt_deg"] = Number(r.max_tilt_deg);
+  s["max_speed_mps"] = Number(r.max_speed_mps);
+  s["thrust_saturated_fraction"] = Number(r.thrust_saturated_fraction);
+  s["mean_planes"] = Number(r.mean_planes);
+  s["braking"] = {{"deceleration_mps2", Number(r.braking.deceleration)},
+                  {"latency_s", Number(r.braking.latency)},
+                  {"stop_distance_m", Number(r.braking.stop_distance)},
+                  {"sensing_range_m", Number(r.sensing_range_m)},
+                  {"max_safe_stick_speed_mps", Number(r.max_safe_stick_speed_mps)}};
+  s["perception"] = {{"samples", r.perception_errors.samples},
+                     {"angle_p95_deg", Number(r.perception_errors.angle_p95_deg)},
+                     {"distance_p95_m", Number(r.perception_errors.distance_p95_m)},
+                     {"unmatched_planes", r.perception_errors.unmatched},
+                     {"updates", r.perception_updates}};
+  const StageTiming& t = r.timing;
+  s["timing"] = {{"real_time_factor", Number(t.real_time_factor)},
+                 {"wall_ms", Number(t.total_ms)},
+                 {"cpu_ms", Number(t.cpu_ms)},
+                 {"stages_ms",
+                  {{"dynamics", Number(t.dynamics_ms)},
+                   {"control", Number(t.control_ms)},
+                   {"lidar", Number(t.lidar_ms)},
+                   {"map", Number(t.map_ms)},
+                   {"planes", Number(t.planes_ms)},
+                   {"validation", Number(t.validation_ms)}}}};
+  s["validation"] = {{"steps", r.steps},
+                     {"checked_steps", r.checked_steps},
+                     {"clearance_queries", r.clearance_queries}};
+  return s;
+}
+
+}  // namespace
+
+std::string MissionSummaryJson(const MissionResult& result, int indent) {
+  return SummaryObject(result).dump(indent);
+}
+
+std::string MissionSummaryText(const MissionResult& r) {
+  char line[512];
+  std::ostringstream out;
+  if (r.collided) {
+    std::snprintf(line, sizeof line,
+                  "COLLISION at t = %.3f s with %s (object %d) at (%.2f, %.2f, %.2f)\n",
+                  r.collision.time, r.collision_object.c_str(), r.collision.object_id,
+                  r.collision.p_I.x(), r.collision.p_I.y(), r.collision.p_I.z());
+  } else {
+    std::snprintf(line, sizeof line, "no collision in %.1f s (%s perception, seed %llu)\n",
+                  r.duration, r.perception.c_str(), static_cast<unsigned long long>(r.seed));
+  }
+  out << line;
+  std::snprintf(line, sizeof line, "min clearance %.3f m at t = %.2f s; max speed %.2f m/s, max tilt %.1f deg\n",
+                r.min_clearance_m, r.min_clearance_time, r.max_speed_mps, r.max_tilt_deg);
+  out << line;
+  if (r.goal_enabled) {
+    if (r.goal_reached) {
+      std::snprintf(line, sizeof line, "goal reached at t = %.2f s\n", r.time_to_goal_s);
+    } else {
+      std::snprintf(line, sizeof line, "goal not reached\n");
+    }
+    out << line;
+  }
+  std::snprintf(line, sizeof line,
+                "intent RMS %.2f m/s, intervention %.0f%% of the time, thrust saturated %.1f%%\n",
+                r.intent_rms_mps, 100.0 * r.intervention_fraction,
+                100.0 * r.thrust_saturated_fraction);
+  out << line;
+  if (r.perception == "lidar") {
+    std::snprintf(line, sizeof line, "planes vs ground truth: p95 angle %.2f deg, p95 distance %.3f m (%ld samples)\n",
+                  r.perception_errors.angle_p95_deg, r.perception_errors.distance_p95_m,
+                  r.perception_errors.samples);
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "%.0fx real time (%.0f ms wall)\n", r.timing.real_time_factor,
+                r.timing.total_ms);
+  out << line;
+  return out.str();
+}
+
+void WriteMissionOutputs(const MissionResult& r, const std::string& out_dir) {
+  const std::string csv_path = out_dir + "/telemetry.csv";
+  {
+    CsvWriter csv(csv_path + ".tmp",
+                  {"t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "thrust",
+                   "stick_x", "stick_y", "stick_z", "limited_x", "limited_y", "limited_z",
+                   "xdot_r_x", "xdot_r_y", "xdot_r_z", "planes", "sigma_sum", "sigma_max",
+                   "clearance"});
+    for (const TelemetrySample& s : r.telemetry) {
+      csv.WriteRow({s.t, s.p_I.x(), s.p_I.y(), s.p_I.z(), s.v_I.x(), s.v_I.y(), s.v_I.z(),
+                    s.rpy.x(), s.rpy.y(), s.rpy.z(), s.thrust, s.stick_I.x(), s.stick_I.y(),
+                    s.stick_I.z(), s.limited_I.x(), s.limited_I.y(), s.limited_I.z(),
+                    s.xdot_r_I.x(), s.xdot_r_I.y(), s.xdot_r_I.z(), static_cast<double>(s.planes),
+                    s.sigma_sum, s.sigma_max, s.clearance});
+    }
+    csv.Close();
+  }
+  const std::string json_path = out_dir + "/summary.json";
+  {
+    std::ofstream out(json_path + ".tmp");
+    if (!out) throw std::runtime_error(json_path + ".tmp: cannot be opened for writing");
+    out << MissionSummaryJson(r) << "\n";
+    out.close();
+    if (!out) throw std::runtime_error(json_path + ".tmp: write failed");
+  }
+  Commit(csv_path + ".tmp", csv_path);
+  Commit(json_path + ".tmp", json_path);
+}
+
+}  // namespace hoverguard

@@ -1,0 +1,332 @@
+#include "src/mission/mission_runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <random>
+#include <stdexcept>
+
+#include "control/multi_plane_avoidance.h"
+#include "control/parameter_checks.h"
+#include "control/pilot.h"
+#include "sensing/embree_scene.h"
+#include "sensing/sensor_mount.h"
+#include "src/mission/lidar_perception.h"
+#include "src/mission/oracle_perception.h"
+#include "src/vehicle/actuator_limits.h"
+#include "src/vehicle/external_force.h"
+#include "src/vehicle/rigid_body_dynamics.h"
+#include "src/world/generators.h"
+
+namespace hoverguard {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R) {  // ZYX Euler angles
+  return {std::atan2(R(2, 1), R(2, 2)), -std::asin(std::clamp(R(2, 0), -1.0, 1.0)),
+          std::atan2(R(1, 0), R(0, 0))};
+}
+
+double Percentile95(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size()))) - 1];
+}
+
+// Whole number of dynamics steps in `period`, or an error naming the field.
+long StepsPer(const std::string& field, double period, double dt) {
+  const double ratio = period / dt;
+  const long steps = std::lround(ratio);
+  if (steps < 1 || std::abs(ratio - static_cast<double>(steps)) > 1e-6 * ratio) {
+    throw std::invalid_argument(field + ": the period " + FormatValue(period) +
+                                " s must be a whole number of dynamics steps (dt = " +
+                                FormatValue(dt) + " s)");
+  }
+  return steps;
+}
+
+// Scores the perceived planes against the true closest points (lidar mode).
+void ScorePlanes(const GroundTruth& truth, const PerceptionUpdate& update, const Eigen::Vector3d& p,
+                 double d_star, std::vector<double>* angles, std::vector<double>* distances,
+                 long* unmatched) {
+  const ClearanceResult clearance = truth.Clearance(p, d_star + 1.0);
+  for (std::size_t i = 0; i < update.planes.size(); ++i) {
+    const Plane& plane = update.planes[i];
+    if (plane.Distance(p) > d_star) continue;
+    const ObstacleClearance* best = nullptr;
+    double best_gap = 1.0;  // [m] the contact must lie within this of the obstacle's closest point
+    for (const ObstacleClearance& o : clearance.obstacles) {
+      const double gap = (o.closest_point_I - update.contacts_I[i]).norm();
+      if (gap < best_gap) {
+        best_gap = gap;
+        best = &o;
+      }
+    }
+    if (best == nullptr) {
+      ++*unmatched;
+      continue;
+    }
+    const double cos_angle = std::clamp(plane.n_I.dot(best->normal_I), -1.0, 1.0);
+    angles->push_back(std::acos(cos_angle) * 180.0 / M_PI);
+    distances->push_back(std::abs(plane.Distance(p) - best->distance));
+  }
+}
+
+}  // namespace
+
+MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) {
+  mission.Validate();
+  const FlightStackConfig& stack = mission.stack;
+  const double dt = stack.dt;
+  const long perception_every =
+      StepsPer("mission.perception.lidar.rate_hz", 1.0 / mission.perception.lidar.rate_hz, dt);
+  const long control_every = stack.control_decimation;
+  const double dt_control = dt * control_every;
+  const long log_every = std::max(1L, std::lround(stack.log_interval / dt_control)) * control_every;
+  const long steps = std::lround(mission.duration / dt);
+  const double d_star = mission.avoidance.chi.d_star;
+
+  // Flight stack.
+  const RigidBodyDynamics dynamics(stack.vehicle);
+  const VelocityController controller(stack.controller);
+  const InnerRateLoop inner_loop(stack.inner_loop);
+  const ExternalForceObserver observer(stack.observer);
+  const ReferenceFilter reference_filter(stack.reference_filter);
+  const Pilot pilot(mission.pilot);
+  const MultiPlaneAvoidance avoidance(mission.avoidance.sigma,
+                                      std::make_shared<PiecewiseChi>(mission.avoidance.chi),
+                                      mission.avoidance.release_sigma);
+  const MultiPlaneMeasurementOptions measurement{mission.avoidance.measure_d_dot,
+                                                 mission.avoidance.measure_d_ddot};
+  const BrakingEnvelopeParams braking = ResolveBrakingEnvelope(mission);
+  const double sensing_range = SensingRange(mission);
+  const double safe_speed = MaxSafeStickSpeed(braking, sensing_range);
+
+  // World consumers, built once from the same triangles.
+  const GroundTruth truth(world);
+  const double thrust_bound = stack.vehicle.limits.enabled
+                                  ? stack.vehicle.limits.thrust_max
+                                  : 4.0 * stack.vehicle.mass * stack.vehicle.gravity;
+  // |x_ddot| <= T/m + g + drag: drag is bounded generously by another g.
+  const double a_bound = thrust_bound / stack.vehicle.mass + 2.0 * stack.vehicle.gravity;
+  const CollisionMonitor monitor(truth, mission.validation, a_bound);
+  std::unique_ptr<EmbreeScene> scene;
+  std::unique_ptr<LidarPerception> lidar;
+  std::unique_ptr<OraclePerception> oracle;
+  if (mission.perception.mode == PerceptionMode::kLidar) {
+    scene = std::make_unique<EmbreeScene>(world);
+    lidar = std::make_unique<LidarPerception>(*scene, mission.perception, d_star,
+                                              DeriveSeed(mission.seed, 1));
+  } else {
+    oracle = std::make_unique<OraclePerception>(truth, d_star + mission.perception.planes.range_margin);
+  }
+  std::mt19937_64 pilot_rng(DeriveSeed(mission.seed, 2));
+
+  MissionResult result;
+  result.mission = mission.name;
+  result.world = mission.world_file;
+  result.seed = mission.seed;
+  result.perception = PerceptionModeName(mission.perception.mode);
+  result.goal_enabled = mission.goal.enabled;
+  result.braking = braking;
+  result.sensing_range_m = sensing_range;
+  result.max_safe_stick_speed_mps = safe_speed;
+  result.telemetry.reserve(static_cast<std::size_t>(steps / log_every + 2));
+
+  // State.
+  RigidBodyState body;
+  body.p_I = mission.start.p_I;
+  body.q_IB = Eigen::Quaterniond(
+      Eigen::AngleAxisd(mission.start.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+  ReferenceFilterState reference_state;
+  VelocityControllerState controller_state;
+  ExternalForceObserverState observer_state;
+  observer_state.xdot_hat = body.VelocityInertial();
+  observer_state.F_hat = stack.observer.mass * stack.vehicle.gravity * Eigen::Vector3d::UnitZ();
+  MultiPlaneAvoidanceState avoidance_state;
+  PilotState pilot_state;
+  CollisionMonitorState monitor_state;
+  std::deque<PerceptionUpdate> pending;  // taken, not yet delivered (latency)
+  std::vector<Plane> known_planes;       // the latest delivered planes (for the envelope)
+  ActuatorInput input{stack.vehicle.mass * stack.vehicle.gravity, Eigen::Vector3d::Zero()};
+  Eigen::Vector3d omega_d = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d& wind = stack.wind_I;
+
+  std::vector<double> angle_errors, distance_errors;
+  double intent_sq = 0.0, plane_count_sum = 0.0;
+  long intervention_ticks = 0, saturated_ticks = 0;
+  StageTiming& timing = result.timing;
+  const Clock::time_point run_start = Clock::now();
+  const std::clock_t cpu_start = std::clock();
+
+  {
+    const Clock::time_point a = Clock::now();
+    monitor.Measure(&monitor_state, 0.0, body.p_I);
+    timing.validation_ms += Ms(a, Clock::now());
+  }
+  TelemetrySample sample;
+  long k = 0;
+  for (; k <= steps; ++k) {
+    const double t = k * dt;
+    const Eigen::Vector3d xdot = body.VelocityInertial();
+    if (!xdot.allFinite() || !body.p_I.allFinite() || !body.q_IB.coeffs().allFinite()) {
+      result.completed = false;
+      break;
+    }
+    result.max_speed_mps = std::max(result.max_speed_mps, xdot.norm());
+
+    // Goal.
+    if (mission.goal.enabled && !result.goal_reached &&
+        (body.p_I - mission.goal.p_I).norm() <= mission.goal.radius) {
+      result.goal_reached = true;
+      result.time_to_goal_s = t;
+      if (mission.goal.stop_at_goal) break;
+    }
+
+    // Perception: take a measurement now, deliver those whose latency has passed.
+    if (k % perception_every == 0) {
+      PerceptionUpdate update;
+      if (lidar) {
+        update = lidar->Update(t, body.p_I, body.q_IB);
+        timing.lidar_ms += update.lidar_ms;
+        timing.map_ms += update.map_ms;
+        timing.planes_ms += update.planes_ms;
+        const Clock::time_point a = Clock::now();
+        ScorePlanes(truth, update, body.p_I, d_star, &angle_errors, &distance_errors,
+                    &result.perception_errors.unmatched);
+        timing.validation_ms += Ms(a, Clock::now());
+      } else {
+        const Clock::time_point a = Clock::now();
+        update = oracle->Update(t, body.p_I);
+        timing.planes_ms += Ms(a, Clock::now());
+      }
+      ++result.perception_updates;
+      pending.push_back(std::move(update));
+    }
+
+    if (k % control_every == 0) {
+      const Clock::time_point a = Clock::now();
+      while (!pending.empty() && pending.front().time + mission.perception.latency <= t + 1e-12) {
+        known_planes = pending.front().planes;
+        avoidance_state = avoidance.UpdatePlanes(avoidance_state, known_planes);
+        pending.pop_front();
+      }
+      const Eigen::Vector3d xddot = dynamics.AccelerationInertial(body, input, wind);
+      const Eigen::Vector3d stick = pilot.Stick(pilot_state, t, body.p_I, BodyHeading(body.q_IB));
+      Eigen::Vector3d limited = stick;
+      if (mission.avoidance.clamp_stick_speed && limited.norm() > safe_speed) {
+        limited *= safe_speed / limited.norm();
+      }
+      const StickLimit envelope = LimitStick(braking, limited, known_planes, body.p_I);
+      limited = envelope.stick_I;
+
+      const MultiPlaneAvoidanceOutput avoid = avoidance.Evaluate(
+          avoidance_state, ReferenceFilter::Output(reference_state), body.p_I, xdot, xddot,
+          measurement);  // eq. (10) summed over planes
+      VelocityControllerInput in;
+      in.q_IB = body.q_IB;
+      in.xdot_I = xdot;
+      in.reference = avoid.reference;
+      if (stack.use_true_external_force) {
+        in.F_e_I = ExternalForce(stack.vehicle, body.q_IB, xdot, wind);
+        in.F_e_dot_I = ExternalForceRate(stack.vehicle, body.q_IB, body.w_B, xdot, xddot, wind);
+      } else {
+        in.F_e_I = observer_state.F_hat;
+        in.F_e_dot_I = observer_state.F_dot_hat;
+      }
+      const VelocityControllerOutput command = controller.Compute(controller_state, in);
+      const SaturatedCommand applied =
+          ApplyActuatorLimits(stack.vehicle.limits, command.thrust, command.omega_d_B);
+
+      ++result.control_ticks;
+      intent_sq += (xdot - stick).squaredNorm();
+      plane_count_sum += static_cast<double>(avoidance_state.planes.size());
+      intervention_ticks += (avoid.sigma_sum_I.norm() > 0.05 || envelope.limited);
+      saturated_ticks += applied.thrust_saturated;
+      const Eigen::Vector3d b3 = body.q_IB * Eigen::Vector3d::UnitZ();
+      result.max_tilt_deg = std::max(
+          result.max_tilt_deg, std::acos(std::clamp(b3.z(), -1.0, 1.0)) * 180.0 / M_PI);
+      timing.control_ms += Ms(a, Clock::now());
+
+      if (k % log_every == 0) {
+        const Clock::time_point b = Clock::now();
+        sample.clearance = monitor.Measure(&monitor_state, t, body.p_I);
+        timing.validation_ms += Ms(b, Clock::now());
+        sample.t = t;
+        sample.p_I = body.p_I;
+        sample.v_I = xdot;
+        sample.rpy = RollPitchYaw(body.q_IB.toRotationMatrix());
+        sample.thrust = applied.thrust;
+        sample.stick_I = stick;
+        sample.limited_I = limited;
+        sample.xdot_r_I = avoid.reference.xdot;
+        sample.planes = static_cast<int>(avoidance_state.planes.size());
+        sample.sigma_sum = avoid.sigma_sum_I.norm();
+        sample.sigma_max = avoid.sigma_max;
+        result.telemetry.push_back(sample);
+      }
+      if (k == steps) break;
+
+      const Clock::time_point c = Clock::now();
+      observer_state = observer.Step(observer_state, xdot, body.q_IB, applied.thrust, dt_control);
+      avoidance_state = avoidance.Step(avoidance_state, body.p_I, xdot, xddot, dt_control, measurement);
+      controller_state = VelocityController::Step(controller_state, command, dt_control);
+      reference_state = reference_filter.Step(reference_state, limited, dt_control);
+      pilot_state = pilot.Step(pilot_state, dt_control, pilot_rng);
+      input.thrust = applied.thrust;
+      omega_d = applied.omega_d_B;
+      timing.control_ms += Ms(c, Clock::now());
+    }
+    if (k == steps) break;
+
+    const Clock::time_point a = Clock::now();
+    const Eigen::Vector3d p0 = body.p_I;
+    const double v0 = xdot.norm();
+    input.torque_B = inner_loop.Compute(body.w_B, omega_d);
+    body = dynamics.Step(body, input, wind, dt);
+    ++result.steps;
+    const Clock::time_point b = Clock::now();
+    timing.dynamics_ms += Ms(a, b);
+    CollisionEvent event;
+    const bool hit = monitor.CheckStep(&monitor_state, (k + 1) * dt, dt, p0, v0, body.p_I,
+                                       body.q_IB, body.VelocityInertial().norm(), &event);
+    timing.validation_ms += Ms(b, Clock::now());
+    if (hit && !result.collided) {
+      result.collided = true;
+      result.collision = event;
+      result.collision_object = world.objects.at(static_cast<std::size_t>(event.object_id)).name;
+      if (mission.validation.stop_on_collision) {
+        ++k;
+        break;
+      }
+    }
+  }
+
+  result.duration = std::min(k, steps) * dt;
+  timing.total_ms = Ms(run_start, Clock::now());
+  timing.cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  timing.real_time_factor = timing.total_ms > 0 ? 1000.0 * result.duration / timing.total_ms : 0;
+  const double ticks = std::max(1L, result.control_ticks);
+  result.intent_rms_mps = std::sqrt(intent_sq / ticks);
+  result.intervention_fraction = intervention_ticks / ticks;
+  result.thrust_saturated_fraction = saturated_ticks / ticks;
+  result.mean_planes = plane_count_sum / ticks;
+  result.min_clearance_m = monitor_state.min_clearance;
+  result.min_clearance_time = monitor_state.min_clearance_time;
+  result.checked_steps = monitor_state.checked_steps;
+  result.clearance_queries = monitor_state.clearance_queries;
+  result.perception_errors.samples = static_cast<long>(angle_errors.size());
+  result.perception_errors.angle_p95_deg = Percentile95(angle_errors);
+  result.perception_errors.distance_p95_m = Percentile95(distance_errors);
+  return result;
+}
+
+}  // namespace hoverguard

@@ -1,0 +1,95 @@
+#pragma once
+// One mission, headless: the multi-rate loop that ties the pilot, perception, the multi-plane
+// avoidance law and the flight stack to the rigid-body dynamics, validated against the ground
+// truth at every dynamics step.
+//
+// Rates, all on the dynamics clock (stack.dt, RK4):
+//   perception  every 1 / lidar.rate_hz (must be a whole number of steps): a scan (lidar mode) or
+//               the true planes (oracle mode) at the current pose; its planes reach the
+//               avoidance law `perception.latency` later (rounded up to a control tick);
+//   control     every stack.control_decimation steps: pilot stick -> speed clamp and braking
+//               envelope (control/braking_envelope.h) -> joystick prefilter -> sum of sigma_i n_i
+//               over the tracked planes (eq. (10)) -> controller (8) -> actuator limits;
+//   inner loop and dynamics every step; collision monitor every step (collision_monitor.h).
+// Between perception updates each plane's d_i = <x, n_i> - c_i follows the vehicle's true
+// position (DESIGN.md: planes live in the world frame); a scan only refreshes n_i, c_i.
+//
+// Random streams, each from DeriveSeed(mission.seed, k): k = 1 lidar noise, k = 2 the random
+// pilot. Same mission and seed, same run, bit for bit.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "control/braking_envelope.h"
+#include "src/mission/collision_monitor.h"
+#include "src/mission/mission_config.h"
+#include "src/world/world_model.h"
+
+namespace hoverguard {
+
+// One telemetry row (every stack.log_interval, on control ticks).
+struct TelemetrySample {
+  double t = 0.0;
+  Eigen::Vector3d p_I = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_I = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();   // roll, pitch, yaw (ZYX) [rad]
+  double thrust = 0.0;                             // [N] applied
+  Eigen::Vector3d stick_I = Eigen::Vector3d::Zero();    // the pilot's raw stick x_dot_xi
+  Eigen::Vector3d limited_I = Eigen::Vector3d::Zero();  // after the speed clamp and envelope
+  Eigen::Vector3d xdot_r_I = Eigen::Vector3d::Zero();   // modified reference, eq. (10)
+  int planes = 0;              // planes known to the avoidance law (present or decaying)
+  double sigma_sum = 0.0;      // [m/s] |sum_i sigma_i n_i|
+  double sigma_max = 0.0;      // [m/s] largest sigma_i
+  double clearance = 0.0;      // [m] ground-truth clearance of the shape (measured this tick)
+};
+
+struct StageTiming {
+  double dynamics_ms = 0, control_ms = 0, lidar_ms = 0, map_ms = 0, planes_ms = 0,
+         validation_ms = 0, total_ms = 0, cpu_ms = 0;  // wall per stage; cpu_ms: process CPU
+  double real_time_factor = 0;  // simulated time / wall time
+};
+
+struct PerceptionErrors {
+  long samples = 0;            // (plane, obstacle) pairs compared, planes within d*
+  double angle_p95_deg = 0.0;  // between the plane's normal and the true one at the closest point
+  double distance_p95_m = 0.0; // |plane's d - true distance|
+  long unmatched = 0;          // planes with no obstacle within 1 m of their contact
+};
+
+struct MissionResult {
+  std::string mission, world;
+  std::uint64_t seed = 0;
+  std::string perception;       // "lidar" or "oracle"
+  double duration = 0.0;        // [s] simulated
+  bool completed = true;        // false when the state went non-finite
+  bool collided = false;
+  CollisionEvent collision;     // valid when collided
+  std::string collision_object; // its name
+  double min_clearance_m = 0.0; // measured (+inf when nothing came within clearance_radius)
+  double min_clearance_time = 0.0;
+  bool goal_enabled = false, goal_reached = false;
+  double time_to_goal_s = -1.0;
+  double intent_rms_mps = 0.0;        // RMS of x_dot - raw stick over control ticks
+  double intervention_fraction = 0.0; // control ticks with |sum sigma n| > 0.05 m/s or the envelope limiting
+  double max_tilt_deg = 0.0;
+  double thrust_saturated_fraction = 0.0;
+  double max_speed_mps = 0.0;
+  BrakingEnvelopeParams braking;      // as used
+  double sensing_range_m = 0.0;
+  double max_safe_stick_speed_mps = 0.0;
+  PerceptionErrors perception_errors;
+  StageTiming timing;
+  long steps = 0, control_ticks = 0, perception_updates = 0;
+  long checked_steps = 0, clearance_queries = 0;  // collision monitor's work
+  double mean_planes = 0.0;
+  std::vector<TelemetrySample> telemetry;
+};
+
+// Runs the mission on an already loaded world (mission.world_file is only recorded). Throws
+// std::invalid_argument for an invalid mission (Validate) or a perception rate that is not a
+// whole number of dynamics steps.
+MissionResult RunMission(const MissionConfig& mission, const WorldModel& world);
+
+}  // namespace hoverguard

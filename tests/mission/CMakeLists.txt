@@ -1,0 +1,11 @@
+# Mission files (hoverguard_mission_io): the YAML loader and the stick-profile CSV reader.
+foreach(name mission_loader stick_profile_csv)
+  hoverguard_add_test(${name}_test ${name}_test.cc hoverguard_mission_io)
+  target_compile_definitions(${name}_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
+endforeach()
+
+foreach(name collision_monitor mission_runner)
+  hoverguard_add_test(${name}_test ${name}_test.cc hoverguard_mission)
+endforeach()
+hoverguard_add_test(bundled_missions_test bundled_missions_test.cc hoverguard_mission_io)
+target_compile_definitions(bundled_missions_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")

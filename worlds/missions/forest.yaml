@@ -1,0 +1,15 @@
+# The default mission: a careless pilot flies at 4 m/s from the forest's clearing at the origin,
+# 2 m above the ground, straight toward a goal 60 m north at the same height, through the trunks
+# of worlds/forest.yaml. It ignores the trees: avoiding them is the avoidance law's job, on planes
+# extracted from a 16-beam lidar's local map. Every other field keeps its default (worlds/README.md).
+name: forest
+world: ../forest.yaml
+duration: 40                 # [s]
+seed: 1                      # lidar noise
+start: {position: [0, 0, -2], yaw: 0}              # [m] NED, [deg]: at rest, facing north
+goal: {position: [60, 0, -2], radius: 2, stop: true}
+pilot:
+  kind: careless             # flies straight at the goal (the mission's, by default)
+  speed: 4                   # [m/s]
+perception:
+  mode: lidar
