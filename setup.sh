@@ -12,6 +12,7 @@ PACKAGES=(
   libyaml-cpp-dev libassimp-dev                  # world files and meshes
   libembree-dev libtbb-dev                       # lidar raycasting
   liboctomap-dev libpcl-dev                      # local map, plane extraction
+  libboost-dev                                   # lidar noise (Boost.Random, header-only)
   libfcl-dev                                     # ground-truth clearance and collisions
   libgtest-dev libgmock-dev libbenchmark-dev     # tests, benchmarks
 )

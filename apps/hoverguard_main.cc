@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "apps/batch_command.h"
 #include "apps/paper_command.h"
 #include "apps/run_command.h"
 #include "apps/world_command.h"
@@ -17,6 +18,8 @@ int main(int argc, char** argv) {
   hoverguard::AddPaperCommand(app, exit_code);
   hoverguard::AddWorldCommand(app, exit_code);
   hoverguard::AddRunCommand(app, exit_code);
+  hoverguard::AddBatchCommand(app, exit_code);
+  hoverguard::AddMergeCommand(app, exit_code);
   if (argc < 2) {  // no subcommand: show what there is
     std::cerr << app.help();
     return 2;

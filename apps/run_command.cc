@@ -10,6 +10,7 @@
 #include "src/mission/mission_loader.h"
 #include "src/mission/mission_report.h"
 #include "src/mission/mission_runner.h"
+#include "src/mission/mission_variation.h"
 #include "src/world/world_loader.h"
 
 namespace hoverguard {
@@ -21,6 +22,8 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::string perception;  // "" keeps the mission's
   bool assert_no_collision = false;
+  std::optional<std::uint64_t> batch_seed;  // with run_index: replay run i of a batch
+  std::optional<long> run_index;
 };
 
 // Creates DIR and proves it writable before anything is simulated; returns "" or the reason.
@@ -42,11 +45,19 @@ int Run(const RunOptions& options) {
   WorldModel world;
   try {
     mission = LoadMission(options.mission);
+    if (options.batch_seed.has_value() != options.run_index.has_value()) {
+      throw std::invalid_argument("--batch-seed and --run-index go together (replaying run i of a batch)");
+    }
+    if (options.batch_seed && options.seed) {
+      throw std::invalid_argument("--seed cannot be combined with --batch-seed: the run's seed derives from it");
+    }
+    if (options.batch_seed) mission = MissionForRun(mission, *options.batch_seed, *options.run_index);
     if (options.seed) mission.seed = *options.seed;
     if (!options.perception.empty()) {
       mission.perception.mode = ParsePerceptionMode("--perception", options.perception);
     }
-    world = LoadWorld(mission.world_file);
+    WorldLoadReport report;
+    world = LoadWorld(mission.world_file, report, mission.world_seed);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
@@ -82,6 +93,10 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
   run->add_option("--out", options->out_dir, "output directory (created if missing)");
   run->add_option("--seed", options->seed, "overrides the mission's seed");
   run->add_option("--perception", options->perception, "overrides the mission's: lidar or oracle");
+  run->add_option("--batch-seed", options->batch_seed,
+                  "with --run-index: replay run i of `hoverguard batch --seed S` bit for bit");
+  run->add_option("--run-index", options->run_index, "the run of the batch to replay (0-based)")
+      ->check(CLI::NonNegativeNumber);
   run->add_flag("--assert-no-collision", options->assert_no_collision,
                 "exit with code 3 when the run collided");
   run->callback([options, &exit_code] { exit_code = Run(*options); });

@@ -1,6 +1,6 @@
 #pragma once
 // `hoverguard run [MISSION.yaml] [--out DIR] [--seed N] [--perception lidar|oracle]
-//                 [--assert-no-collision]`: flies one mission and writes DIR/telemetry.csv and
+//                 [--batch-seed S --run-index I] [--assert-no-collision]`: flies one mission and writes DIR/telemetry.csv and
 // DIR/summary.json. With no mission, the bundled forest (worlds/missions/forest.yaml).
 
 #include <CLI/CLI.hpp>

@@ -4,6 +4,7 @@
 find_package(embree 3 REQUIRED)  # Debian 12: embree-config.cmake 3.13.5, imported target `embree`
 find_package(PCL 1.13 REQUIRED COMPONENTS common io search kdtree segmentation features)
 find_package(octomap REQUIRED)  # OCTOMAP_INCLUDE_DIRS, OCTOMAP_LIBRARIES
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Random's ziggurat normal_distribution (lidar.cc)
 
 add_library(hoverguard_sensing
   embree_scene.cc
@@ -20,7 +21,9 @@ target_include_directories(hoverguard_sensing PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_sensing
   PUBLIC hoverguard_world hoverguard_control Eigen3::Eigen
   PRIVATE embree ${OCTOMAP_LIBRARIES})
-target_include_directories(hoverguard_sensing SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+# Boost by include directory, not the Boost::headers target: a static library's PRIVATE targets
+# reach its consumers' link lines, and other directories do not define Boost::headers.
+target_include_directories(hoverguard_sensing SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
 
 # PCL only in scan_export.cc and plane_extraction.cc. Linked by file so that consumers in other directories need none of
 # PCL's imported targets (pcl_io's interface names VTK:: and Boost:: targets defined only here).

@@ -13,7 +13,8 @@
 //   2. with probability noise.spurious_probability a spurious return (dust, rain, a bird) at a range
 //      uniform in [min_range, min(noise.spurious_max_range, true range or max_range)]: kSpurious;
 //   3. else a beam that hit is lost with probability noise.dropout_probability: kDropout;
-//   4. else kHit at the true range + N(0, noise.range_sigma^2) (not clipped).
+//   4. else kHit at the true range + N(0, noise.range_sigma^2) (not clipped; Boost's ziggurat
+//      normal_distribution on the generator).
 // Random numbers are drawn only for the stages whose parameter is non-zero, ray after ray, so a
 // noise-free lidar never touches the generator and the same seed gives an identical scan.
 

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
-#include <unordered_set>
+#include <string>
 
 #include <octomap/OcTree.h>
 
@@ -41,11 +43,70 @@ double FastAtan2(double y, double x) {
   return y < 0.0 ? -r : r;
 }
 
+// OcTreeBaseImpl::memoryUsage() given the leaf count, which it would recount by walking the tree.
+std::size_t MemoryBytes(const octomap::OcTree& tree, std::size_t leaves) {
+  using Base = octomap::OcTreeBaseImpl<octomap::OcTreeNode, octomap::AbstractOccupancyOcTree>;
+  const std::size_t nodes = tree.size();
+  return sizeof(Base) + tree.memoryUsageNode() * nodes + (nodes - leaves) * sizeof(octomap::OcTreeNode* [8]);
+}
+
+// Distinct voxel keys in the order first inserted: open addressing over a power-of-two table,
+// emptied by resetting only the slots used (std::unordered_set allocated a node per key).
+class KeySet {
+ public:
+  void Clear() {
+    for (const std::size_t slot : used_) table_[slot] = kFree;
+    used_.clear();
+    keys_.clear();
+  }
+  void Insert(const octomap::OcTreeKey& key) {
+    if (2 * (keys_.size() + 1) > table_.size()) Grow();
+    const std::uint64_t packed = Pack(key);
+    std::size_t slot = Slot(packed);
+    while (table_[slot] != kFree) {
+      if (table_[slot] == packed) return;
+      slot = (slot + 1) & (table_.size() - 1);
+    }
+    table_[slot] = packed;
+    used_.push_back(slot);
+    keys_.push_back(key);
+  }
+  const std::vector<octomap::OcTreeKey>& keys() const { return keys_; }
+
+ private:
+  static constexpr std::uint64_t kFree = ~std::uint64_t{0};  // no key packs to this (48 bits)
+  static std::uint64_t Pack(const octomap::OcTreeKey& k) {
+    return std::uint64_t{k.k[0]} | std::uint64_t{k.k[1]} << 16 | std::uint64_t{k.k[2]} << 32;
+  }
+  std::size_t Slot(std::uint64_t packed) const {  // Fibonacci hashing: the product's top bits
+    return static_cast<std::size_t>((packed * 0x9E3779B97F4A7C15ull) >> shift_);
+  }
+  void Grow() {
+    const std::size_t size = std::max<std::size_t>(4096, 2 * table_.size());
+    table_.assign(size, kFree);
+    shift_ = 64;
+    for (std::size_t s = size; s > 1; s >>= 1) --shift_;
+    used_.clear();
+    for (const octomap::OcTreeKey& key : keys_) {
+      const std::uint64_t packed = Pack(key);
+      std::size_t slot = Slot(packed);
+      while (table_[slot] != kFree) slot = (slot + 1) & (size - 1);
+      table_[slot] = packed;
+      used_.push_back(slot);
+    }
+  }
+  std::vector<std::uint64_t> table_;
+  std::vector<std::size_t> used_;
+  std::vector<octomap::OcTreeKey> keys_;
+  int shift_ = 64;
+};
+
 }  // namespace
 
 struct LocalMap::Impl {
   explicit Impl(const LocalMapParams& p)
-      : tree(p.resolution),
+      : params(p),
+        tree(p.resolution),
         azimuth_bins(static_cast<int>(std::ceil(360.0 / p.azimuth_bin_deg))),
         elevation_bins(static_cast<int>(std::ceil(180.0 / p.elevation_bin_deg))),
         azimuth_step(2.0 * M_PI / azimuth_bins),
@@ -54,45 +115,174 @@ struct LocalMap::Impl {
 
   static constexpr float kEmpty = -1.0f;
 
-  // Bin of a sensor-frame direction (x forward, y right, z down; elevation positive up).
-  int Bin(double x, double y, double z) const {
-    const double azimuth = FastAtan2(y, x);
+  // Bin of a sensor-frame direction (x forward, y right, z down; elevation positive up):
+  // row * azimuth_bins + column.
+  int Row(double x, double y, double z) const {
     const double elevation = FastAtan2(-z, std::sqrt(x * x + y * y));
-    int a = static_cast<int>((azimuth + M_PI) / azimuth_step);
-    int e = static_cast<int>((elevation + 0.5 * M_PI) / elevation_step);
-    a = std::clamp(a, 0, azimuth_bins - 1);
-    e = std::clamp(e, 0, elevation_bins - 1);
-    return e * azimuth_bins + a;
+    return std::clamp(static_cast<int>((elevation + 0.5 * M_PI) / elevation_step), 0, elevation_bins - 1);
   }
-  void Record(const Eigen::Vector3d& p_S, double range) {
-    float& bin = range_image[Bin(p_S.x(), p_S.y(), p_S.z())];
+  int Column(double x, double y) const {
+    const double azimuth = FastAtan2(y, x);
+    return std::clamp(static_cast<int>((azimuth + M_PI) / azimuth_step), 0, azimuth_bins - 1);
+  }
+  int Bin(double x, double y, double z) const { return Row(x, y, z) * azimuth_bins + Column(x, y); }
+  // Empties the range image: only the bins between the last scan's first and last hold anything.
+  void ClearRangeImage() {
+    if (written_lo <= written_hi) {
+      std::fill(range_image.begin() + written_lo, range_image.begin() + written_hi + 1, kEmpty);
+    }
+    written_lo = static_cast<int>(range_image.size());
+    written_hi = -1;
+  }
+  void Record(int index, double range) {
+    float& bin = range_image[static_cast<std::size_t>(index)];
     const float r = static_cast<float>(range);
     if (bin == kEmpty || r < bin) bin = r;
+    written_lo = std::min(written_lo, index);
+    written_hi = std::max(written_hi, index);
   }
-  // True when the rays around bin `index` all ended beyond `range_needed`.
-  bool SeenThrough(int index, double range_needed) const {
-    const int e0 = index / azimuth_bins, a0 = index % azimuth_bins;
-    if (range_image[index] == kEmpty) return false;
-    for (int de = -1; de <= 1; ++de) {
-      const int e = e0 + de;
-      if (e < 0 || e >= elevation_bins) continue;
-      for (int da = -1; da <= 1; ++da) {
-        const int a = (a0 + da + azimuth_bins) % azimuth_bins;
-        const float r = range_image[e * azimuth_bins + a];
+  void Record(const Eigen::Vector3d& p_S, double range) { Record(Bin(p_S.x(), p_S.y(), p_S.z()), range); }
+  // True when row `e0` may hold a bin of this scan.
+  bool RowWritten(int e0) const {
+    return e0 * azimuth_bins <= written_hi && (e0 + 1) * azimuth_bins > written_lo;
+  }
+  // True when the rays around bin (row e0, column a0) all ended beyond `range_needed`.
+  bool SeenThrough(int e0, int a0, double range_needed) const {
+    if (range_image[e0 * azimuth_bins + a0] == kEmpty) return false;
+    const int a_left = a0 == 0 ? azimuth_bins - 1 : a0 - 1;
+    const int a_right = a0 == azimuth_bins - 1 ? 0 : a0 + 1;
+    for (int e = std::max(e0 - 1, 0); e <= std::min(e0 + 1, elevation_bins - 1); ++e) {
+      const float* row = range_image.data() + static_cast<std::ptrdiff_t>(e) * azimuth_bins;
+      for (const int a : {a_left, a0, a_right}) {
+        const float r = row[a];
         if (r != kEmpty && r <= range_needed) return false;
       }
     }
     return true;
   }
+  // A ray direction's bin, and how far (in radians of direction) it is from the bin's edges.
+  struct DirectionBin {
+    int index = 0;
+    float margin = 0.0f;
+  };
+  DirectionBin BinWithMargin(const Eigen::Vector3d& d) const {
+    const double horizontal = std::sqrt(d.x() * d.x() + d.y() * d.y());
+    const double u = (FastAtan2(d.y(), d.x()) + M_PI) / azimuth_step;
+    const double v = (FastAtan2(-d.z(), horizontal) + 0.5 * M_PI) / elevation_step;
+    const auto to_edge = [](double w) { return std::min(w - std::floor(w), std::ceil(w) - w); };
+    // An azimuth error of e moves the direction by e cos(elevation).
+    const double margin = std::min(to_edge(u) * azimuth_step * horizontal / d.norm(), to_edge(v) * elevation_step);
+    return {Bin(d.x(), d.y(), d.z()), static_cast<float>(margin)};
+  }
+  // The bins of `directions_S`, computed when they differ from the last call's.
+  const std::vector<DirectionBin>& DirectionBins(const std::vector<Eigen::Vector3f>& directions_S) {
+    const bool same = directions_S.size() == cached_directions.size() &&
+                      std::memcmp(directions_S.data(), cached_directions.data(),
+                                  directions_S.size() * sizeof(Eigen::Vector3f)) == 0;
+    if (!same) {
+      cached_directions = directions_S;
+      cached_bins.resize(directions_S.size());
+      for (std::size_t i = 0; i < directions_S.size(); ++i) {
+        cached_bins[i] = BinWithMargin(directions_S[i].cast<double>());
+      }
+    }
+    return cached_bins;
+  }
+  // A node update that counts the leaves it creates (the tree is never pruned: every update is
+  // lazy, so a new node means a new leaf at full depth).
+  const octomap::OcTreeNode* Update(const octomap::OcTreeKey& key, bool occupied) {
+    const std::size_t before = tree.size();
+    const octomap::OcTreeNode* node = tree.updateNode(key, occupied, true);
+    if (tree.size() != before) ++leaves;
+    return node;
+  }
+  // Steps 2-4 of the header, after the range image is built. for_each_return(f) calls f(p_I)
+  // for every return of the scan in order.
+  template <typename ForEachReturn>
+  LocalMapStats CarveInsertAndWindow(const Eigen::Isometry3d& T_IS, ForEachReturn for_each_return);
 
+  const LocalMapParams params;
   mutable octomap::OcTree tree;
   const int azimuth_bins, elevation_bins;
   const double azimuth_step, elevation_step;
   std::vector<float> range_image;
-  std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> hit_keys;
+  int written_lo = 0, written_hi = -1;  // the first and last bin the last scan wrote (none yet)
+  KeySet hit_keys;
   std::vector<octomap::OcTreeKey> scratch_keys;
+  std::vector<Eigen::Vector3f> cached_directions;
+  std::vector<DirectionBin> cached_bins;
+  std::size_t leaves = 0;  // leaves in the tree, kept up to date by Update and the rebuild
   Eigen::Vector3d last_window_center = Eigen::Vector3d::Constant(NAN);
 };
+
+template <typename ForEachReturn>
+LocalMapStats LocalMap::Impl::CarveInsertAndWindow(const Eigen::Isometry3d& T_IS,
+                                                   ForEachReturn for_each_return) {
+  LocalMapStats stats;
+  const Eigen::Vector3d origin = T_IS.translation();
+  const Eigen::Matrix3d R_SI = T_IS.linear().transpose();
+  const double max_range = params.max_range;
+
+  // 2. Carve voxels that rays passed through.
+  scratch_keys.clear();
+  const octomap::point3d lo(origin.x() - max_range, origin.y() - max_range, origin.z() - max_range);
+  const octomap::point3d hi(origin.x() + max_range, origin.y() + max_range, origin.z() + max_range);
+  for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
+    const octomap::point3d c = it.getCoordinate();
+    const Eigen::Vector3d c_S = R_SI * (Eigen::Vector3d(c.x(), c.y(), c.z()) - origin);
+    const double range = c_S.norm();
+    if (range > max_range || range <= params.resolution) continue;
+    const int row = Row(c_S.x(), c_S.y(), c_S.z());
+    if (!RowWritten(row)) continue;  // outside the scan's field of view: its bin is empty
+    if (SeenThrough(row, Column(c_S.x(), c_S.y()), range + params.carve_margin)) {
+      scratch_keys.push_back(it.getKey());
+    }
+  }
+  for (const octomap::OcTreeKey& key : scratch_keys) {
+    const octomap::OcTreeNode* node = Update(key, false);
+    ++stats.carved;
+    if (node != nullptr && !tree.isNodeOccupied(node)) ++stats.deleted;  // freed; dropped at the next rebuild
+  }
+
+  // 3. Hits, one update per distinct voxel.
+  hit_keys.Clear();
+  const double max_range2 = max_range * max_range;
+  octomap::OcTreeKey key;
+  for_each_return([&](const Eigen::Vector3f& p) {
+    if ((p.cast<double>() - origin).squaredNorm() > max_range2) return;
+    if (tree.coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), key)) hit_keys.Insert(key);
+  });
+  for (const octomap::OcTreeKey& hit : hit_keys.keys()) Update(hit, true);
+  stats.inserted = hit_keys.keys().size();
+
+  // 4. The window: whenever the vehicle has moved a quarter of the slack, rebuild the tree from
+  // its occupied leaves within window_radius. (Rebuilding, not OctoMap's deleteNode: in 1.9.7
+  // deleting leaves of a lazily updated tree trips the assertion `children == NULL`.)
+  const double slack = params.window_radius - max_range + params.resolution;
+  if (!(std::isfinite(last_window_center.x())) ||
+      (origin - last_window_center).norm() > 0.25 * slack) {
+    octomap::OcTree kept(params.resolution);
+    const double radius2 = params.window_radius * params.window_radius;
+    std::size_t dropped = 0, kept_leaves = 0;
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      const octomap::point3d c = it.getCoordinate();
+      const bool inside = (Eigen::Vector3d(c.x(), c.y(), c.z()) - origin).squaredNorm() <= radius2;
+      if (inside && tree.isNodeOccupied(*it)) {
+        kept.setNodeValue(it.getKey(), it->getLogOdds(), true);
+        ++kept_leaves;
+      } else {
+        ++dropped;
+      }
+    }
+    tree.swapContent(kept);
+    leaves = kept_leaves;
+    stats.deleted += dropped;
+    last_window_center = origin;
+  }
+  stats.occupied_voxels = leaves;
+  stats.memory_bytes = MemoryBytes(tree, leaves);
+  return stats;
+}
 
 LocalMap::LocalMap(const LocalMapParams& params) : params_(params) {
   params_.Validate();
@@ -107,14 +297,11 @@ LocalMapStats LocalMap::InsertScan(const Eigen::Isometry3d& T_IS,
                                    const std::vector<Eigen::Vector3f>& miss_directions_S,
                                    double miss_range) {
   Impl& m = *impl_;
-  octomap::OcTree& tree = m.tree;
-  LocalMapStats stats;
   const Eigen::Vector3d origin = T_IS.translation();
   const Eigen::Matrix3d R_SI = T_IS.linear().transpose();
-  const double max_range = params_.max_range;
 
   // 1. Range image of this scan.
-  std::fill(m.range_image.begin(), m.range_image.end(), Impl::kEmpty);
+  m.ClearRangeImage();
   for (const Eigen::Vector3f& p : points_I) {
     const Eigen::Vector3d p_S = R_SI * (p.cast<double>() - origin);
     const double range = p_S.norm();
@@ -123,63 +310,53 @@ LocalMapStats LocalMap::InsertScan(const Eigen::Isometry3d& T_IS,
   for (const Eigen::Vector3f& direction : miss_directions_S) {
     m.Record(direction.cast<double>(), miss_range);
   }
+  return m.CarveInsertAndWindow(T_IS, [&](auto&& f) {
+    for (const Eigen::Vector3f& p : points_I) f(p);
+  });
+}
 
-  // 2. Carve voxels that rays passed through.
-  m.scratch_keys.clear();
-  const octomap::point3d lo(origin.x() - max_range, origin.y() - max_range, origin.z() - max_range);
-  const octomap::point3d hi(origin.x() + max_range, origin.y() + max_range, origin.z() + max_range);
-  for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
-    const octomap::point3d c = it.getCoordinate();
-    const Eigen::Vector3d c_S = R_SI * (Eigen::Vector3d(c.x(), c.y(), c.z()) - origin);
-    const double range = c_S.norm();
-    if (range > max_range || range <= params_.resolution) continue;
-    if (m.SeenThrough(m.Bin(c_S.x(), c_S.y(), c_S.z()), range + params_.carve_margin)) {
-      m.scratch_keys.push_back(it.getKey());
-    }
+LocalMapStats LocalMap::InsertScan(const LidarScan& scan, const std::vector<Eigen::Vector3f>& directions_S,
+                                   double miss_range) {
+  if (directions_S.size() != scan.size()) {
+    throw std::invalid_argument("LocalMap::InsertScan: " + std::to_string(directions_S.size()) +
+                                " directions for a scan of " + std::to_string(scan.size()) + " rays");
   }
-  for (const octomap::OcTreeKey& key : m.scratch_keys) {
-    const octomap::OcTreeNode* node = tree.updateNode(key, false, true);
-    ++stats.carved;
-    if (node != nullptr && !tree.isNodeOccupied(node)) ++stats.deleted;  // freed; dropped at the next rebuild
-  }
+  Impl& m = *impl_;
+  const std::vector<Impl::DirectionBin>& bins = m.DirectionBins(directions_S);
+  const Eigen::Vector3d origin = scan.T_IS.translation();
+  const Eigen::Matrix3d R_SI = scan.T_IS.linear().transpose();
+  const double origin_size = origin.lpNorm<Eigen::Infinity>();
 
-  // 3. Hits, one update per distinct voxel.
-  m.hit_keys.clear();
-  const double max_range2 = max_range * max_range;
-  octomap::OcTreeKey key;
-  for (const Eigen::Vector3f& p : points_I) {
-    if ((p.cast<double>() - origin).squaredNorm() > max_range2) continue;
-    if (tree.coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), key)) m.hit_keys.insert(key);
-  }
-  for (const octomap::OcTreeKey& hit : m.hit_keys) tree.updateNode(hit, true, true);
-  stats.inserted = m.hit_keys.size();
-
-  // 4. The window: whenever the vehicle has moved a quarter of the slack, rebuild the tree from
-  // its occupied leaves within window_radius. (Rebuilding, not OctoMap's deleteNode: in 1.9.7
-  // deleting leaves of a lazily updated tree trips the assertion `children == NULL`.)
-  const double slack = params_.window_radius - max_range + params_.resolution;
-  if (!(std::isfinite(m.last_window_center.x())) ||
-      (origin - m.last_window_center).norm() > 0.25 * slack) {
-    octomap::OcTree kept(params_.resolution);
-    const double radius2 = params_.window_radius * params_.window_radius;
-    std::size_t dropped = 0;
-    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-      const octomap::point3d c = it.getCoordinate();
-      const bool inside = (Eigen::Vector3d(c.x(), c.y(), c.z()) - origin).squaredNorm() <= radius2;
-      if (inside && tree.isNodeOccupied(*it)) {
-        kept.setNodeValue(it.getKey(), it->getLogOdds(), true);
+  // 1. Range image of this scan, from the cached bins. The other overload bins a return by its
+  // point brought back into the sensor frame, which float rounding of points_I moves off the
+  // ray's direction by at most ~1e-7 (|o| + |p|) / range + 4e-7 rad (o, p: the origin and the
+  // point, in the world frame). A return closer than 4x that to its bin's edge is binned the
+  // other overload's way, so both give the same range image. The range is |p - o| (there
+  // |R_SI (p - o)|, equal to 1e-16 relative).
+  m.ClearRangeImage();
+  const std::size_t n = scan.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const ReturnStatus status = scan.status[i];
+    if (HasReturn(status)) {
+      const Eigen::Vector3f& p = scan.points_I[i];
+      const Eigen::Vector3d offset = p.cast<double>() - origin;
+      const double range = offset.norm();
+      if (!(range > 0.0)) continue;
+      const double rounding = 1.2e-7 * (origin_size + p.lpNorm<Eigen::Infinity>()) / range + 4e-7;
+      if (bins[i].margin > 4.0 * rounding) {
+        m.Record(bins[i].index, range);
       } else {
-        ++dropped;
+        m.Record(Eigen::Vector3d(R_SI * offset), range);
       }
+    } else if (status == ReturnStatus::kMiss) {
+      m.Record(bins[i].index, miss_range);
     }
-    tree.swapContent(kept);
-    stats.deleted += dropped;
-    m.last_window_center = origin;
   }
-  const LocalMapStats totals = Stats();
-  stats.occupied_voxels = totals.occupied_voxels;
-  stats.memory_bytes = totals.memory_bytes;
-  return stats;
+  return m.CarveInsertAndWindow(scan.T_IS, [&](auto&& f) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (HasReturn(scan.status[i])) f(scan.points_I[i]);
+    }
+  });
 }
 
 std::vector<Eigen::Vector3d> LocalMap::OccupiedVoxels(const Eigen::Vector3d& center,
@@ -203,8 +380,8 @@ bool LocalMap::IsOccupied(const Eigen::Vector3d& p) const {
 
 LocalMapStats LocalMap::Stats() const {
   LocalMapStats stats;
-  stats.occupied_voxels = impl_->tree.getNumLeafNodes();
-  stats.memory_bytes = impl_->tree.memoryUsage();
+  stats.occupied_voxels = impl_->tree.getNumLeafNodes();  // a walk of the whole tree
+  stats.memory_bytes = impl_->tree.memoryUsage();         // another
   return stats;
 }
 

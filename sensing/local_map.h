@@ -25,6 +25,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "sensing/lidar.h"
+
 namespace hoverguard {
 
 struct LocalMapParams {
@@ -38,7 +40,8 @@ struct LocalMapParams {
 };
 
 struct LocalMapStats {
-  std::size_t occupied_voxels = 0;  // leaves in the tree
+  std::size_t occupied_voxels = 0;  // leaves in the tree (voxels freed by carving included until
+                                    // the next window rebuild drops them)
   std::size_t inserted = 0;         // distinct voxels hit by the last scan
   std::size_t carved = 0;           // voxels given a miss by the last scan
   std::size_t deleted = 0;          // voxels freed by carving or dropped from the window
@@ -58,11 +61,24 @@ class LocalMap {
   LocalMapStats InsertScan(const Eigen::Isometry3d& T_IS, const std::vector<Eigen::Vector3f>& points_I,
                            const std::vector<Eigen::Vector3f>& miss_directions_S = {},
                            double miss_range = 0.0);
+  // The same update from a lidar scan in its own per-ray layout, `directions_S` being the lidar's
+  // (Lidar::directions_S(), scan.size() of them): rays with a return (HasReturn) are hits at
+  // scan.points_I[i] (from scan.T_IS); kMiss rays are free space up to `miss_range`; the other
+  // statuses are no evidence. The same map as the overload above given the returns' points_I and
+  // the kMiss directions, but cheaper: a ray's range-image bin depends on its sensor-frame
+  // direction only, so the bins are computed once and cached until the directions change
+  // (compared byte for byte every scan); a return within float rounding of its bin's edge is binned
+  // from its point, as the overload above does. Throws std::invalid_argument when
+  // directions_S.size() != scan.size().
+  LocalMapStats InsertScan(const LidarScan& scan, const std::vector<Eigen::Vector3f>& directions_S,
+                           double miss_range);
 
   // Centres of occupied voxels within `radius` of `center_I`.
   std::vector<Eigen::Vector3d> OccupiedVoxels(const Eigen::Vector3d& center_I, double radius) const;
   bool IsOccupied(const Eigen::Vector3d& p_I) const;
 
+  // occupied_voxels and memory_bytes, recounted over the whole tree (InsertScan's returned
+  // figures, kept up to date incrementally, are the same).
   LocalMapStats Stats() const;
   // Writes the map as an OctoMap binary tree (.bt) for octovis. Throws std::runtime_error
   // naming the path when it cannot be written.

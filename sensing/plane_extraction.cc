@@ -108,6 +108,7 @@ const char* SurfaceKindName(SurfaceKind kind) {
 void PlaneExtractionParams::Validate(const std::string& path) const {
   RequirePositive(path + ".d_star", d_star);
   RequireNonNegative(path + ".range_margin", range_margin);
+  RequireNonNegative(path + ".foot_tolerance", foot_tolerance);
   if (clustering != ClusteringMethod::kVoxelGrid && clustering != ClusteringMethod::kPclEuclidean) {
     throw std::invalid_argument(path + ".clustering = " + std::to_string(static_cast<int>(clustering)) +
                                 ": must be kVoxelGrid or kPclEuclidean");
@@ -145,6 +146,9 @@ void PlaneExtractionParams::Validate(const std::string& path) const {
   }
   RequireInRange(path + ".axis_refine_angle_deg", axis_refine_angle_deg, 0.0, 90.0);
   RequireFinite(path + ".core_bias", core_bias);
+  RequirePositive(path + ".edge_min_face_width", edge_min_face_width);
+  RequireNonNegative(path + ".edge_max_curvature", edge_max_curvature);
+  RequireInRange(path + ".edge_min_angle_deg", edge_min_angle_deg, 0.0, 90.0);
   RequireNonNegative(path + ".explain_offset", explain_offset);
   RequireNonNegative(path + ".explain_radius", explain_radius);
   RequireInRange(path + ".explain_angle_deg", explain_angle_deg, 0.0, 45.0);
@@ -608,6 +612,196 @@ struct PlaneExtractor::Impl {
     return (e[0] * u + e[1] * v).normalized();
   }
 
+  // One face of an edge: its plane (n toward the vehicle, <x, n> = c on it), and the flatness
+  // and width of its points across the edge.
+  struct Face {
+    Eigen::Vector3d n = Eigen::Vector3d::UnitX(), mean = Eigen::Vector3d::Zero();
+    double c = 0.0, rms = 0.0, curvature = 0.0, width = 0.0;
+  };
+  struct SidePoint {
+    double s, h;  // across the edge and toward the vehicle, from the core's mean
+    int i;
+  };
+  std::vector<SidePoint> side_scratch;
+  std::vector<int> face_scratch[2];
+  std::vector<double> prefix_scratch;
+
+  // The PCA plane of pts, oriented toward the vehicle.
+  Face FitFace(const std::vector<int>& pts) {
+    Face f;
+    const Pca pca = ComputePca(pts);
+    f.n = pca.axes.col(0);
+    if (f.n.dot(pca.mean) > 0.0) f.n = -f.n;
+    f.mean = pca.mean;
+    f.c = f.n.dot(pca.mean);
+    f.rms = std::sqrt(pca.values[0]);
+    return f;
+  }
+
+  // A face's curvature across the edge direction e (its points' w = c0 + c1 u + c2 u^2 in its
+  // plane's frame, u across the edge, w along the normal: curvature 2 c2, a trunk's 1/R) and the
+  // width of its points along u.
+  void FaceShape(const std::vector<int>& pts, const Eigen::Vector3d& e, Face* f) const {
+    const Eigen::Vector3d l = e.cross(f->n).normalized();
+    Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int i : pts) {
+      const Eigen::Vector3d x = Point(i) - f->mean;
+      const double u = x.dot(l), w = x.dot(f->n);
+      lo = std::min(lo, u);
+      hi = std::max(hi, u);
+      const Eigen::Vector3d row(1.0, u, u * u);
+      AtA.selfadjointView<Eigen::Lower>().rankUpdate(row);
+      Atb += row * w;
+    }
+    AtA = AtA.selfadjointView<Eigen::Lower>();
+    AtA.diagonal().array() += 1e-9;
+    f->curvature = 2.0 * AtA.ldlt().solve(Atb)[2];
+    f->width = hi - lo;
+  }
+
+  // A box's edge (step 4): the points pts around a curved contact split into two flat faces
+  // meeting at a convex edge along (about) the axis a. q is the core's mean, n0 the tangent
+  // plane's normal from it (perpendicular to a). On success, sets the plane to the tangent plane
+  // at the closest point to the vehicle of the wedge the two faces' planes bound, and returns true.
+  bool EdgeFit(const std::vector<int>& pts, const Eigen::Vector3d& a, const Eigen::Vector3d& q,
+               const Eigen::Vector3d& n0, LocalPlane* plane) {
+    const PlaneExtractionParams& P = params;
+    const int N = static_cast<int>(pts.size());
+    const int min_side = P.min_fit_points;
+    if (N < 2 * min_side) return false;
+    // The cross-section perpendicular to the axis: (s, h) of at most ~kSplitPoints of the points
+    // (the split only seeds the faces' fits, which take them all), sorted by s.
+    constexpr int kSplitPoints = 128;
+    const Eigen::Vector3d es = a.cross(n0).normalized();
+    std::vector<SidePoint>& sp = side_scratch;
+    sp.clear();
+    const int stride = (N + kSplitPoints - 1) / kSplitPoints;
+    for (int k = 0; k < N; k += stride) {
+      const Eigen::Vector3d x = Point(pts[k]) - q;
+      sp.push_back({x.dot(es), x.dot(n0), pts[k]});
+    }
+    std::sort(sp.begin(), sp.end(), [](const SidePoint& l, const SidePoint& r) { return l.s < r.s; });
+    const int M = static_cast<int>(sp.size());
+    if (M < 2 * min_side) return false;
+    // Prefix sums of s, h, s^2, s h, h^2, so that each split of the sorted points into two runs
+    // costs O(1): the split whose two total-least-squares lines leave the least residual.
+    std::vector<double>& ps = prefix_scratch;
+    ps.assign(5 * (M + 1), 0.0);
+    for (int k = 0; k < M; ++k) {
+      const double s = sp[k].s, h = sp[k].h;
+      const double* prev = &ps[5 * k];
+      double* cur = &ps[5 * (k + 1)];
+      cur[0] = prev[0] + s;
+      cur[1] = prev[1] + h;
+      cur[2] = prev[2] + s * s;
+      cur[3] = prev[3] + s * h;
+      cur[4] = prev[4] + h * h;
+    }
+    // The covariance (sxx, sxy, syy) of the run [lo, hi).
+    const auto covariance = [&](int lo, int hi, double* cov) {
+      const double m = hi - lo;
+      const double* A = &ps[5 * lo];
+      const double* B = &ps[5 * hi];
+      const double ms = (B[0] - A[0]) / m, mh = (B[1] - A[1]) / m;
+      cov[0] = (B[2] - A[2]) / m - ms * ms;
+      cov[1] = (B[3] - A[3]) / m - ms * mh;
+      cov[2] = (B[4] - A[4]) / m - mh * mh;
+    };
+    const auto residual = [&](int lo, int hi) {
+      double cov[3];
+      covariance(lo, hi, cov);
+      const double half = 0.5 * (cov[0] - cov[2]);
+      return (hi - lo) * (0.5 * (cov[0] + cov[2]) - std::sqrt(half * half + cov[1] * cov[1]));
+    };
+    // The extent of the run [lo, hi) along its line.
+    const auto width = [&](int lo, int hi) {
+      double cov[3];
+      covariance(lo, hi, cov);
+      const double theta = 0.5 * std::atan2(2.0 * cov[1], cov[0] - cov[2]);
+      const double cs = std::cos(theta), sn = std::sin(theta);
+      double wlo = std::numeric_limits<double>::infinity(), whi = -wlo;
+      for (int k = lo; k < hi; ++k) {
+        const double t = cs * sp[k].s + sn * sp[k].h;
+        wlo = std::min(wlo, t);
+        whi = std::max(whi, t);
+      }
+      return whi - wlo;
+    };
+    // Every step-th split, then each one around the best (the reassignment below refines it).
+    int split = -1;
+    double least = std::numeric_limits<double>::infinity();
+    const auto scan = [&](int from, int to, int step) {
+      for (int k = std::max(from, min_side); k <= std::min(to, M - min_side); k += step) {
+        const double r = residual(0, k) + residual(k, M);
+        if (r < least) {
+          least = r;
+          split = k;
+        }
+      }
+    };
+    const int step = std::max(1, M / 48);
+    scan(min_side, M - min_side, step);
+    if (split < 0) return false;
+    if (step > 1) scan(split - step + 1, split + step - 1, 1);
+    // A trunk's halves are narrower than faces of edge_min_face_width: most trunks stop here,
+    // before any 3-D fit (the reassignment below moves a few points, hence the slack).
+    if (!(std::min(width(0, split), width(split, M)) >= 0.8 * P.edge_min_face_width)) return false;
+    // The two faces in 3-D: PCA of each run, then each point to the nearer plane (the split by s
+    // mixes the faces near the edge when one is seen at grazing incidence), twice.
+    std::vector<int>& A = face_scratch[0];
+    std::vector<int>& B = face_scratch[1];
+    A.clear();
+    B.clear();
+    for (int k = 0; k < M; ++k) (k < split ? A : B).push_back(sp[k].i);
+    Face fa, fb;
+    for (int iter = 0;; ++iter) {
+      if (static_cast<int>(A.size()) < min_side || static_cast<int>(B.size()) < min_side) return false;
+      fa = FitFace(A);
+      fb = FitFace(B);
+      if (iter == 2) break;
+      A.clear();
+      B.clear();
+      for (int i : pts) {
+        const Eigen::Vector3d x = Point(i);
+        (std::abs(fa.n.dot(x) - fa.c) <= std::abs(fb.n.dot(x) - fb.c) ? A : B).push_back(i);
+      }
+    }
+    if (!(fa.rms <= P.planar_rms_max && fb.rms <= P.planar_rms_max)) return false;
+    const double angle = AngleBetween(fa.n, fb.n);
+    if (!(angle >= P.edge_min_angle_deg * kDegToRad && angle <= M_PI - P.edge_min_angle_deg * kDegToRad)) {
+      return false;
+    }
+    // Convex: each face lies behind the other's plane.
+    if (!(fb.n.dot(fa.mean) < fb.c && fa.n.dot(fb.mean) < fa.c)) return false;
+    const Eigen::Vector3d e = fa.n.cross(fb.n).normalized();
+    FaceShape(A, e, &fa);
+    FaceShape(B, e, &fb);
+    if (!(std::min(fa.width, fb.width) >= P.edge_min_face_width)) return false;
+    if (!(std::max(std::abs(fa.curvature), std::abs(fb.curvature)) <= P.edge_max_curvature)) return false;
+    // The closest point to the vehicle (the origin) of the wedge <x, n_a> <= c_a, <x, n_b> <= c_b:
+    // the foot on a face when it lies behind the other face's plane, else the edge line's point.
+    if (!(fa.c < 0.0 || fb.c < 0.0)) return false;  // the vehicle inside the wedge
+    Eigen::Vector3d x;
+    if (fa.c < 0.0 && fb.n.dot(fa.c * fa.n) <= fb.c) {
+      x = fa.c * fa.n;
+    } else if (fb.c < 0.0 && fa.n.dot(fb.c * fb.n) <= fa.c) {
+      x = fb.c * fb.n;
+    } else {
+      const double g = fa.n.dot(fb.n), det = 1.0 - g * g;
+      x = ((fa.c - g * fb.c) * fa.n + (fb.c - g * fa.c) * fb.n) / det;
+    }
+    const double d = x.norm();
+    if (!(d > 1e-6)) return false;
+    plane->kind = SurfaceKind::kCurved;
+    plane->n = -x / d;
+    plane->c_rel = -d;
+    plane->contact = x;
+    plane->support.clear();
+    return true;
+  }
+
   // The tangent plane at the closest point of a curved or non-smooth surface, from the core.
   LocalPlane Tangent(const std::vector<int>& ball, double r0, const Pca* pca, LocalPlane* plane) {
     const PlaneExtractionParams& P = params;
@@ -627,10 +821,12 @@ struct PlaneExtractor::Impl {
       // The axis from a ball axis_refine_scale (2) x as large (on the same obstacle): the
       // generator's direction from a 1 m ball errs by 2-4 deg, which tilts the normal by as much.
       Eigen::Vector3d a = Axis(ball, *pca);
+      const std::vector<int>* edge_points = &ball;  // the larger ball when there is one
       if (axis_seed >= 0 && P.axis_refine_scale > 1.0) {
         std::vector<int>& big = axis_scratch;
         Neighbourhood(axis_seed, P.axis_refine_scale * axis_radius, &big);
         if (big.size() > ball.size()) {
+          edge_points = &big;
           const Pca pb = ComputePca(big);
           const Eigen::Vector3d ab = Axis(big, pb);
           // Only a refinement: a box's edge seen with both faces in the larger ball may give
@@ -644,6 +840,8 @@ struct PlaneExtractor::Impl {
       axis_seed = -1;
       const Eigen::Vector3d np = n - n.dot(a) * a;
       if (np.norm() > 0.5) n = np.normalized();
+      // A box's edge: the tangent plane from its two faces' planes instead (see EdgeFit).
+      if (P.edge_fit && a.squaredNorm() > 0.5 && EdgeFit(*edge_points, a, q, n, plane)) return *plane;
     }
     double d = 0.0;
     for (int i : core) d -= n.dot(Point(i));
@@ -804,8 +1002,26 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
   impl.Merge(&planes);
   impl.DropCurvedOnPlanar(&planes);
   const double d_report = P.d_star + P.range_margin;
-  for (const LocalPlane& pl : planes) {
-    if (!pl.alive || !(pl.Distance() <= d_report) || !pl.n.allFinite()) continue;
+  for (LocalPlane& pl : planes) {
+    if (!pl.alive || !pl.n.allFinite()) continue;
+    // 8. A planar patch whose plane's foot (the vehicle's projection) falls outside its support
+    // box — a wall seen past its end, round a corner — gives the tangent plane at the box's
+    // closest point instead: the box holds the patch, so the patch lies behind that plane
+    // (projection onto a convex set), and the wall's infinite plane, which there cuts through
+    // free space next to the vehicle, is not used.
+    if (pl.kind == SurfaceKind::kPlanar) {
+      const Eigen::Vector3d foot = -pl.Distance() * pl.n;  // relative to the vehicle at 0
+      const Eigen::Vector3d slack = Eigen::Vector3d::Constant(P.foot_tolerance);
+      const bool inside = (foot.array() >= (pl.box_min - slack).array()).all() &&
+                          (foot.array() <= (pl.box_max + slack).array()).all();
+      const Eigen::Vector3d q = Eigen::Vector3d::Zero().cwiseMax(pl.box_min).cwiseMin(pl.box_max);
+      if (!inside && q.norm() > 1e-6) {
+        pl.n = -q.normalized();
+        pl.c_rel = pl.n.dot(q);
+        pl.contact = q;
+      }
+    }
+    if (!(pl.Distance() <= d_report)) continue;
     ExtractedPlane out;
     out.plane.id = 0;
     out.plane.n_I = pl.n;

@@ -44,6 +44,21 @@
 //       c = <p, n> - d. The axis is refined from a ball axis_refine_scale (2) x as large when
 //       that agrees within axis_refine_angle_deg (5 deg): a thin trunk's generator from few
 //       rings errs by 2-4 deg.
+//       A box's edge (edge_fit): when that larger ball's points, seen across the axis, split into
+//       two runs (the split of least total-least-squares residual of two lines, then each point to
+//       the nearer of the runs' PCA planes, twice) that are two flat faces (each RMS <=
+//       planar_rms_max, >= edge_min_face_width wide across the edge with a curvature across it <=
+//       edge_max_curvature, normals differing by edge_min_angle_deg to 180 deg minus that, each
+//       behind the other's plane (convex)), the plane is instead the tangent plane at the closest
+//       point of the wedge the two faces' planes bound: the face's plane when the vehicle's foot on
+//       it lies behind the other face's plane, else n = (p - q)/|p - q|, d = |p - q| with q the
+//       closest point of the edge line (the planes' intersection; the wedge contains the box, so it
+//       is never farther than the box). Its normal comes from hundreds of points instead of the
+//       core's mean (which, near the face boundary of the edge region, spreads along the face seen
+//       head-on and tilts the normal by 3-4 deg) and the quadric's axis (which, from a few rings,
+//       or slanted rings with a tilted sensor, tilts it vertically by several degrees). A trunk's
+//       halves fail it: each is at most ~0.7 R wide and curved by 1/R (tests: no trunk is ever
+//       taken for an edge).
 //  5. Coplanar planar patches (of one obstacle, or of several, or pieces of a wall split by an
 //     opening) are merged when their normals differ by <= merge_angle_deg, their offsets by
 //     <= merge_offset and their supports' bounding boxes come within merge_max_gap; the merged
@@ -53,20 +68,25 @@
 //     dropped: facing a window, the rim's sliver of rings is nearer than any candidate of the
 //     wall proper and reads curved.
 //  7. Planes with d > d_star + range_margin are dropped.
+//  8. A planar plane whose foot (the vehicle's projection onto it) lies outside its support box
+//     (the bounding box of its points, widened by foot_tolerance) is replaced by the tangent plane
+//     at the box's closest point q: n = (p - q)/|p - q|, d = |p - q|. Round a corridor's corner
+//     the next leg's wall, extended as an infinite plane, passes right beside the vehicle (d ->
+//     0.1 m, sigma -> hundreds of m/s, measured); its support box does not, and holds the wall.
 //
 // A box corner gives the tangent plane at its closest point: the face's plane when the vehicle
 // faces a face (only that face is then visible), the plane through the edge (or vertex)
 // perpendicular to the direction from it to the vehicle when the vehicle is in the edge (vertex)
-// region. Why it is safe: for a convex obstacle K with closest point q to the vehicle p, every
-// x in K satisfies <x - q, p - q> <= 0 (projection onto a convex set), so K lies behind the
-// plane, d equals the true distance at p, and from any other position in front of the plane the
-// plane's distance never exceeds the true clearance: between updates the law only errs on the
-// safe side. It is also continuous in p (the plane rotates with the vehicle around the edge;
-// the "nearest face" choice jumps by 90 deg at the diagonal, which resets a sigma filter), and
-// the face plane, which extends beyond the box, never reports d -> 0 when the vehicle only flies
-// past the box's side. A planar patch's plane is used even where the vehicle's foot falls
-// outside the patch (a window opening: the wall stays one plane; flying through the window is
-// refused, conservatively).
+// region (an edge from its two faces' planes, step 4; a vertex from the core). Why it is safe: for
+// a convex obstacle K with closest point q to the vehicle p, every x in K satisfies <x - q, p - q>
+// <= 0 (projection onto a convex set), so K lies behind the plane, d equals the true distance at p,
+// and from any other position in front of the plane the plane's distance never exceeds the true
+// clearance: between updates the law only errs on the safe side. It is also continuous in p (the
+// plane rotates with the vehicle around the edge; the "nearest face" choice jumps by 90 deg at the
+// diagonal, which resets a sigma filter), and the face plane, which extends beyond the box, never
+// reports d -> 0 when the vehicle only flies past the box's side. A planar patch's plane is used
+// even where the vehicle's foot falls outside the patch (a window opening: the wall stays one
+// plane; flying through the window is refused, conservatively).
 
 #include <cstddef>
 #include <memory>
@@ -87,6 +107,7 @@ enum class ClusteringMethod {
 struct PlaneExtractionParams {
   double d_star = 10.0;       // [m] > 0: chi's threshold (eq. (13)); farther planes do nothing
   double range_margin = 1.0;  // [m] >= 0: planes are reported while d <= d_star + range_margin
+  double foot_tolerance = 0.1;  // [m] >= 0: step 8's widening of a planar support box
   ClusteringMethod clustering = ClusteringMethod::kVoxelGrid;
   double cluster_cell = 0.4;  // [m] > 0: grid edge; bridges lidar ring gaps (0.35 m at 10 m for 2 deg)
   int min_cluster_points = 3;  // >= 1: smaller components are noise
@@ -116,6 +137,14 @@ struct PlaneExtractionParams {
                                       // fit radius (1: never) ...
   double axis_refine_angle_deg = 5.0; // [deg] in [0, 90]: ... and used when within this of the first
   double core_bias = 0.0;          // [m]: subtracted from the core's mean depth (see the .cc)
+  // A box's edge (step 4): a curved contact whose neighbourhood splits into two flat faces.
+  bool edge_fit = true;               // false: the core's tangent plane only
+  double edge_min_face_width = 0.5;   // [m] > 0: each face's extent across the edge (a trunk's
+                                      // half is at most ~0.7 R wide)
+  double edge_max_curvature = 0.5;    // [1/m] >= 0: each face's curvature across the edge (a
+                                      // trunk's is 1/R; a box face's measures <= 0.3)
+  double edge_min_angle_deg = 30.0;   // [deg] in [0, 90]: the faces' normals differ by at least
+                                      // this and at most 180 deg minus this
   double explain_offset = 0.15;    // [m] >= 0: candidates this close to an accepted plane are its
   double explain_radius = 2.0;     // [m] >= 0: ... for a curved plane, within this of its contact
   double explain_angle_deg = 3.0;  // [deg] in [0, 45]: ... for a planar one, plus tan(this) x the

@@ -7,6 +7,7 @@ add_library(hoverguard_mission
   lidar_perception.cc
   mission_runner.cc
   mission_report.cc
+  mission_variation.cc
 )
 target_include_directories(hoverguard_mission PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_mission

@@ -32,14 +32,9 @@ PerceptionUpdate LidarPerception::Update(double t, const Eigen::Vector3d& p_IB,
   update.time = t;
   const Clock::time_point t0 = Clock::now();
   lidar_.Scan(scene_, p_IB, q_IB, t, rng_, &scan_);
-  scan_.CopyReturnPoints(true, &points_I_);
-  misses_S_.clear();
-  const std::vector<Eigen::Vector3f>& directions = lidar_.directions_S();
-  for (std::size_t i = 0; i < scan_.size(); ++i) {
-    if (scan_.status[i] == ReturnStatus::kMiss) misses_S_.push_back(directions[i]);
-  }
   const Clock::time_point t1 = Clock::now();
-  map_.InsertScan(scan_.T_IS, points_I_, misses_S_, lidar_.config().max_range);
+  // The rays that returned nothing within the lidar's range are free space up to it.
+  map_.InsertScan(scan_, lidar_.directions_S(), lidar_.config().max_range);
   const Clock::time_point t2 = Clock::now();
   const PlaneExtractionResult extraction =
       extractor_.Extract(map_.OccupiedVoxels(p_IB, extractor_.CropRadius()), p_IB);
@@ -56,7 +51,7 @@ PerceptionUpdate LidarPerception::Update(double t, const Eigen::Vector3d& p_IB,
     }
     update.contacts_I.push_back(contact);
   }
-  update.returns = points_I_.size();
+  update.returns = scan_.return_count;
   update.lidar_ms = Ms(t0, t1);
   update.map_ms = Ms(t1, t2);
   update.planes_ms = Ms(t2, t3);

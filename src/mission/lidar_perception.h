@@ -42,7 +42,6 @@ class LidarPerception {
   PlaneTrackerState tracker_state_;
   std::mt19937_64 rng_;
   LidarScan scan_;
-  std::vector<Eigen::Vector3f> points_I_, misses_S_;
 };
 
 }  // namespace hoverguard

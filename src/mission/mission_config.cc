@@ -91,6 +91,7 @@ void MissionConfig::Validate(const std::string& path) const {
                                 ": more than 1e9 dynamics steps");
   }
   validation.Validate(path + ".validation");
+  batch.Validate(path + ".batch");
 }
 
 BrakingEnvelopeParams ResolveBrakingEnvelope(const MissionConfig& mission) {

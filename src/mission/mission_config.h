@@ -5,7 +5,9 @@
 // mission_loader.h. Validate() checks everything a run relies on, naming the field.
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -93,6 +95,34 @@ struct ValidationConfig {
   void Validate(const std::string& path) const;
 };
 
+// What a batch varies between runs (the mission file's `batch:` section); mission_variation.h
+// makes run i's mission from it.
+struct UniformRange {
+  bool enabled = false;
+  double min = 0.0, max = 0.0;  // min <= max, finite
+};
+
+struct UniformBox {
+  bool enabled = false;
+  Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();  // per axis
+};
+
+struct MissionVariation {
+  bool world_seed = false;     // world generators reseeded per run: DeriveSeed(run_seed, 10)
+  UniformBox start_position;   // [m] NED
+  UniformRange start_yaw_deg;  // [deg]
+  UniformBox goal_position;    // [m] NED (a careless pilot's goal follows it)
+  UniformRange pilot_speed;    // [m/s] >= 0
+  UniformBox wind;             // [m/s] NED
+  UniformRange lidar_range_sigma;        // [m] >= 0
+  UniformRange lidar_dropout_probability;  // in [0, 1]
+  // Empty: the mission's mode for every run; else run i flies perception_modes[i % size].
+  std::vector<PerceptionMode> perception_modes;
+  bool Any() const;
+  // Throws std::invalid_argument naming "batch.<field>" for min > max or out-of-range values.
+  void Validate(const std::string& path = "batch") const;
+};
+
 struct MissionConfig {
   std::string name = "mission";
   std::string world_file;  // resolved path of the world file (required)
@@ -104,8 +134,11 @@ struct MissionConfig {
   StartPose start;
   GoalConfig goal;
   ValidationConfig validation;
+  MissionVariation batch;  // used by batches only
   double duration = 60.0;  // [s] > 0
   std::uint64_t seed = 1;  // sensor noise and the random pilot derive their streams from it
+  // When set, replaces the world file's seed (its generators' worlds change); batches set it.
+  std::optional<std::uint64_t> world_seed;
 
   // Actuator limits on, controller at 500 Hz (decimation 2 of the 1 kHz dynamics), 50 Hz log.
   static FlightStackConfig MissionFlightStack();

@@ -73,6 +73,7 @@ const std::pair<const char*, const char*> kPathMap[] = {
     {"mission.pilot.profile_v", "pilot.profile"},
     {"mission.validation", "validation"},
     {"mission.validation.shape", "vehicle.shape"},
+    {"mission.batch", "batch"},
 };
 
 bool IsPathChar(char c) {
@@ -510,6 +511,47 @@ void ReadPilot(MapReader& top, MissionConfig& m, const std::optional<YAML::Node>
   }
 }
 
+// `batch:` — what a batch varies between runs (mission_variation.h); unknown fields refused.
+void ReadBatch(MapReader& top, MissionVariation& v) {
+  Section(top, "batch", [&](MapReader& r) {
+    v.world_seed = Bool(r, "world_seed", v.world_seed);
+    auto range = [&](const std::string& key, UniformRange& out, Sign sign) {
+      Section(r, key, [&](MapReader& b) {
+        out.enabled = true;
+        out.min = Number(b, "min", out.min, sign);
+        out.max = Number(b, "max", out.min, sign);
+      });
+    };
+    auto box = [&](const std::string& key, UniformBox& out) {
+      Section(r, key, [&](MapReader& b) {
+        out.enabled = true;
+        out.min = Vector<3>(b, "min", out.min);
+        out.max = Vector<3>(b, "max", out.min);
+      });
+    };
+    box("start_position", v.start_position);
+    range("start_yaw", v.start_yaw_deg, Sign::kAny);
+    box("goal_position", v.goal_position);
+    range("pilot_speed", v.pilot_speed, Sign::kNonNegative);
+    box("wind", v.wind);
+    range("lidar_range_sigma", v.lidar_range_sigma, Sign::kNonNegative);
+    range("lidar_dropout", v.lidar_dropout_probability, Sign::kNonNegative);
+    if (const auto modes = r.Take("perception")) {
+      const std::string field = r.Field("perception");
+      if (!modes->IsSequence() || modes->size() == 0) {
+        r.ctx().FailValue(*modes, field, "expected a non-empty sequence of lidar, oracle");
+      }
+      for (std::size_t i = 0; i < modes->size(); ++i) {
+        const YAML::Node item = (*modes)[i];
+        const std::string item_field = field + "[" + std::to_string(i) + "]";
+        const std::string text = String(r.ctx(), item, item_field);
+        v.perception_modes.push_back(
+            r.ctx().Checked(item, [&] { return ParsePerceptionMode(item_field, text); }));
+      }
+    }
+  });
+}
+
 MissionConfig ReadMission(const Context& ctx, const YAML::Node& root, const std::string& source,
                           const std::string& base_dir) {
   MissionConfig m;
@@ -536,6 +578,7 @@ MissionConfig ReadMission(const Context& ctx, const YAML::Node& root, const std:
   ReadAvoidance(top, m.avoidance);
   ReadPerception(top, m.perception);
   ReadPilot(top, m, goal_node, base_dir);
+  ReadBatch(top, m.batch);
   Section(top, "validation", [&](MapReader& r) {
     ValidationConfig& v = m.validation;
     v.swept = Bool(r, "swept", v.swept);

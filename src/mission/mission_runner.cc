@@ -18,7 +18,7 @@
 #include "src/mission/lidar_perception.h"
 #include "src/mission/oracle_perception.h"
 #include "src/vehicle/actuator_limits.h"
-#include "src/vehicle/external_force.h"
+#include "src/vehicle/controller_input.h"
 #include "src/vehicle/rigid_body_dynamics.h"
 #include "src/world/generators.h"
 
@@ -231,17 +231,8 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
       const MultiPlaneAvoidanceOutput avoid = avoidance.Evaluate(
           avoidance_state, ReferenceFilter::Output(reference_state), body.p_I, xdot, xddot,
           measurement);  // eq. (10) summed over planes
-      VelocityControllerInput in;
-      in.q_IB = body.q_IB;
-      in.xdot_I = xdot;
-      in.reference = avoid.reference;
-      if (stack.use_true_external_force) {
-        in.F_e_I = ExternalForce(stack.vehicle, body.q_IB, xdot, wind);
-        in.F_e_dot_I = ExternalForceRate(stack.vehicle, body.q_IB, body.w_B, xdot, xddot, wind);
-      } else {
-        in.F_e_I = observer_state.F_hat;
-        in.F_e_dot_I = observer_state.F_dot_hat;
-      }
+      const VelocityControllerInput in =
+          ControllerInput(stack, body, xddot, observer_state, avoid.reference);
       const VelocityControllerOutput command = controller.Compute(controller_state, in);
       const SaturatedCommand applied =
           ApplyActuatorLimits(stack.vehicle.limits, command.thrust, command.omega_d_B);

@@ -8,7 +8,7 @@
 #include "control/parameter_checks.h"
 #include "control/reference_modification.h"
 #include "src/vehicle/actuator_limits.h"
-#include "src/vehicle/external_force.h"
+#include "src/vehicle/controller_input.h"
 #include "src/vehicle/rigid_body_dynamics.h"
 
 namespace hoverguard {
@@ -109,17 +109,8 @@ WallSimulationResult RunWallSimulation(const WallScenario& scenario,
       const VelocityReference reference = ModifyReference(
           ReferenceFilter::Output(reference_state), {AvoidanceTerm{wall.n_I, sigma}});  // (10)
 
-      VelocityControllerInput in;
-      in.q_IB = body.q_IB;
-      in.xdot_I = xdot;
-      in.reference = reference;
-      if (stack.use_true_external_force) {
-        in.F_e_I = ExternalForce(stack.vehicle, body.q_IB, xdot, wind);
-        in.F_e_dot_I = ExternalForceRate(stack.vehicle, body.q_IB, body.w_B, xdot, xddot, wind);
-      } else {
-        in.F_e_I = observer_state.F_hat;
-        in.F_e_dot_I = observer_state.F_dot_hat;
-      }
+      const VelocityControllerInput in =
+          ControllerInput(stack, body, xddot, observer_state, reference);
       const VelocityControllerOutput command = controller.Compute(controller_state, in);
       const SaturatedCommand applied =
           ApplyActuatorLimits(stack.vehicle.limits, command.thrust, command.omega_d_B);

@@ -5,6 +5,7 @@ add_library(hoverguard_vehicle
   actuator_limits.cc
   rigid_body_dynamics.cc
   flight_stack_config.cc
+  controller_input.cc
 )
 target_include_directories(hoverguard_vehicle PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_vehicle PUBLIC hoverguard_control Eigen3::Eigen)

@@ -293,7 +293,8 @@ WorldLoadError::WorldLoadError(const std::string& file, int line, int column,
       column_(column) {}
 
 WorldModel LoadWorldFromString(const std::string& yaml, const std::string& source,
-                               const std::string& base_dir, WorldLoadReport* report) {
+                               const std::string& base_dir, WorldLoadReport* report,
+                               std::optional<std::uint64_t> seed_override) {
   const auto start = std::chrono::steady_clock::now();
   WorldLoadReport local_report;
   WorldLoadReport& out = report != nullptr ? *report : local_report;
@@ -313,6 +314,7 @@ WorldModel LoadWorldFromString(const std::string& yaml, const std::string& sourc
     out.name = String(top, "name", fs::path(source).stem().string());
     const auto seed = top.Take("seed");
     loader.world_seed = seed ? Seed(loader.ctx, *seed, "seed") : 0;
+    if (seed_override) loader.world_seed = *seed_override;
     out.seed = loader.world_seed;
     const std::vector<YAML::Node> objects = Sequence(top, "objects");
     top.Finish();
@@ -328,6 +330,11 @@ WorldModel LoadWorldFromString(const std::string& yaml, const std::string& sourc
 }
 
 WorldModel LoadWorld(const std::string& path, WorldLoadReport& report) {
+  return LoadWorld(path, report, std::nullopt);
+}
+
+WorldModel LoadWorld(const std::string& path, WorldLoadReport& report,
+                     std::optional<std::uint64_t> seed_override) {
   std::string text;
   try {
     text = ReadFileText(path, kMaxWorldFileBytes, "world");
@@ -335,7 +342,8 @@ WorldModel LoadWorld(const std::string& path, WorldLoadReport& report) {
     throw WorldLoadError(e.file(), e.line(), e.column(), e.field(), e.message());
   }
   const fs::path base = fs::path(path).parent_path();
-  return LoadWorldFromString(text, path, base.empty() ? "." : base.string(), &report);
+  return LoadWorldFromString(text, path, base.empty() ? "." : base.string(), &report,
+                             seed_override);
 }
 
 WorldModel LoadWorld(const std::string& path) {

@@ -52,9 +52,14 @@ struct WorldLoadReport {
 // on any bad input (never crashes or hangs on a malformed file).
 WorldModel LoadWorld(const std::string& path);
 WorldModel LoadWorld(const std::string& path, WorldLoadReport& report);
+// With seed_override set, it replaces the file's top-level `seed` (generators without their own
+// `seed` then derive theirs from it): how a batch varies a generated world.
+WorldModel LoadWorld(const std::string& path, WorldLoadReport& report,
+                     std::optional<std::uint64_t> seed_override);
 
 // The same from YAML text; `source` names it in messages, `base_dir` resolves mesh paths.
 WorldModel LoadWorldFromString(const std::string& yaml, const std::string& source,
-                               const std::string& base_dir, WorldLoadReport* report = nullptr);
+                               const std::string& base_dir, WorldLoadReport* report = nullptr,
+                               std::optional<std::uint64_t> seed_override = std::nullopt);
 
 }  // namespace hoverguard

@@ -13,3 +13,8 @@ target_compile_definitions(run_command_test PRIVATE
   HOVERGUARD_BINARY="$<TARGET_FILE:hoverguard>" HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
 target_include_directories(run_command_test PRIVATE ${HOVERGUARD_ROOT})
 add_dependencies(run_command_test hoverguard)
+hoverguard_add_test(batch_command_test batch_command_test.cc nlohmann_json::nlohmann_json)
+target_compile_definitions(batch_command_test PRIVATE
+  HOVERGUARD_BINARY="$<TARGET_FILE:hoverguard>" HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
+target_include_directories(batch_command_test PRIVATE ${HOVERGUARD_ROOT})
+add_dependencies(batch_command_test hoverguard)

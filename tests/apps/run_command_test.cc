@@ -15,15 +15,10 @@ namespace {
 
 using hoverguard::testing::CommandResult;
 using hoverguard::testing::RunCli;
+using hoverguard::testing::FreshDir;
 namespace fs = std::filesystem;
 
 const std::string kRoot = HOVERGUARD_SOURCE_DIR;
-
-std::string FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hoverguard_run_test_" + name);
-  fs::remove_all(dir);
-  return dir.string();
-}
 
 nlohmann::json ReadJson(const std::string& path) {
   std::ifstream in(path);
@@ -38,7 +33,7 @@ std::string FirstLine(const std::string& path) {
 }
 
 TEST(RunCommand, DefaultMissionFliesTheForestWithoutCollision) {
-  const std::string out = FreshDir("default");
+  const std::string out = FreshDir("run_test_default");
   const CommandResult r = RunCli("run --out " + out + " --assert-no-collision");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("mission \"forest\""), std::string::npos) << r.output;
@@ -58,7 +53,7 @@ TEST(RunCommand, DefaultMissionFliesTheForestWithoutCollision) {
 
 TEST(RunCommand, ACollisionIsACompletedRunUnlessAsserted) {
   const std::string mission = kRoot + "/tests/apps/data/no_avoidance_wall.yaml";
-  const std::string out = FreshDir("collision");
+  const std::string out = FreshDir("run_test_collision");
   const CommandResult plain = RunCli("run " + mission + " --out " + out);
   EXPECT_EQ(plain.exit_code, 0) << plain.output;
   const nlohmann::json s = ReadJson(out + "/summary.json");
@@ -73,7 +68,7 @@ TEST(RunCommand, ACollisionIsACompletedRunUnlessAsserted) {
 
 TEST(RunCommand, SameSeedGivesTheSameTelemetry) {
   const std::string mission = kRoot + "/worlds/missions/wall.yaml";
-  const std::string a = FreshDir("seed_a"), b = FreshDir("seed_b");
+  const std::string a = FreshDir("run_test_seed_a"), b = FreshDir("run_test_seed_b");
   ASSERT_EQ(RunCli("run " + mission + " --seed 5 --out " + a).exit_code, 0);
   ASSERT_EQ(RunCli("run " + mission + " --seed 5 --out " + b).exit_code, 0);
   std::ifstream fa(a + "/telemetry.csv"), fb(b + "/telemetry.csv");
@@ -86,7 +81,7 @@ TEST(RunCommand, SameSeedGivesTheSameTelemetry) {
 }
 
 TEST(RunCommand, BadInputExitsTwoAndWritesNothing) {
-  const std::string out = FreshDir("bad");
+  const std::string out = FreshDir("run_test_bad");
   const CommandResult missing = RunCli("run " + kRoot + "/worlds/missions/nope.yaml --out " + out);
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.output.find("nope.yaml"), std::string::npos) << missing.output;
@@ -99,7 +94,7 @@ TEST(RunCommand, BadInputExitsTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 
   // --out under a regular file cannot be created.
-  const std::string file = FreshDir("bad_file");
+  const std::string file = FreshDir("run_test_bad_file");
   { std::ofstream(file) << "x"; }
   const CommandResult unwritable =
       RunCli("run " + kRoot + "/worlds/missions/wall.yaml --out " + file + "/sub");

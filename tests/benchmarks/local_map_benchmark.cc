@@ -1,7 +1,11 @@
 // The local map against OctoMap's plain insertPointCloud on the same 16x1800 scans at 0.1 m.
 // Scene: 500 square pillars (0.5 m, 8 m tall) at 0.05 per m^2 over 100 x 100 m and the ground,
 // scanned analytically along a 20 m path (tests/sensing/synthetic_scan.h). The target:
-// LocalMap::InsertScan at least 20x faster per scan, losing no obstacle within d*.
+// LocalMap::InsertScan at least 20x faster per scan, losing no obstacle within d*. The same scans
+// in a lidar's per-ray layout (LidarScan) for the overload that caches each ray's range-image bin.
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -17,7 +21,46 @@ namespace {
 struct Scans {
   std::vector<Eigen::Isometry3d> poses;
   std::vector<testing::SyntheticScan> scans;
+  std::vector<Eigen::Vector3f> directions_S;  // ray order of LidarScan: column * beams + beam
+  std::vector<LidarScan> lidar_scans;         // the same rays as `scans`
 };
+
+// ScanBoxes' rays (same directions, same ranges) as a LidarScan: kHit or kMiss per ray.
+LidarScan PerRayScan(const Eigen::Isometry3d& T_IS, const std::vector<Eigen::AlignedBox3d>& boxes, int beams,
+                     int columns, double half_fov_deg, double max_range, std::vector<Eigen::Vector3f>* directions_S) {
+  LidarScan scan;
+  scan.Resize(beams, columns);
+  scan.T_IS = T_IS;
+  directions_S->resize(scan.size());
+  const Eigen::Vector3d o = T_IS.translation();
+  for (int c = 0; c < columns; ++c) {
+    const double azimuth = (-180.0 + 360.0 * (c + 0.5) / columns) * M_PI / 180.0;
+    for (int b = 0; b < beams; ++b) {
+      const double elevation = (-half_fov_deg + 2.0 * half_fov_deg * b / (beams - 1)) * M_PI / 180.0;
+      const Eigen::Vector3d d_S(std::cos(elevation) * std::cos(azimuth),
+                                std::cos(elevation) * std::sin(azimuth), -std::sin(elevation));
+      const Eigen::Vector3d d_I = T_IS.linear() * d_S;
+      double t = std::numeric_limits<double>::infinity();
+      for (const Eigen::AlignedBox3d& box : boxes) t = std::min(t, testing::RayBox(o, d_I, box));
+      const std::size_t i = scan.Index(b, c);
+      (*directions_S)[i] = d_S.cast<float>();
+      scan.true_range[i] = static_cast<float>(t);
+      scan.object_id[i] = -1;
+      if (t <= max_range) {
+        scan.status[i] = ReturnStatus::kHit;
+        scan.range[i] = static_cast<float>(t);
+        scan.points_S[i] = (t * d_S).cast<float>();
+        scan.points_I[i] = (o + t * d_I).cast<float>();
+        ++scan.return_count;
+      } else {
+        scan.status[i] = ReturnStatus::kMiss;
+        scan.range[i] = std::numeric_limits<float>::quiet_NaN();
+        scan.points_S[i] = scan.points_I[i] = Eigen::Vector3f::Constant(scan.range[i]);
+      }
+    }
+  }
+  return scan;
+}
 
 const Scans& ForestScans() {
   static const Scans scans = [] {
@@ -36,6 +79,7 @@ const Scans& ForestScans() {
       T.translate(Eigen::Vector3d(0.1 * k, 0.0, -1.5));
       out.poses.push_back(T);
       out.scans.push_back(testing::ScanBoxes(T, boxes, 16, 1800, 15.0, 100.0));
+      out.lidar_scans.push_back(PerRayScan(T, boxes, 16, 1800, 15.0, 100.0, &out.directions_S));
     }
     return out;
   }();
@@ -71,6 +115,18 @@ void BM_LocalMapInsertScan(benchmark::State& state) {
   state.counters["voxels"] = static_cast<double>(map.Stats().occupied_voxels);
 }
 BENCHMARK(BM_LocalMapInsertScan)->Unit(benchmark::kMillisecond);
+
+void BM_LocalMapInsertLidarScan(benchmark::State& state) {
+  const Scans& data = ForestScans();
+  LocalMap map({});
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(map.InsertScan(data.lidar_scans[k], data.directions_S, 100.0));
+    k = (k + 1) % data.lidar_scans.size();
+  }
+  state.counters["voxels"] = static_cast<double>(map.Stats().occupied_voxels);
+}
+BENCHMARK(BM_LocalMapInsertLidarScan)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hoverguard

@@ -1,12 +1,17 @@
 #include "sensing/local_map.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <random>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include "sensing/embree_scene.h"
+#include "sensing/lidar.h"
+#include "src/world/primitives.h"
 #include "tests/sensing/synthetic_scan.h"
 
 namespace hoverguard {
@@ -134,6 +139,82 @@ TEST(LocalMap, WindowBoundsMemoryOnALongFlight) {
   // The map holds a window's worth of corridor, not 180 m of it.
   const std::size_t window_worth = map.Stats().occupied_voxels;
   EXPECT_LT(peak, 2 * window_worth + 1000);
+}
+
+std::vector<Eigen::Vector3d> SortedVoxels(const LocalMap& map, const Eigen::Vector3d& center) {
+  std::vector<Eigen::Vector3d> voxels = map.OccupiedVoxels(center, 1000.0);
+  std::sort(voxels.begin(), voxels.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  });
+  return voxels;
+}
+
+// The per-ray overload (cached bins) against the point-cloud overload on real Embree scans of
+// trunks and ground with every return status (noise, dropouts, spurious returns, too-close
+// rays), along a path with many window rebuilds; every fifth scan comes from a 64-beam lidar,
+// so the cached bins must follow the directions. Also: InsertScan's incremental
+// occupied_voxels and memory_bytes equal Stats()' recount.
+TEST(LocalMap, PerRayOverloadBuildsTheSameMapAsThePointOverload) {
+  WorldModel world;
+  world.objects.push_back(MakeGroundPlane("ground", 0.0, 200.0));
+  std::mt19937_64 layout(3);
+  std::uniform_real_distribution<double> u(-20.0, 20.0);
+  while (world.objects.size() < 60) {
+    const Eigen::Vector3d c(u(layout), u(layout), -4.0);
+    if (std::abs(c.y()) < 1.5) continue;  // keep the path clear
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = c;
+    world.objects.push_back(MakeCylinder("trunk", pose, 0.3, 8.0, 12));
+  }
+  for (std::size_t k = 0; k < world.objects.size(); ++k) world.objects[k].id = static_cast<int>(k);
+  const EmbreeScene scene(world);
+  LidarConfig config = Spinning16Lidar();
+  config.max_range = 40.0;
+  config.min_range = 2.2;  // the ground below the sensor is too close for the steepest beams
+  config.noise.range_sigma = 0.02;
+  config.noise.dropout_probability = 0.05;
+  config.noise.spurious_probability = 0.01;
+  config.noise.spurious_max_range = 3.0;
+  const Lidar lidar16(config);
+  config.pattern = Spinning64Pattern(1024);
+  const Lidar lidar64(config);
+  LocalMapParams params;
+  params.max_range = 9.0;
+  params.window_radius = 14.0;  // a rebuild every 1.3 m
+  LocalMap by_ray(params), by_point(params);
+  std::mt19937_64 rng(11);
+  std::vector<Eigen::Vector3f> points_I, misses_S;
+  std::size_t statuses_seen[5] = {};
+  for (int k = 0; k < 60; ++k) {
+    const Lidar& lidar = k % 5 == 4 ? lidar64 : lidar16;
+    const Eigen::Vector3d p_IB(-12.0 + 0.4 * k, 0.2 * std::sin(0.3 * k), -2.0);
+    const Eigen::Quaterniond q_IB(Eigen::AngleAxisd(0.5 * std::sin(0.1 * k), Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()));
+    const LidarScan scan = lidar.Scan(scene, p_IB, q_IB, 0.1 * k, rng);
+    for (ReturnStatus status : scan.status) ++statuses_seen[static_cast<int>(status)];
+    scan.CopyReturnPoints(true, &points_I);
+    misses_S.clear();
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      if (scan.status[i] == ReturnStatus::kMiss) misses_S.push_back(lidar.directions_S()[i]);
+    }
+    const LocalMapStats a = by_ray.InsertScan(scan, lidar.directions_S(), config.max_range);
+    const LocalMapStats b = by_point.InsertScan(scan.T_IS, points_I, misses_S, config.max_range);
+    ASSERT_EQ(a.inserted, b.inserted) << "scan " << k;
+    ASSERT_EQ(a.carved, b.carved) << "scan " << k;
+    ASSERT_EQ(a.deleted, b.deleted) << "scan " << k;
+    ASSERT_EQ(a.occupied_voxels, b.occupied_voxels) << "scan " << k;
+    ASSERT_EQ(a.memory_bytes, b.memory_bytes) << "scan " << k;
+    const LocalMapStats recount = by_ray.Stats();
+    ASSERT_EQ(a.occupied_voxels, recount.occupied_voxels) << "scan " << k;
+    ASSERT_EQ(a.memory_bytes, recount.memory_bytes) << "scan " << k;
+    ASSERT_GT(a.inserted, 100u);
+    ASSERT_EQ(SortedVoxels(by_ray, p_IB), SortedVoxels(by_point, p_IB)) << "scan " << k;
+  }
+  for (std::size_t count : statuses_seen) EXPECT_GT(count, 0u);  // every status was exercised
+  const std::vector<Eigen::Vector3f> too_few(10, Eigen::Vector3f::UnitX());
+  EXPECT_THROW(by_ray.InsertScan(lidar16.Scan(scene, Eigen::Vector3d(0, 0, -2), Eigen::Quaterniond::Identity(), 0.0, rng),
+                                 too_few, 40.0),
+               std::invalid_argument);
 }
 
 TEST(LocalMap, WritesABinaryTreeOctovisCanRead) {

@@ -122,10 +122,10 @@ std::vector<Vector3d> Scan(const Eigen::Isometry3d& T_IS, const std::vector<cons
 }
 
 // A level sensor (gyro-stabilised, as the paper's [18]) by default. Tilted +-10 deg (measured with
-// kTiltDeg = 10), the wall stays at 0.05 deg and the cylinder at 2.3 deg at the 95th percentile,
-// but the box corner grows to 4.7 deg: its edge's axis from slanted rings errs by several degrees
-// and tilts the tangent plane's normal vertically (sensing_pipeline_test.cc: 5.2-6.3 deg with a
-// body-fixed lidar pitched +-10 deg).
+// kTiltDeg = 10), the wall stays at 0.05 deg and the cylinder at 2.3 deg at the 95th percentile;
+// the box corner, whose edge plane comes from its two faces' planes, at 0.35 deg
+// (BoxCornerWithATiltedLidar; 4.7 deg from the core's tangent plane, whose edge axis from
+// slanted rings errs by several degrees).
 constexpr double kTiltDeg = 0.0;
 // A sensor at p with yaw uniform and roll, pitch within +-tilt_deg (the vehicle tilts to fly).
 Eigen::Isometry3d RandomPose(const Vector3d& p, std::mt19937_64& rng, double tilt_deg = kTiltDeg) {
@@ -240,37 +240,59 @@ TEST(PlaneExtraction, WallGivesItsPlaneOverRandomPoses) {
   raw_errors.Expect();
 }
 
-TEST(PlaneExtraction, BoxCornerGivesTheTangentPlaneAtItsClosestPoint) {
+// The vehicle around the vertical edge at (+2, +2) of a 4 x 4 x 12 m box (random yaw), in the
+// edge region (the tangent plane through the edge) and in front of either face, from a sensor
+// tilted by up to tilt_deg.
+Errors BoxCornerErrors(const PlaneExtractionParams& params, double tilt_deg, const char* name,
+                       int* edge_region) {
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> yaw(-M_PI, M_PI), uv(-1.5, 8.0), height(-2, 2);
-  PlaneExtractor extractor({});
+  PlaneExtractor extractor(params);
   Errors errors;
-  int edge_region = 0;
+  *edge_region = 0;
   while (errors.poses < kPoses) {
     Box box;
     box.half = Vector3d(2.0, 2.0, 6.0);
     box.T_IB.rotate(Eigen::AngleAxisd(yaw(rng), Vector3d::UnitZ()));
-    // Around the vertical edge at (+2, +2) of the box frame.
     const Vector3d p_B(2.0 + uv(rng), 2.0 + uv(rng), height(rng));
     const Vector3d p = box.T_IB * p_B;
     const Vector3d q = box.Closest(p);
     const double d = (p - q).norm();
     if (d < 0.5 || d > 10.5) continue;
     const Vector3d n = (p - q) / d;
-    if (p_B.x() > 2.0 && p_B.y() > 2.0) ++edge_region;
-    const auto result = extractor.Extract(VoxelCentres(Scan(RandomPose(p, rng), {&box}, rng)), p);
+    if (p_B.x() > 2.0 && p_B.y() > 2.0) ++*edge_region;
+    const auto result = extractor.Extract(VoxelCentres(Scan(RandomPose(p, rng, tilt_deg), {&box}, rng)), p);
     ++errors.poses;
     if (result.planes.size() != 1) {
       ++errors.wrong_count;
-      Dump("box", result, n, d);
+      Dump(name, result, n, d);
     }
     if (const ExtractedPlane* plane = Nearest(result, n)) {
       errors.Add(*plane, n, d);
-      if (errors.normal_deg.back() > 3.0 || errors.distance_ratio.back() > 1.0) Dump("box error", result, n, d);
+      if (errors.normal_deg.back() > 3.0 || errors.distance_ratio.back() > 1.0) Dump(name, result, n, d);
     }
   }
-  errors.Report("box corner");
-  std::printf("[box corner] %d of %d poses in the edge region\n", edge_region, errors.poses);
+  errors.Report(name);
+  std::printf("[%s] %d of %d poses in the edge region\n", name, *edge_region, errors.poses);
+  return errors;
+}
+
+TEST(PlaneExtraction, BoxCornerGivesTheTangentPlaneAtItsClosestPoint) {
+  int edge_region = 0;
+  const Errors errors = BoxCornerErrors({}, kTiltDeg, "box corner", &edge_region);
+  EXPECT_GT(edge_region, kPoses / 4);
+  errors.Expect();
+  // The edge's plane from its two faces' planes, against the core's tangent plane alone (the
+  // figure before edge_fit: p95 2.76 deg): the faces' planes come from hundreds of points.
+  EXPECT_LE(Percentile(errors.normal_deg, 0.95), 1.5);
+  PlaneExtractionParams core_only;
+  core_only.edge_fit = false;
+  BoxCornerErrors(core_only, kTiltDeg, "box corner, core tangent plane only (edge_fit = false)", &edge_region);
+}
+
+TEST(PlaneExtraction, BoxCornerWithATiltedLidar) {
+  int edge_region = 0;
+  const Errors errors = BoxCornerErrors({}, 10.0, "box corner, sensor tilted +-10 deg", &edge_region);
   EXPECT_GT(edge_region, kPoses / 4);
   errors.Expect();
 }
@@ -280,7 +302,11 @@ TEST(PlaneExtraction, CylinderGivesItsTangentPlaneWithARadialNormal) {
   std::uniform_real_distribution<double> azimuth(-M_PI, M_PI), dist(0.5, 10.5), radius(0.15, 0.5),
       height(-2, 2);
   PlaneExtractor extractor({});
+  PlaneExtractionParams core_only;
+  core_only.edge_fit = false;
+  PlaneExtractor core_extractor(core_only);
   Errors errors;
+  int taken_for_edges = 0;
   for (int k = 0; k < kPoses; ++k) {
     Cylinder trunk;
     trunk.radius = radius(rng);
@@ -288,12 +314,21 @@ TEST(PlaneExtraction, CylinderGivesItsTangentPlaneWithARadialNormal) {
     const Vector3d n = Horizontal(azimuth(rng));
     const double d = dist(rng);
     const Vector3d p = (trunk.radius + d) * n + height(rng) * Vector3d::UnitZ();
-    const auto result = extractor.Extract(VoxelCentres(Scan(RandomPose(p, rng), {&trunk}, rng)), p);
+    const auto voxels = VoxelCentres(Scan(RandomPose(p, rng), {&trunk}, rng));
+    const auto result = extractor.Extract(voxels, p);
     ++errors.poses;
     if (result.planes.size() != 1) {
       ++errors.wrong_count;
       Dump("cylinder", result, n, d);
     }
+    // A trunk is never taken for a box's edge: the same planes as without the edge fit.
+    const auto core = core_extractor.Extract(voxels, p);
+    bool same = core.planes.size() == result.planes.size();
+    for (std::size_t i = 0; same && i < core.planes.size(); ++i) {
+      same = AngleDeg(core.planes[i].plane.n_I, result.planes[i].plane.n_I) < 1e-9 &&
+             core.planes[i].distance == result.planes[i].distance;
+    }
+    if (!same) ++taken_for_edges;
     if (const ExtractedPlane* plane = Nearest(result, n)) {
       errors.Add(*plane, n, d);
       if (errors.normal_deg.back() > 3.0 || errors.distance_ratio.back() > 1.0) {
@@ -303,7 +338,9 @@ TEST(PlaneExtraction, CylinderGivesItsTangentPlaneWithARadialNormal) {
     }
   }
   errors.Report("cylinder");
+  std::printf("[cylinder] %d of %d poses taken for a box's edge\n", taken_for_edges, errors.poses);
   errors.Expect();
+  EXPECT_EQ(taken_for_edges, 0);
 }
 
 TEST(PlaneExtraction, CorridorGivesTwoPlanesWithOppositeNormals) {
@@ -555,6 +592,15 @@ TEST(PlaneExtraction, BadParametersAreRefusedWithFieldAndValue) {
   p = {};
   p.curved_on_planar_angle_deg = -1.0;
   EXPECT_EQ(message(p), "plane_extraction.curved_on_planar_angle_deg = -1: must be in [0, 90]");
+  p = {};
+  p.edge_min_face_width = 0.0;
+  EXPECT_EQ(message(p), "plane_extraction.edge_min_face_width = 0: must be finite and > 0");
+  p = {};
+  p.edge_max_curvature = -0.5;
+  EXPECT_EQ(message(p), "plane_extraction.edge_max_curvature = -0.5: must be finite and >= 0");
+  p = {};
+  p.edge_min_angle_deg = 100.0;
+  EXPECT_EQ(message(p), "plane_extraction.edge_min_angle_deg = 100: must be in [0, 90]");
   p = {};
   p.planar_rms_max = -0.05;
   EXPECT_THROW(PlaneExtractor{p}, std::invalid_argument);

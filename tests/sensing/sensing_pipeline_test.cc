@@ -77,12 +77,14 @@ class SensingPipeline {
     return config;
   }
 
-  // Three scans from one pose into a fresh map, then planes.
-  std::vector<ExtractedPlane> PlanesAt(const Eigen::Vector3d& p, double yaw, std::mt19937_64& rng) {
-    return PlanesAt(p, Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())), rng);
+  // Three scans from one pose into a fresh map, then planes; with core_only, also the planes of
+  // the same map without the edge fit (PlaneExtractionParams::edge_fit = false).
+  std::vector<ExtractedPlane> PlanesAt(const Eigen::Vector3d& p, double yaw, std::mt19937_64& rng,
+                                       std::vector<ExtractedPlane>* core_only = nullptr) {
+    return PlanesAt(p, Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())), rng, core_only);
   }
   std::vector<ExtractedPlane> PlanesAt(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
-                                       std::mt19937_64& rng) {
+                                       std::mt19937_64& rng, std::vector<ExtractedPlane>* core_only = nullptr) {
     LocalMap map({});
     PlaneExtractor extractor({});
     std::vector<Eigen::Vector3f> points, misses;
@@ -95,7 +97,13 @@ class SensingPipeline {
       }
       map.InsertScan(scan_.T_IS, points, misses, lidar_.config().max_range);
     }
-    return extractor.Extract(map.OccupiedVoxels(p, extractor.CropRadius()), p).planes;
+    const auto voxels = map.OccupiedVoxels(p, extractor.CropRadius());
+    if (core_only != nullptr) {
+      PlaneExtractionParams params;
+      params.edge_fit = false;
+      *core_only = PlaneExtractor(params).Extract(voxels, p).planes;
+    }
+    return extractor.Extract(voxels, p).planes;
   }
 
   // Compares the planes with every visible obstacle of `kind` within `range` of p.
@@ -233,13 +241,23 @@ TEST(SensingPipeline, TreeTrunkPlanesMatchGroundTruthInTheForest) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> coordinate(-40, 40), yaw(-M_PI, M_PI);
   Errors errors;
-  int poses = 0;
+  int poses = 0, taken_for_edges = 0;
   while (poses < 25) {
     const Eigen::Vector3d p(coordinate(rng), coordinate(rng), -1.5);
-    pipeline.Compare(p, pipeline.PlanesAt(p, yaw(rng), rng), ObjectKind::kCylinder, 8.0, &errors);
+    std::vector<ExtractedPlane> core_only;
+    const std::vector<ExtractedPlane> planes = pipeline.PlanesAt(p, yaw(rng), rng, &core_only);
+    pipeline.Compare(p, planes, ObjectKind::kCylinder, 8.0, &errors);
+    // No trunk (nor the ground beside it) is taken for a box's edge: the same planes without it.
+    bool same = planes.size() == core_only.size();
+    for (std::size_t i = 0; same && i < planes.size(); ++i) {
+      same = planes[i].plane.n_I == core_only[i].plane.n_I && planes[i].distance == core_only[i].distance;
+    }
+    if (!same) ++taken_for_edges;
     ++poses;
   }
   Report("forest", errors);
+  std::printf("forest: %d of %d poses with a plane taken for a box's edge\n", taken_for_edges, poses);
+  EXPECT_EQ(taken_for_edges, 0);
   ASSERT_GT(errors.compared, 30);
   EXPECT_LE(errors.missing, errors.compared / 20) << errors.missing << " of " << errors.compared;
   EXPECT_LE(Percentile95(errors.normal_deg), 3.0);
@@ -247,15 +265,15 @@ TEST(SensingPipeline, TreeTrunkPlanesMatchGroundTruthInTheForest) {
 }
 
 // A box corner: the vehicle around one vertical edge of a 4 x 4 x 12 m block (yawed 30 deg, no
-// ground), in the edge region (tangent plane through the edge) and in front of either face.
-// Computed once for the two tests below.
+// ground), in the edge region (tangent plane through the edge) and in front of either face, with
+// the level lidar (pitch_deg = 0) or a body-fixed one pitched up and down by pitch_deg (R_BS a
+// pitch, the sign alternating from pose to pose). Each run is computed once for its tests.
 struct BoxCornerRun {
-  Errors errors;
+  Errors errors, core_only;  // core_only: without the edge fit, from the same maps
   int poses = 0, edge_region = 0;
 };
-const BoxCornerRun& BoxCorner() {
-  static const BoxCornerRun run = [] {
-    SensingPipeline pipeline(LoadWorldFromString(R"(name: box_corner
+BoxCornerRun RunBoxCorner(double pitch_deg) {
+  const WorldModel world = LoadWorldFromString(R"(name: box_corner
 objects:
   - type: box
     name: block
@@ -263,51 +281,58 @@ objects:
     position: [0.0, 0.0, -3.0]
     rpy: [0.0, 0.0, 30.0]
 )",
-                                                 "box_corner (sensing_pipeline_test.cc)", "."));
-    const WorldObject& box = pipeline.world().objects.at(0);
-    std::mt19937_64 rng(31);
-    std::uniform_real_distribution<double> uv(-1.5, 8.0), height(-3.0, 3.0), yaw(-M_PI, M_PI);
-    BoxCornerRun r;
-    while (r.poses < kBoxPoses) {
-      const Eigen::Vector3d p_B(2.0 + uv(rng), 2.0 + uv(rng), height(rng));
-      const Eigen::Vector3d q_B = p_B.cwiseMax(Eigen::Vector3d(-2, -2, -6)).cwiseMin(Eigen::Vector3d(2, 2, 6));
-      const double d = (p_B - q_B).norm();
-      if (d < 0.6 || d > 10.0) continue;
-      if (p_B.x() > 2.0 && p_B.y() > 2.0) ++r.edge_region;
-      const Eigen::Vector3d p = box.pose_IO * p_B;
-      pipeline.Compare(p, pipeline.PlanesAt(p, yaw(rng), rng), ObjectKind::kBox, 10.0, &r.errors);
-      ++r.poses;
+                                               "box_corner (sensing_pipeline_test.cc)", ".");
+  std::vector<std::unique_ptr<SensingPipeline>> pipelines;
+  for (const double sign : {1.0, -1.0}) {
+    LidarConfig config = SensingPipeline::Config();
+    if (pitch_deg != 0.0) {
+      config.mount.mode = MountMode::kBodyFixed;
+      config.mount.R_BS =
+          Eigen::AngleAxisd(sign * pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
     }
-    Report("box corner", r.errors);
-    std::printf("box corner: %d poses, %d in the edge region\n", r.poses, r.edge_region);
-    return r;
-  }();
-  return run;
+    pipelines.push_back(std::make_unique<SensingPipeline>(world, config));
+    if (pitch_deg == 0.0) break;
+  }
+  const WorldObject& box = world.objects.at(0);
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> uv(-1.5, 8.0), height(-3.0, 3.0), yaw(-M_PI, M_PI);
+  BoxCornerRun r;
+  while (r.poses < kBoxPoses) {
+    const Eigen::Vector3d p_B(2.0 + uv(rng), 2.0 + uv(rng), height(rng));
+    const Eigen::Vector3d q_B = p_B.cwiseMax(Eigen::Vector3d(-2, -2, -6)).cwiseMin(Eigen::Vector3d(2, 2, 6));
+    const double d = (p_B - q_B).norm();
+    if (d < 0.6 || d > 10.0) continue;
+    if (p_B.x() > 2.0 && p_B.y() > 2.0) ++r.edge_region;
+    const Eigen::Vector3d p = box.pose_IO * p_B;
+    SensingPipeline& pipeline = *pipelines[r.poses % pipelines.size()];
+    std::vector<ExtractedPlane> core_only;
+    const std::vector<ExtractedPlane> planes = pipeline.PlanesAt(p, yaw(rng), rng, &core_only);
+    pipeline.Compare(p, planes, ObjectKind::kBox, 10.0, &r.errors);
+    pipeline.Compare(p, core_only, ObjectKind::kBox, 10.0, &r.core_only);
+    ++r.poses;
+  }
+  const std::string name = pitch_deg == 0.0 ? std::string("box corner")
+                                            : "box corner, body-fixed lidar pitched +-" +
+                                                  std::to_string(static_cast<int>(pitch_deg)) + " deg";
+  // (The main figure last: Report records it as the test's normal_p95_deg property.)
+  Report((name + ", core tangent plane only (edge_fit = false)").c_str(), r.core_only);
+  Report(name.c_str(), r.errors);
+  std::printf("%s: %d poses, %d in the edge region\n", name.c_str(), r.poses, r.edge_region);
+  return r;
 }
 
-TEST(SensingPipeline, BoxCornerPlaneMatchesGroundTruth) {
-  const BoxCornerRun& r = BoxCorner();
+void ExpectBoxCorner(const BoxCornerRun& r) {
   EXPECT_GT(r.edge_region, r.poses / 4);
   EXPECT_EQ(r.errors.compared, r.poses);
   EXPECT_EQ(r.errors.missing, 0);
+  EXPECT_LE(Percentile95(r.errors.normal_deg), 3.0);
   EXPECT_LE(Percentile95(r.errors.distance_excess), 0.0);
-  // The normal's 3 deg target is not met here: see the next test.
 }
 
-// KNOWN SHORTFALL of the issue's target (normal error <= 3 deg at the 95th percentile): the box
-// corner's p95 normal error is 3.04 deg over these 150 poses (plane_extraction_test.cc's analytic
-// box corner: 2.76 deg). Near the face boundary of the edge region the face seen almost head-on
-// has a nearly flat range, so the core (points within core_depth of the nearest range) spreads
-// 0.3-0.5 m along it and its mean pulls the tangent plane's normal 3-4 deg toward the edge's
-// bisector; at < 1 m the edge's axis from a few rings tilts the normal by 3-4 deg vertically.
-// This test records the figure and fails if it gets worse; replace it with the 3 deg check once
-// the edge fit is fixed.
-TEST(SensingPipeline, KnownShortfallBoxCornerNormalP95Above3Deg) {
-  const BoxCornerRun& r = BoxCorner();
-  const double p95 = Percentile95(r.errors.normal_deg);
-  ::testing::Test::RecordProperty("box_corner_normal_p95_deg", std::to_string(p95));
-  std::printf("box corner: p95 normal error %.2f deg (target 3 deg, recorded 3.04 deg)\n", p95);
-  EXPECT_LE(p95, 3.05) << "the box corner's normal error got worse than recorded";
+TEST(SensingPipeline, BoxCornerPlaneMatchesGroundTruth) { ExpectBoxCorner(RunBoxCorner(0.0)); }
+
+TEST(SensingPipeline, BoxCornerPlaneMatchesGroundTruthWithABodyFixedLidarPitched10Deg) {
+  ExpectBoxCorner(RunBoxCorner(10.0));
 }
 
 // A body-fixed lidar pitched up and down by 10 deg (MountMode::kBodyFixed, R_BS a pitch): the

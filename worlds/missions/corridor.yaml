@@ -21,3 +21,7 @@ perception:
   mode: lidar
   lidar:
     min_range: 0.3           # [m]: the walls pass within 1 m
+# `hoverguard batch`: starts spread over the corridor's mouth, sticks of 1.5-2.5 m/s.
+batch:
+  start_position: {min: [-3.5, -0.6, -1.9], max: [-3.5, 0.6, -1.1]}
+  pilot_speed: {min: 1.5, max: 2.5}

@@ -13,3 +13,11 @@ pilot:
   speed: 4                   # [m/s]
 perception:
   mode: lidar
+# `hoverguard batch`: each run a new forest (the world's generator reseeded), a start across the
+# clearing, a goal anywhere on a 20 m wide line 60 m north, a stick of 3-4.5 m/s, lidar noise 1-3 cm.
+batch:
+  world_seed: true
+  start_position: {min: [0, -2, -2], max: [0, 2, -2]}
+  goal_position: {min: [60, -10, -2], max: [60, 10, -2]}
+  pilot_speed: {min: 3, max: 4.5}
+  lidar_range_sigma: {min: 0.01, max: 0.03}

@@ -29,3 +29,11 @@ perception:
   mode: lidar
   lidar:
     min_range: 0.3           # [m]
+    # A wide-field (OS0-class) lidar: 16 beams over +-45 deg. The default +-15 deg lidar cannot see
+    # the lamp or the table once within 2.4 m of them (measured: 3 of 12 batch runs then rose from
+    # above the table into the lamp).
+    elevations_deg: [-45, -39, -33, -27, -21, -15, -9, -3, 3, 9, 15, 21, 27, 33, 39, 45]
+# `hoverguard batch`: each run its own random stick (from the run's seed) and a start anywhere in
+# a 0.6 m box clear of the furniture.
+batch:
+  start_position: {min: [-1.5, 0.5, -1.4], max: [-0.9, 1.1, -1.2]}

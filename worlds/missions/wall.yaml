@@ -13,3 +13,8 @@ pilot:
   speed: 6                   # [m/s]
 perception:
   mode: lidar
+# `hoverguard batch`: sticks from 2 to 12 m/s (beyond what the vehicle can stop from in its
+# sensing range: the braking envelope must hold every one), starts spread 10 m along the wall.
+batch:
+  start_position: {min: [-20, -5, -2], max: [-20, 5, -2]}
+  pilot_speed: {min: 2, max: 12}

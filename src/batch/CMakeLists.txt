@@ -1,0 +1,24 @@
+# Monte Carlo batches (`hoverguard batch`). hoverguard_batch_support: the self-contained pieces,
+# statistics (Wilson interval, percentiles), the JUnit XML writer and the runs.jsonl journal.
+# nlohmann-json is private: consumers see only std types.
+find_package(nlohmann_json 3 REQUIRED)
+add_library(hoverguard_batch_support
+  batch_statistics.cc
+  junit_writer.cc
+  runs_journal.cc
+)
+target_include_directories(hoverguard_batch_support PUBLIC ${HOVERGUARD_ROOT})
+target_link_libraries(hoverguard_batch_support PRIVATE nlohmann_json::nlohmann_json)
+
+# hoverguard_batch: the batch runner (TBB), its manifest and summary, and shard merging.
+find_package(TBB REQUIRED)
+add_library(hoverguard_batch
+  batch_manifest.cc
+  batch_summary.cc
+  batch_runner.cc
+  batch_merge.cc
+)
+target_include_directories(hoverguard_batch PUBLIC ${HOVERGUARD_ROOT})
+target_link_libraries(hoverguard_batch
+  PUBLIC hoverguard_batch_support hoverguard_mission_io
+  PRIVATE TBB::tbb nlohmann_json::nlohmann_json)

@@ -1,0 +1,224 @@
+#include "src/batch/batch_runner.h"
+
+#include <sys/resource.h>
+
+#include <atomic>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "src/batch/batch_manifest.h"
+#include "src/batch/batch_summary.h"
+#include "src/batch/runs_journal.h"
+#include "src/mission/mission_loader.h"
+#include "src/mission/mission_report.h"
+#include "src/mission/mission_runner.h"
+#include "src/mission/mission_variation.h"
+#include "src/world/world_loader.h"
+
+namespace hoverguard {
+namespace fs = std::filesystem;
+
+void BatchOptions::Validate() const {
+  if (runs < 1) throw std::invalid_argument("--runs = " + std::to_string(runs) + ": must be >= 1");
+  if (jobs < 1) throw std::invalid_argument("--jobs = " + std::to_string(jobs) + ": must be >= 1");
+  if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) {
+    throw std::invalid_argument("--shard = " + std::to_string(shard_index) + "/" +
+                                std::to_string(shard_count) + ": must be K/M with 1 <= K <= M");
+  }
+  if (out_dir.empty()) throw std::invalid_argument("--out: must name a directory");
+}
+
+void ParseShard(const std::string& text, int* index, int* count) {
+  const auto bad = [&] {
+    return std::invalid_argument("--shard = \"" + text + "\": must be K/M with integers 1 <= K <= M");
+  };
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos || slash == 0 || slash + 1 == text.size()) throw bad();
+  const std::string k = text.substr(0, slash), m = text.substr(slash + 1);
+  for (const std::string& part : {k, m}) {
+    if (part.size() > 9 || part.find_first_not_of("0123456789") != std::string::npos) throw bad();
+  }
+  *index = std::stoi(k);
+  *count = std::stoi(m);
+  if (*count < 1 || *index < 1 || *index > *count) throw bad();
+}
+
+std::string ReplayCommand(const BatchOptions& options, long index) {
+  return options.hoverguard_binary + " run " + options.mission_path + " --batch-seed " +
+         std::to_string(options.seed) + " --run-index " + std::to_string(index) + " --out " +
+         options.out_dir + "/replay_" + std::to_string(index);
+}
+
+namespace {
+
+double PeakRssMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;  // Linux: kilobytes
+}
+
+// Refuses what must not be touched before anything is written.
+void PrepareDirectory(const BatchOptions& options, const BatchManifest& manifest) {
+  const fs::path dir(options.out_dir);
+  std::error_code error;
+  const bool exists = fs::exists(dir, error);
+  if (options.resume && exists && !fs::is_empty(dir, error)) {
+    const BatchManifest found = ReadManifest((dir / "batch.json").string());
+    if (!found.SameBatchAs(manifest) || found.shard_index != manifest.shard_index) {
+      std::string diff = found.Difference(manifest);
+      if (diff.empty()) {
+        diff = "shard " + std::to_string(found.shard_index) + " vs " +
+               std::to_string(manifest.shard_index);
+      }
+      throw std::runtime_error(options.out_dir + ": --resume: the directory holds another batch (" +
+                               diff + ")");
+    }
+    return;
+  }
+  if (exists) {
+    if (!fs::is_directory(dir, error)) throw std::runtime_error(options.out_dir + ": not a directory");
+    if (!fs::is_empty(dir, error)) {
+      throw std::runtime_error(options.out_dir +
+                               ": not empty (use --resume to complete the batch it holds, or "
+                               "another directory)");
+    }
+  }
+  fs::create_directories(dir, error);
+  if (error) throw std::runtime_error(options.out_dir + ": cannot create directory: " + error.message());
+  WriteManifest((dir / "batch.json").string(), manifest);
+}
+
+// One run: its mission, its world (shared unless the batch varies the world's seed), the flight.
+std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, long index,
+                   const WorldModel* shared_world, bool* collided) {
+  const MissionConfig mission = MissionForRun(base, batch_seed, index);
+  MissionResult result;
+  if (shared_world != nullptr) {
+    result = RunMission(mission, *shared_world);
+  } else {
+    WorldLoadReport report;
+    const WorldModel world = LoadWorld(mission.world_file, report, mission.world_seed);
+    result = RunMission(mission, world);
+  }
+  result.telemetry.clear();
+  *collided = result.collided;
+  nlohmann::json line = nlohmann::json::parse(MissionSummaryJson(result, -1));
+  nlohmann::json out;
+  out["index"] = index;
+  for (auto it = line.begin(); it != line.end(); ++it) out[it.key()] = it.value();
+  out["world_seed"] = mission.world_seed ? nlohmann::json(*mission.world_seed) : nlohmann::json(nullptr);
+  return out.dump();
+}
+
+}  // namespace
+
+BatchResult RunBatch(const BatchOptions& options,
+                     const std::function<void(const BatchProgress&)>& progress) {
+  options.Validate();
+  // The mission and its variation, checked on run 0 before anything is written.
+  const MissionConfig base = LoadMission(options.mission_path);
+  MissionForRun(base, options.seed, 0);
+  std::unique_ptr<WorldModel> shared_world;
+  if (!base.batch.world_seed) {
+    WorldLoadReport report;
+    shared_world = std::make_unique<WorldModel>(LoadWorld(base.world_file, report, base.world_seed));
+  }
+
+  BatchManifest manifest;
+  manifest.mission_path = options.mission_path;
+  manifest.mission_hash = HashFile(options.mission_path);
+  manifest.seed = options.seed;
+  manifest.runs = options.runs;
+  manifest.shard_index = options.shard_index;
+  manifest.shard_count = options.shard_count;
+  PrepareDirectory(options, manifest);
+
+  RunsJournal journal((fs::path(options.out_dir) / "runs.jsonl").string(), options.resume);
+  BatchResult result;
+  result.torn_lines = journal.loaded().torn_tail ? 1 : 0;
+  std::map<long, BatchRun> finished;
+  for (const auto& [index, line] : journal.loaded().lines) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    if (index < 0 || index >= options.runs ||
+        index % options.shard_count != options.shard_index - 1) {
+      throw std::runtime_error(journal.path() + ": run " + std::to_string(index) +
+                               " does not belong to this batch shard");
+    }
+    finished[index] = BatchRun{index, j.value("seed", std::uint64_t{0}), j["collided"].get<bool>(), line};
+  }
+  result.resumed = static_cast<long>(finished.size());
+
+  std::vector<long> todo;
+  long total = 0;
+  for (long i = options.shard_index - 1; i < options.runs; i += options.shard_count) {
+    ++total;
+    if (!finished.count(i)) todo.push_back(i);
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
+  std::mutex mutex;  // guards `finished` and the progress callback
+  BatchProgress state;
+  state.total = total;
+  state.done = result.resumed;
+  for (const auto& [index, run] : finished) state.collisions += run.collided;
+  if (progress) progress(state);
+
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                              static_cast<std::size_t>(options.jobs));
+  tbb::task_arena arena(options.jobs);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                          const long index = todo[k];
+                          bool collided = false;
+                          const std::string line =
+                              FlyRun(base, options.seed, index, shared_world.get(), &collided);
+                          journal.Append(line);
+                          std::lock_guard<std::mutex> lock(mutex);
+                          finished[index] =
+                              BatchRun{index, BatchRunSeed(options.seed, index), collided, line};
+                          ++state.done;
+                          state.collisions += collided;
+                          state.elapsed_s = std::chrono::duration<double>(
+                                                std::chrono::steady_clock::now() - start)
+                                                .count();
+                          if (progress) progress(state);
+                        }
+                      });
+  });
+
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  result.peak_rss_mb = PeakRssMb();
+  std::vector<std::string> lines;
+  for (const auto& [index, run] : finished) {
+    result.runs.push_back(run);
+    lines.push_back(run.line);
+    if (run.collided) result.collided.push_back(index);
+  }
+  BatchTiming timing{result.wall_s, result.cpu_s, static_cast<long>(todo.size()), result.peak_rss_mb};
+  result.summary_json = BatchSummaryJson(lines, options.mission_path, options.seed, total, timing);
+  const std::string summary_path = (fs::path(options.out_dir) / "summary.json").string();
+  {
+    std::ofstream out(summary_path + ".tmp");
+    out << result.summary_json << "\n";
+    if (!out.flush()) throw std::runtime_error(summary_path + ".tmp: write failed");
+  }
+  fs::rename(summary_path + ".tmp", summary_path);
+  return result;
+}
+
+}  // namespace hoverguard

@@ -1,0 +1,6 @@
+# Monte Carlo batch support (hoverguard_batch_support): statistics, JUnit XML, runs.jsonl.
+foreach(name batch_statistics junit_writer runs_journal)
+  hoverguard_add_test(${name}_test ${name}_test.cc hoverguard_batch_support)
+endforeach()
+hoverguard_add_test(batch_runner_test batch_runner_test.cc hoverguard_batch nlohmann_json::nlohmann_json)
+target_compile_definitions(batch_runner_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")

@@ -1,0 +1,243 @@
+// hoverguard batch end to end at the library level, on a quick oracle mission: run i is run i
+// whatever the jobs, shards or interruptions; bad options and directories are refused.
+#include "src/batch/batch_runner.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "src/batch/batch_merge.h"
+#include "src/mission/mission_loader.h"
+#include "src/mission/mission_report.h"
+#include "src/mission/mission_runner.h"
+#include "src/mission/mission_variation.h"
+#include "src/world/world_loader.h"
+
+namespace hoverguard {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kMission = std::string(HOVERGUARD_SOURCE_DIR) + "/tests/batch/data/oracle_wall.yaml";
+
+std::string FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("hoverguard_batch_test_" + name);
+  fs::remove_all(dir);
+  return dir.string();
+}
+
+BatchOptions Options(const std::string& out, long runs = 12, int jobs = 1) {
+  BatchOptions o;
+  o.mission_path = kMission;
+  o.runs = runs;
+  o.jobs = jobs;
+  o.seed = 42;
+  o.out_dir = out;
+  return o;
+}
+
+// A run's line without what depends on the machine (wall and CPU time).
+nlohmann::json Comparable(const std::string& line) {
+  nlohmann::json j = nlohmann::json::parse(line);
+  j.erase("timing");
+  return j;
+}
+
+std::map<long, nlohmann::json> Lines(const std::string& dir) {
+  std::map<long, nlohmann::json> lines;
+  std::ifstream in(dir + "/runs.jsonl");
+  for (std::string line; std::getline(in, line);) {
+    const nlohmann::json j = Comparable(line);
+    lines[j["index"].get<long>()] = j;
+  }
+  return lines;
+}
+
+nlohmann::json SummaryWithoutTiming(const std::string& dir) {
+  std::ifstream in(dir + "/summary.json");
+  nlohmann::json s = nlohmann::json::parse(in);
+  s.erase("timing");
+  return s;
+}
+
+TEST(BatchRunner, ResultsDoNotDependOnTheNumberOfJobs) {
+  const std::string one = FreshDir("jobs1"), two = FreshDir("jobs2");
+  const BatchResult a = RunBatch(Options(one, 12, 1));
+  const BatchResult b = RunBatch(Options(two, 12, 2));
+  ASSERT_EQ(a.runs.size(), 12u);
+  ASSERT_EQ(b.runs.size(), 12u);
+  EXPECT_EQ(Lines(one), Lines(two));
+  EXPECT_EQ(SummaryWithoutTiming(one), SummaryWithoutTiming(two));
+  // The runs really differ from each other (the variation is applied).
+  EXPECT_NE(Lines(one)[0]["max_speed_mps"], Lines(one)[1]["max_speed_mps"]);
+}
+
+TEST(BatchRunner, ARunReplaysAloneBitForBit) {
+  const std::string dir = FreshDir("replay");
+  RunBatch(Options(dir, 4, 2));
+  const MissionConfig base = LoadMission(kMission);
+  const MissionConfig run3 = MissionForRun(base, 42, 3);
+  const MissionResult replay = RunMission(run3, LoadWorld(run3.world_file));
+  nlohmann::json alone = nlohmann::json::parse(MissionSummaryJson(replay, -1));
+  alone.erase("timing");
+  nlohmann::json from_batch = Lines(dir)[3];
+  from_batch.erase("index");
+  from_batch.erase("world_seed");
+  EXPECT_EQ(alone, from_batch);
+  EXPECT_EQ(ReplayCommand(Options(dir), 3),
+            "hoverguard run " + kMission + " --batch-seed 42 --run-index 3 --out " + dir +
+                "/replay_3");
+}
+
+TEST(BatchRunner, MergedShardsEqualOneBatch) {
+  const std::string whole = FreshDir("whole");
+  RunBatch(Options(whole, 10, 2));
+  std::vector<std::string> shards;
+  for (int k = 1; k <= 3; ++k) {
+    BatchOptions o = Options(FreshDir("shard" + std::to_string(k)), 10, 1);
+    o.shard_index = k;
+    o.shard_count = 3;
+    const BatchResult r = RunBatch(o);
+    EXPECT_EQ(r.runs.size(), k == 1 ? 4u : 3u);  // 0 3 6 9 | 1 4 7 | 2 5 8
+    shards.push_back(o.out_dir);
+  }
+  const std::string merged = FreshDir("merged");
+  const MergeResult m = MergeShards(shards, merged);
+  EXPECT_EQ(m.runs, 10);
+  EXPECT_EQ(Lines(merged), Lines(whole));
+  EXPECT_EQ(SummaryWithoutTiming(merged), SummaryWithoutTiming(whole));
+
+  // A shard missing, given twice, or from another batch: refused, nothing written.
+  const std::string refused = FreshDir("refused");
+  EXPECT_THROW(MergeShards({shards[0], shards[1]}, refused), std::runtime_error);
+  EXPECT_THROW(MergeShards({shards[0], shards[0], shards[1], shards[2]}, refused), std::runtime_error);
+  BatchOptions other = Options(FreshDir("other_seed"), 10, 1);
+  other.seed = 7;
+  other.shard_index = 3;
+  other.shard_count = 3;
+  RunBatch(other);
+  try {
+    MergeShards({shards[0], shards[1], other.out_dir}, refused);
+    FAIL() << "merged shards of different batches";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("seed 7 vs 42"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(refused));
+}
+
+TEST(BatchRunner, ResumeRedoesOnlyMissingAndTornRuns) {
+  const std::string full = FreshDir("resume_full"), cut = FreshDir("resume_cut");
+  RunBatch(Options(full, 8, 2));
+  RunBatch(Options(cut, 8, 2));
+  // Keep the first 5 lines and half of the 6th: a batch killed while writing.
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(cut + "/runs.jsonl");
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  {
+    std::ofstream out(cut + "/runs.jsonl", std::ios::trunc);
+    for (int i = 0; i < 5; ++i) out << lines[i] << "\n";
+    out << lines[5].substr(0, lines[5].size() / 2);
+  }
+  fs::remove(cut + "/summary.json");
+  BatchOptions o = Options(cut, 8, 2);
+  o.resume = true;
+  const BatchResult r = RunBatch(o);
+  EXPECT_EQ(r.resumed, 5);
+  EXPECT_EQ(r.torn_lines, 1);
+  EXPECT_EQ(r.runs.size(), 8u);
+  EXPECT_EQ(Lines(cut), Lines(full));
+  EXPECT_EQ(SummaryWithoutTiming(cut), SummaryWithoutTiming(full));
+  // A second resume has nothing left to do.
+  EXPECT_EQ(RunBatch(o).resumed, 8);
+}
+
+TEST(BatchRunner, RefusesAnExistingBatchWithoutResumeAndAnotherBatchWithIt) {
+  const std::string dir = FreshDir("existing");
+  RunBatch(Options(dir, 2, 1));
+  const std::string before = fs::file_size(dir + "/runs.jsonl") > 0 ? "ok" : "";
+  EXPECT_THROW(RunBatch(Options(dir, 2, 1)), std::runtime_error);
+  BatchOptions other = Options(dir, 2, 1);
+  other.resume = true;
+  other.seed = 43;
+  try {
+    RunBatch(other);
+    FAIL() << "resumed another batch";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("another batch"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(Lines(dir).size(), 2u);
+  EXPECT_EQ(before, "ok");
+}
+
+TEST(BatchRunner, RefusesBadOptionsBeforeWritingAnything) {
+  const std::string dir = FreshDir("bad_options");
+  auto expect_refused = [&](BatchOptions o, const std::string& part) {
+    try {
+      RunBatch(o);
+      FAIL() << "accepted: " << part;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(dir));
+  };
+  expect_refused(Options(dir, 0), "--runs = 0");
+  expect_refused(Options(dir, 3, 0), "--jobs = 0");
+  BatchOptions shard = Options(dir);
+  shard.shard_index = 4;
+  shard.shard_count = 3;
+  expect_refused(shard, "--shard = 4/3");
+  int k = 0, m = 0;
+  for (const char* text : {"0/2", "3/2", "a/b", "1/", "/2", "1-2", "1/2/3", "-1/2", ""}) {
+    EXPECT_THROW(ParseShard(text, &k, &m), std::invalid_argument) << text;
+  }
+  ParseShard("2/5", &k, &m);
+  EXPECT_EQ(k, 2);
+  EXPECT_EQ(m, 5);
+}
+
+TEST(BatchRunner, AMissionThatVariesAnUnknownFieldIsRefused) {
+  const std::string text = "world: " + std::string(HOVERGUARD_SOURCE_DIR) +
+                           "/worlds/wall.yaml\nbatch:\n  mass: {min: 1, max: 2}\n";
+  try {
+    LoadMissionFromString(text, "m.yaml", ".");
+    FAIL() << "accepted an unknown varied field";
+  } catch (const MissionLoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("m.yaml:3:3: batch.mass"), std::string::npos) << e.what();
+  }
+  const std::string bad_range = "world: " + std::string(HOVERGUARD_SOURCE_DIR) +
+                                "/worlds/wall.yaml\nbatch:\n  pilot_speed: {min: 5, max: 2}\n";
+  EXPECT_THROW(LoadMissionFromString(bad_range, "m.yaml", "."), MissionLoadError);
+}
+
+TEST(BatchRunner, CollisionsAreCountedWithAWilsonInterval) {
+  const std::string dir = FreshDir("collisions");
+  BatchOptions o = Options(dir, 10, 2);
+  o.mission_path = std::string(HOVERGUARD_SOURCE_DIR) + "/tests/batch/data/oracle_wall_no_avoidance.yaml";
+  const BatchResult r = RunBatch(o);
+  // 12 m at 0.5-4 m/s within 6 s: the runs faster than ~2.1 m/s reach the wall.
+  const nlohmann::json s = nlohmann::json::parse(r.summary_json);
+  const long collisions = s["all"]["collisions"].get<long>();
+  EXPECT_EQ(collisions, static_cast<long>(r.collided.size()));
+  EXPECT_GT(collisions, 0);
+  EXPECT_LT(collisions, 10);
+  for (long index : r.collided) {
+    const nlohmann::json line = Lines(dir)[index];
+    EXPECT_TRUE(line["collided"].get<bool>());
+    EXPECT_GT(line["max_speed_mps"].get<double>(), 2.0);
+  }
+  const double n = 10, k = static_cast<double>(collisions), z = 1.959963984540054;
+  const double centre = (k + z * z / 2) / (n + z * z);
+  const double half = z * std::sqrt(k * (n - k) / n + z * z / 4) / (n + z * z);
+  EXPECT_NEAR(s["all"]["collision_rate"]["ci95_lower"].get<double>(), centre - half, 1e-12);
+  EXPECT_NEAR(s["all"]["collision_rate"]["ci95_upper"].get<double>(), centre + half, 1e-12);
+  EXPECT_EQ(s["collided_runs"].size(), r.collided.size());
+}
+
+}  // namespace
+}  // namespace hoverguard
