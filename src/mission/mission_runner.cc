@@ -122,7 +122,9 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   std::unique_ptr<LidarPerception> lidar;
   std::unique_ptr<OraclePerception> oracle;
   if (mission.perception.mode == PerceptionMode::kLidar) {
-    scene = std::make_unique<EmbreeScene>(world);
+    EmbreeSceneConfig scene_config;
+    scene_config.threads = 1;  // a run is single-threaded (batches run several side by side)
+    scene = std::make_unique<EmbreeScene>(world, scene_config);
     lidar = std::make_unique<LidarPerception>(*scene, mission.perception, d_star,
                                               DeriveSeed(mission.seed, 1));
   } else {
