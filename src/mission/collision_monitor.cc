@@ -7,6 +7,11 @@
 #include "src/validation/skip_rule.h"
 
 namespace hoverguard {
+namespace {
+
+constexpr double kOpenRequery = 1.0;  // [m], see step 3 in collision_monitor.h
+
+}  // namespace
 
 CollisionMonitor::CollisionMonitor(const GroundTruth& truth, const ValidationConfig& config,
                                    double a_bound)
@@ -26,6 +31,7 @@ double CollisionMonitor::Measure(CollisionMonitorState* state, double t,
   state->speed_bound = 0.0;
   state->has_proof = true;
   state->last_clearance = clearance;
+  state->proof_found_obstacle = result.nearest_object_id >= 0;
   // Only a clearance measured against an obstacle is a value; "nothing within the radius" is not.
   if (result.nearest_object_id >= 0 && clearance < state->min_clearance) {
     state->min_clearance = clearance;
@@ -47,7 +53,11 @@ bool CollisionMonitor::CheckStep(CollisionMonitorState* state, double t, double 
     const bool provably_clear =
         CanSkipCollisionCheck(state->proof_clearance, state->speed_bound, elapsed);
     const double lower_bound = state->proof_clearance - state->speed_bound * elapsed;
-    if (provably_clear && lower_bound >= state->min_clearance) return false;
+    // Nothing within clearance_radius at the last query: no new minimum can be near yet; look
+    // again once the vehicle may have come kOpenRequery closer (not every step in open space).
+    const double candidate =
+        state->proof_found_obstacle ? state->min_clearance : state->proof_clearance - kOpenRequery;
+    if (provably_clear && lower_bound >= std::min(state->min_clearance, candidate)) return false;
     if (provably_clear) {  // no contact possible, but the minimum clearance may be here
       Measure(state, t, p1_I);
       return false;

@@ -15,8 +15,10 @@
 //     wall crossed within one step, which both end poses miss.
 //  3. Exact minimum clearance: a query is also made whenever the proven lower bound
 //     c - v_max (t - t_q) falls below the smallest clearance measured so far, so the reported
-//     minimum is a measured value, never a bound (as long as something is within
-//     clearance_radius of the path).
+//     minimum is a measured value, never a bound. When the last query found nothing within
+//     clearance_radius, the next is made once that bound has fallen by 1 m (not every step in
+//     open space): a minimum larger than clearance_radius - bounding radius - 1 m may then be
+//     missed by up to 1 m; smaller ones are exact.
 // Clearance is the bounding sphere's: centre clearance minus BoundingRadius() (exact for the
 // default sphere, a lower bound for a capsule).
 
@@ -44,6 +46,7 @@ struct CollisionMonitorState {
   double proof_time = 0.0;        // [s] time of that query
   double speed_bound = 0.0;       // [m/s] bound of the centre's speed since then
   bool has_proof = false;
+  bool proof_found_obstacle = false;  // the last query found an obstacle within clearance_radius
   double min_clearance = std::numeric_limits<double>::infinity();  // [m] measured
   double min_clearance_time = 0.0;
   Eigen::Vector3d min_clearance_p_I = Eigen::Vector3d::Zero();

@@ -115,5 +115,24 @@ TEST(CollisionMonitorTest, SkipRuleGivesTheSameMinimumClearanceAsCheckingEverySt
   EXPECT_LT(a.checked_steps, 3000);
 }
 
+TEST(CollisionMonitorTest, OpenSpaceIsQueriedOncePerMetreNotEveryStep) {
+  const WorldModel world = Wall(1.0);
+  const GroundTruth truth(world);
+  const CollisionMonitor monitor(truth, Config(), 30.0);  // clearance_radius 5 m
+  CollisionMonitorState state;
+  const double v = 1.0, dt = 1e-3;
+  Eigen::Vector3d p(-20.0, 0.0, 0.0);
+  monitor.Measure(&state, 0.0, p);
+  CollisionEvent event;
+  for (int k = 1; k <= 10000; ++k) {  // 10 m toward the wall, ending 10 m from it
+    const Eigen::Vector3d p1 = p + Eigen::Vector3d(v * dt, 0.0, 0.0);
+    EXPECT_FALSE(monitor.CheckStep(&state, k * dt, dt, p, v, p1, kLevel, v, &event));
+    p = p1;
+  }
+  EXPECT_EQ(state.checked_steps, 0);
+  EXPECT_LE(state.clearance_queries, 12);  // about one per metre travelled (plus the margin)
+  EXPECT_TRUE(std::isinf(state.min_clearance));  // nothing ever came within 5 m
+}
+
 }  // namespace
 }  // namespace hoverguard
