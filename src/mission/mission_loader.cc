@@ -603,15 +603,6 @@ void ValidateMission(const Context& ctx, const MissionConfig& m) {
 
 }  // namespace
 
-MissionLoadError::MissionLoadError(const std::string& file, int line, int column,
-                                   const std::string& field, const std::string& message)
-    : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) + ":" + std::to_string(column)
-                                          : std::string()) +
-                         ": " + message),
-      file_(file),
-      field_(field),
-      line_(line),
-      column_(column) {}
 
 MissionConfig LoadMissionFromString(const std::string& yaml, const std::string& source,
                                     const std::string& base_dir) {

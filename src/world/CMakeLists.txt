@@ -11,6 +11,7 @@ add_library(hoverguard_world
   generators.cc
   mesh_import.cc
   world_loader.cc
+  load_error.cc
   yaml_reader.cc
 )
 target_include_directories(hoverguard_world PUBLIC ${HOVERGUARD_ROOT})

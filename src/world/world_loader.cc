@@ -282,15 +282,6 @@ struct Loader {
 
 }  // namespace
 
-WorldLoadError::WorldLoadError(const std::string& file, int line, int column,
-                               const std::string& field, const std::string& message)
-    : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) + ":" + std::to_string(column)
-                                          : std::string()) +
-                         ": " + message),
-      file_(file),
-      field_(field),
-      line_(line),
-      column_(column) {}
 
 WorldModel LoadWorldFromString(const std::string& yaml, const std::string& source,
                                const std::string& base_dir, WorldLoadReport* report,

@@ -5,28 +5,19 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "src/world/load_error.h"
 #include "src/world/world_model.h"
 
 namespace hoverguard {
 
 // Bad input: the message names the world file, the line:column and field path (e.g.
 // "worlds/x.yaml:7:12: objects[2].scale = -1: must be finite and > 0"), and the offending value.
-class WorldLoadError : public std::runtime_error {
+class WorldLoadError : public FileLoadError {
  public:
-  WorldLoadError(const std::string& file, int line, int column, const std::string& field,
-                 const std::string& message);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }      // 1-based; 0 when the error has no position
-  int column() const { return column_; }  // 1-based; 0 when the error has no position
-  const std::string& field() const { return field_; }  // e.g. "objects[2].scale"; may be empty
-
- private:
-  std::string file_, field_;
-  int line_ = 0, column_ = 0;
+  using FileLoadError::FileLoadError;
 };
 
 // What loading did, one entry per item of the file's `objects`.
