@@ -21,4 +21,4 @@ add_library(hoverguard_batch
 target_include_directories(hoverguard_batch PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_batch
   PUBLIC hoverguard_batch_support hoverguard_mission_io
-  PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
+  PRIVATE hoverguard_output TBB::tbb nlohmann_json::nlohmann_json)

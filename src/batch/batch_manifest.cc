@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/output/atomic_file.h"
+
 namespace hoverguard {
 
 std::string BatchManifest::ToJson() const {
@@ -77,17 +79,7 @@ BatchManifest ReadManifest(const std::string& path) {
 }
 
 void WriteManifest(const std::string& path, const BatchManifest& manifest) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(tmp + ": cannot be opened for writing");
-    out << manifest.ToJson() << "\n";
-    if (!out.flush()) throw std::runtime_error(tmp + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot be written");
-  }
+  WriteFileAtomically(path, manifest.ToJson() + "\n");
 }
 
 }  // namespace hoverguard

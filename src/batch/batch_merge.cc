@@ -11,23 +11,10 @@
 #include "src/batch/batch_manifest.h"
 #include "src/batch/batch_summary.h"
 #include "src/batch/runs_journal.h"
+#include "src/output/atomic_file.h"
 
 namespace hoverguard {
 namespace fs = std::filesystem;
-
-namespace {
-
-void WriteAtomically(const std::string& path, const std::string& text) {
-  {
-    std::ofstream out(path + ".tmp");
-    if (!out) throw std::runtime_error(path + ".tmp: cannot be opened for writing");
-    out << text;
-    if (!out.flush()) throw std::runtime_error(path + ".tmp: write failed");
-  }
-  fs::rename(path + ".tmp", path);
-}
-
-}  // namespace
 
 MergeResult MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
   if (shard_dirs.empty()) throw std::runtime_error("merge: no shard directory given");
@@ -108,9 +95,9 @@ MergeResult MergeShards(const std::vector<std::string>& shard_dirs, const std::s
   for (const std::string& line : lines) {
     result.collisions += nlohmann::json::parse(line)["collided"].get<bool>();
   }
-  WriteAtomically((fs::path(out_dir) / "runs.jsonl").string(), text);
+  WriteFileAtomically((fs::path(out_dir) / "runs.jsonl").string(), text);
   WriteManifest((fs::path(out_dir) / "batch.json").string(), merged);
-  WriteAtomically((fs::path(out_dir) / "summary.json").string(), result.summary_json + "\n");
+  WriteFileAtomically((fs::path(out_dir) / "summary.json").string(), result.summary_json + "\n");
   return result;
 }
 

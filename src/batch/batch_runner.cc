@@ -2,11 +2,9 @@
 
 #include <sys/resource.h>
 
-#include <atomic>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -24,6 +22,7 @@
 #include "src/mission/mission_report.h"
 #include "src/mission/mission_runner.h"
 #include "src/mission/mission_variation.h"
+#include "src/output/atomic_file.h"
 #include "src/world/world_loader.h"
 
 namespace hoverguard {
@@ -211,13 +210,8 @@ BatchResult RunBatch(const BatchOptions& options,
   }
   BatchTiming timing{result.wall_s, result.cpu_s, static_cast<long>(todo.size()), result.peak_rss_mb};
   result.summary_json = BatchSummaryJson(lines, options.mission_path, options.seed, total, timing);
-  const std::string summary_path = (fs::path(options.out_dir) / "summary.json").string();
-  {
-    std::ofstream out(summary_path + ".tmp");
-    out << result.summary_json << "\n";
-    if (!out.flush()) throw std::runtime_error(summary_path + ".tmp: write failed");
-  }
-  fs::rename(summary_path + ".tmp", summary_path);
+  WriteFileAtomically((fs::path(options.out_dir) / "summary.json").string(),
+                      result.summary_json + "\n");
   return result;
 }
 

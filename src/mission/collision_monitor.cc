@@ -30,7 +30,6 @@ double CollisionMonitor::Measure(CollisionMonitorState* state, double t,
   state->proof_time = t;
   state->speed_bound = 0.0;
   state->has_proof = true;
-  state->last_clearance = clearance;
   state->proof_found_obstacle = result.nearest_object_id >= 0;
   // Only a clearance measured against an obstacle is a value; "nothing within the radius" is not.
   if (result.nearest_object_id >= 0 && clearance < state->min_clearance) {

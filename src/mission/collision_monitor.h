@@ -51,7 +51,6 @@ struct CollisionMonitorState {
   double min_clearance_time = 0.0;
   Eigen::Vector3d min_clearance_p_I = Eigen::Vector3d::Zero();
   int min_clearance_object = -1;
-  double last_clearance = std::numeric_limits<double>::infinity();  // [m] at the last query
   long steps = 0, checked_steps = 0, clearance_queries = 0;
 };
 

@@ -9,6 +9,7 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 add_library(hoverguard_output
   csv_writer.cc
   figure_writer.cc
+  atomic_file.cc
 )
 target_include_directories(hoverguard_output PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_output PRIVATE PkgConfig::PLPLOT)

@@ -31,15 +31,6 @@ void WallScenario::Validate(const std::string& path) const {
   chi.Validate(path + ".chi");
 }
 
-namespace {
-
-Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R) {  // ZYX Euler angles
-  return {std::atan2(R(2, 1), R(2, 2)), -std::asin(std::clamp(R(2, 0), -1.0, 1.0)),
-          std::atan2(R(1, 0), R(0, 0))};
-}
-
-}  // namespace
-
 WallSimulationResult RunWallSimulation(const WallScenario& scenario,
                                        const FlightStackConfig& stack, const StickProfile& stick) {
   scenario.Validate();

@@ -1,5 +1,8 @@
 #include "src/vehicle/rigid_body_dynamics.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "src/vehicle/external_force.h"
 
 namespace hoverguard {
@@ -58,6 +61,11 @@ RigidBodyState RigidBodyDynamics::Step(const RigidBodyState& s, const ActuatorIn
                  blend(k1.v_dot, k2.v_dot, k3.v_dot, k4.v_dot),
                  blend(k1.q_dot, k2.q_dot, k3.q_dot, k4.q_dot),
                  blend(k1.w_dot, k2.w_dot, k3.w_dot, k4.w_dot), dt);
+}
+
+Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R) {
+  return {std::atan2(R(2, 1), R(2, 2)), -std::asin(std::clamp(R(2, 0), -1.0, 1.0)),
+          std::atan2(R(1, 0), R(0, 0))};
 }
 
 }  // namespace hoverguard

@@ -53,4 +53,7 @@ class RigidBodyDynamics {
   VehicleParams params_;
 };
 
+// Roll, pitch, yaw [rad] of a body-to-inertial rotation, aerospace ZYX: R = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R_IB);
+
 }  // namespace hoverguard
