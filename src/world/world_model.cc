@@ -34,6 +34,7 @@ const char* ObjectKindName(ObjectKind kind) {
     case ObjectKind::kCylinder: return "cylinder";
     case ObjectKind::kSphere: return "sphere";
     case ObjectKind::kGroundPlane: return "ground";
+    case ObjectKind::kHeightfield: return "heightfield";
   }
   return "unknown";
 }

@@ -22,8 +22,10 @@ struct TriangleMesh {
   Eigen::AlignedBox3d Bounds() const;
 };
 
-enum class ObjectKind { kMesh, kBox, kCylinder, kSphere, kGroundPlane };
-const char* ObjectKindName(ObjectKind kind);  // "mesh", "box", "cylinder", "sphere", "ground"
+// kGroundPlane and kHeightfield are sheets over a solid below them (NED: +z): a point under the
+// sheet is inside. kHeightfield is a terrain z(x, y) on a grid (one triangle pair per cell).
+enum class ObjectKind { kMesh, kBox, kCylinder, kSphere, kGroundPlane, kHeightfield };
+const char* ObjectKindName(ObjectKind kind);  // "mesh", "box", "cylinder", "sphere", "ground", "heightfield"
 
 // One obstacle: the unit of ground-truth clearance and of plane extraction.
 struct WorldObject {
