@@ -42,10 +42,14 @@ nlohmann::json SummaryObject(const MissionResult& r) {
                       {"contact", Vector(r.collision.contact_I)},
                       {"obstacle_id", r.collision.object_id},
                       {"obstacle", r.collision_object},
-                      {"swept_only", r.collision.swept_only}};
+                      {"swept_only", r.collision.swept_only},
+                      {"inside", r.collision.inside}};
   } else {
     s["collision"] = nullptr;
   }
+  s["collision_count"] = r.collision_count;  // contact episodes, also after the first
+  s["collision_steps"] = r.collision_steps;
+  s["contact_time_s"] = Number(r.contact_time_s);
   s["min_clearance_m"] = Number(r.min_clearance_m);
   s["min_clearance_time_s"] = Number(r.min_clearance_time);
   s["goal_reached"] = r.goal_reached;
@@ -97,6 +101,9 @@ std::string MissionSummaryText(const MissionResult& r) {
                   "COLLISION at t = %.3f s with %s (object %d) at (%.2f, %.2f, %.2f)\n",
                   r.collision.time, r.collision_object.c_str(), r.collision.object_id,
                   r.collision.p_I.x(), r.collision.p_I.y(), r.collision.p_I.z());
+    out << line;
+    std::snprintf(line, sizeof line, "contacts: %ld episode(s), %ld step(s), %.3f s in contact\n",
+                  r.collision_count, r.collision_steps, r.contact_time_s);
   } else {
     std::snprintf(line, sizeof line, "no collision in %.1f s (%s perception, seed %llu)\n",
                   r.duration, r.perception.c_str(), static_cast<unsigned long long>(r.seed));

@@ -107,12 +107,8 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
 
   // World consumers, built once from the same triangles.
   const GroundTruth truth(world);
-  const double thrust_bound = stack.vehicle.limits.enabled
-                                  ? stack.vehicle.limits.thrust_max
-                                  : 4.0 * stack.vehicle.mass * stack.vehicle.gravity;
-  // |x_ddot| <= T/m + g + drag: drag is bounded generously by another g.
-  const double a_bound = thrust_bound / stack.vehicle.mass + 2.0 * stack.vehicle.gravity;
-  const CollisionMonitor monitor(truth, mission.validation, a_bound);
+  // The step's acceleration bound comes from the thrust applied in it (collision_monitor.h).
+  const CollisionMonitor monitor(truth, mission.validation, stack.vehicle, stack.wind_I);
   std::unique_ptr<EmbreeScene> scene;
   std::unique_ptr<LidarPerception> lidar;
   std::unique_ptr<OraclePerception> oracle;
@@ -166,7 +162,7 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
 
   {
     const Clock::time_point a = Clock::now();
-    monitor.Measure(&monitor_state, 0.0, body.p_I);
+    monitor.Measure(&monitor_state, 0.0, body.p_I, body.q_IB);
     timing.validation_ms += Ms(a, Clock::now());
   }
   TelemetrySample sample;
@@ -246,7 +242,7 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
 
       if (k % log_every == 0) {
         const Clock::time_point b = Clock::now();
-        sample.clearance = monitor.Measure(&monitor_state, t, body.p_I);
+        sample.clearance = monitor.Measure(&monitor_state, t, body.p_I, body.q_IB);
         timing.validation_ms += Ms(b, Clock::now());
         sample.t = t;
         sample.p_I = body.p_I;
@@ -276,16 +272,21 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
     if (k == steps) break;
 
     const Clock::time_point a = Clock::now();
-    const Eigen::Vector3d p0 = body.p_I;
-    const double v0 = xdot.norm();
+    StepMotion motion;
+    motion.p0_I = body.p_I;
+    motion.v0_I = xdot;
+    motion.thrust = input.thrust;
     input.torque_B = inner_loop.Compute(body.w_B, omega_d);
     body = dynamics.Step(body, input, wind, dt);
     ++result.steps;
     const Clock::time_point b = Clock::now();
     timing.dynamics_ms += Ms(a, b);
     CollisionEvent event;
-    const bool hit = monitor.CheckStep(&monitor_state, (k + 1) * dt, dt, p0, v0, body.p_I,
-                                       body.q_IB, body.VelocityInertial().norm(), &event);
+    motion.t = (k + 1) * dt;
+    motion.dt = dt;
+    motion.p1_I = body.p_I;
+    motion.q1_IB = body.q_IB;
+    const bool hit = monitor.CheckStep(&monitor_state, motion, &event);
     timing.validation_ms += Ms(b, Clock::now());
     if (hit && !result.collided) {
       result.collided = true;
@@ -311,6 +312,9 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   result.min_clearance_time = monitor_state.min_clearance_time;
   result.checked_steps = monitor_state.checked_steps;
   result.clearance_queries = monitor_state.clearance_queries;
+  result.collision_steps = monitor_state.colliding_steps;
+  result.collision_count = monitor_state.contact_episodes;
+  result.contact_time_s = monitor_state.contact_time;
   result.perception_errors.samples = static_cast<long>(angle_errors.size());
   result.perception_errors.angle_p95_deg = Percentile95(angle_errors);
   result.perception_errors.distance_p95_m = Percentile95(distance_errors);

@@ -65,9 +65,12 @@ struct MissionResult {
   double duration = 0.0;        // [s] simulated
   bool completed = true;        // false when the state went non-finite
   bool collided = false;
-  CollisionEvent collision;     // valid when collided
+  CollisionEvent collision;     // the first contact, valid when collided
+  long collision_count = 0;     // contact episodes (runs of colliding steps), all of them
+  long collision_steps = 0;     // dynamics steps in contact
+  double contact_time_s = 0.0;  // [s] their total length
   std::string collision_object; // its name
-  double min_clearance_m = 0.0; // measured (+inf when nothing came within clearance_radius)
+  double min_clearance_m = 0.0; // measured, <= 0 when collided (+inf when nothing came within clearance_radius)
   double min_clearance_time = 0.0;
   bool goal_enabled = false, goal_reached = false;
   double time_to_goal_s = -1.0;

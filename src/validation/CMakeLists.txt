@@ -1,6 +1,7 @@
-# Ground truth with FCL: clearance, closest points and collisions against the world model.
+# Ground truth (FCL BVHs): clearance, closest points and collisions against the world model.
 # FCL stays private: no public header includes it.
 find_package(fcl 0.7 REQUIRED)
+find_package(spdlog REQUIRED)
 add_library(hoverguard_validation
   point_triangle.cc
   vehicle_shape.cc
@@ -10,5 +11,5 @@ add_library(hoverguard_validation
 target_include_directories(hoverguard_validation PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_validation
   PUBLIC hoverguard_world hoverguard_control Eigen3::Eigen
-  PRIVATE fcl
+  PRIVATE fcl spdlog::spdlog
 )

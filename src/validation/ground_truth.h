@@ -1,39 +1,45 @@
 #pragma once
-// Ground truth for the simulator, with FCL: the true clearance of a point to every obstacle near
-// it, and collisions of the vehicle's shape (at a pose, and swept over one step) with the world.
-// Built once from a WorldModel; every query is const and may run from several threads at once.
+// Ground truth for the simulator: the true clearance of a point to every obstacle near it, and
+// collisions of the vehicle's shape (at a pose, and swept over one step) with the world. Built
+// once from a WorldModel; every query is const and may run from several threads at once.
 //
-// How (FCL stays behind this header):
-// - one fcl::BVHModel<OBBRSS> per object, from the same world-frame triangles the lidar sees
-//   (degenerate triangles dropped); never AABB BVHs, which FCL copies on every query;
-// - a broadphase, fcl::DynamicAABBTreeCollisionManager over one box per object (the object's
-//   bounds), so a query only touches objects whose bounds come near it;
-// - closest points: a walk of each candidate's OBBRSS tree, nearer child first, pruning nodes
-//   farther than the best triangle so far (or than the search radius), with the exact
-//   point-triangle test of point_triangle.h at the leaves. Not fcl::distance(): its
-//   sphere-triangle leaf (sphereTriangleDistance) returns without writing the distance when the
-//   sphere touches the triangle, and the traversal then uses the uninitialised value, so a query
-//   point on a surface gets garbage; it also bounds the point by an RSS and pays rectangle-
-//   rectangle tests: 9.5 us against 2.0 us per query on a 1,280-triangle sphere, 39 against
-//   22 us on a 327,680-triangle one;
-// - inside or outside: the sign of <p - c, N>, N the angle-weighted pseudonormal of the feature
-//   (face, edge, vertex) the closest point c lies on (Baerentzen and Aanaes, IEEE TVCG 2005);
-//   exact for closed, consistently oriented meshes (counter-clockwise seen from outside, as
-//   world_model.h requires). Coincident vertices are welded first, so meshes that repeat a
-//   vertex per face (flat shading) are handled. An open sheet's "inside" is the side its
-//   normals point away from; a ground plane's solid is the slab below it, as deep as it is wide;
-// - collision: a sphere collides when a triangle is within its radius (the walk above, bounded
-//   by the radius); a capsule by fcl::collide against each candidate's BVH. Surfaces only: a
-//   shape entirely inside an obstacle touches no triangle, so when no surface is touched the
-//   shape's centre is tested for being inside (the shape is connected, so it is then entirely
-//   inside or entirely outside each object). That test costs a closest-point query, and runs
-//   only when the centre is within the object's bounds;
-// - swept: FCL 0.7's continuous collision is not used (its conservative advancement segfaulted
-//   for a sphere against an OBBRSS mesh, DESIGN.md). The step is checked as a capsule of the
-//   shape's bounding radius around the segment p0 -> p1, which contains every position of the
-//   shape while its centre moves along the segment, in any orientation: conservative, and exact
-//   for a sphere in translation. The centre's true path over a step leaves the chord by at most
-//   a_max dt^2 / 8 (6 um for 50 m/s^2 at 1 ms).
+// Right for any triangle soup (overlapping solids, open surfaces, inverted or mixed winding,
+// near-duplicate vertices, T-junctions), because contact is decided by surface proximity, never
+// by winding:
+// - distance: the exact distance from the point (or segment) to the object's triangles, the
+//   minimum of point_triangle.h's exact leaf tests over a BVH walk (up to rounding: 1e-15 of the
+//   coordinates' magnitude, about 1e-9 m at 1e7 m from the origin);
+// - collision: a sphere touches an object exactly when a triangle is within its radius
+//   (touching counts), a capsule when a triangle is within its radius of its segment; a step's
+//   swept volume is a capsule around the centre's chord (SweptCollide);
+// - "inside" only where it is certain, and then the shape collides even with no triangle near:
+//   * kGroundPlane and kHeightfield objects are the solid below their sheet: inside iff the
+//     sheet covers (x, y) and p is below (NED: larger z than) every layer of it there, whatever
+//     its winding;
+//   * other objects, per connected component (triangles sharing an edge, after welding vertices
+//     closer than kWeldTolerance): inside iff the component is closed (every edge shared by
+//     exactly two faces), consistently wound (each such edge traversed once each way) and of
+//     non-zero volume, and the sign of <p - c, N> says so, N the angle-weighted pseudonormal of
+//     the feature (face, edge, vertex) the component's closest point c lies on (Baerentzen and
+//     Aanaes, IEEE TVCG 2005; exact for such components). A closed component wound inside out
+//     (negative signed volume) is flipped for the test. Everything else (open, non-manifold,
+//     inconsistently wound) has an unsigned distance only and is never "inside".
+//   A closed component is assumed not to intersect itself (not checked), and a cavity (an
+//   inward-facing closed shell inside another) is flipped like any inverted part, so it counts
+//   as solid.
+// What is computed once at load, per object and component, is Topology() (hoverguard world
+// prints it); the constructor logs one spdlog warning per world (once per process) naming the
+// mesh objects with components whose inside cannot be trusted.
+//
+// How (FCL stays behind this header): one fcl::BVHModel<OBBRSS> per component, from the same
+// world-frame triangles the lidar sees (degenerate triangles dropped; never AABB BVHs, which FCL
+// copies on every query); a broadphase, fcl::DynamicAABBTreeCollisionManager over one box per
+// component (a sheet's box reaches below it, as deep as the sheet is wide); closest points by a
+// walk of each candidate's OBBRSS tree, nearer child first, pruning nodes farther than the best
+// triangle so far (or than the search radius). Not fcl::distance(): its sphere-triangle leaf
+// returns without writing the distance when the sphere touches the triangle. Not
+// fcl::collide() for capsules either: libccd's GJK tolerance is absolute and fails far from the
+// origin.
 
 #include <memory>
 #include <vector>
@@ -49,13 +55,15 @@ namespace hoverguard {
 // One obstacle near a query point p.
 struct ObstacleClearance {
   int object_id = -1;       // its index in WorldModel::objects (WorldObject::id)
-  double distance = 0.0;    // [m] >= 0, from p to the object's surface (its triangles)
+  double distance = 0.0;    // [m] >= 0, from p to the object's surface (its triangles): exact
   double signed_distance = 0.0;  // [m] distance, negated when p is inside the object
+  // p is inside a sheet's solid or a trusted closed component (see the top of this file);
+  // never for an open, non-manifold or inconsistently wound part.
   bool inside = false;
   Eigen::Vector3d closest_point_I = Eigen::Vector3d::Zero();  // on the surface, world frame
-  // Outward unit normal at the closest point: (p - c) / |p - c| outside, (c - p) / |c - p|
-  // inside; within 1e-9 m of the surface (where that direction is rounding noise), the surface's
-  // pseudonormal there (the face normal inside a face).
+  // Unit normal at the closest point, pointing to p's side: (p - c) / |p - c| outside,
+  // (c - p) / |c - p| inside; within 1e-9 m of the surface (where that direction is rounding
+  // noise), the pseudonormal of a trusted component there, else the triangle's face normal.
   Eigen::Vector3d normal_I = Eigen::Vector3d::Zero();
   int triangle = -1;        // index of the closest triangle in WorldObject::mesh.triangles
 };
@@ -76,10 +84,48 @@ struct ClearanceResult {
 
 struct ContactInfo {
   int object_id = -1;  // its index in WorldModel::objects (WorldObject::id)
-  // A point of the overlap, world frame: for a sphere the surface point nearest its centre, for
-  // a capsule FCL's contact position; the shape's centre when it is entirely inside the object.
+  // A point of the overlap, world frame: the object's surface point nearest the shape's core
+  // (the sphere's centre, the capsule's segment); the shape's centre only when the shape is
+  // entirely inside a sheet's solid or a trusted closed component (shape_inside).
   Eigen::Vector3d point_I = Eigen::Vector3d::Zero();
+  // The point of the core nearest point_I (for a swept check, on the chord p0 -> p1), and the
+  // distance between them [m], <= the radius; for shape_inside, the centre and 0.
+  Eigen::Vector3d core_point_I = Eigen::Vector3d::Zero();
+  double distance = 0.0;
   bool shape_inside = false;  // true: no surface contact, the shape is entirely inside
+};
+
+// Computed once at load, per edge-connected component of an object (after welding).
+struct ComponentTopology {
+  int triangles = 0;
+  bool closed = false;              // every edge shared by exactly two faces
+  bool consistently_wound = false;  // no edge has more than two faces, and each edge with two
+                                    // is traversed once each way by them
+  bool flipped = false;             // trusted and wound inside out: flipped for the inside test
+  bool inside_trusted = false;      // closed, consistently wound, non-zero volume
+};
+
+enum class InsideTest {
+  kNone,            // no component is trusted: unsigned distance only
+  kSomeComponents,  // inside only of its trusted components
+  kEveryComponent,  // every component trusted: the object is a union of closed solids
+  kBelowSheet,      // kGroundPlane, kHeightfield: the solid below the sheet
+};
+const char* InsideTestName(InsideTest test);  // "none", "partial", "closed", "below-sheet"
+
+struct ObjectTopology {
+  int object_id = -1;
+  ObjectKind kind = ObjectKind::kMesh;
+  int triangles = 0;        // non-degenerate
+  int welded_vertices = 0;  // distinct vertices after welding
+  // Edge-connected components, in order of their first triangle; triangles that welding
+  // collapsed (an edge shorter than kWeldTolerance) form one last, open component. A sheet
+  // object (kBelowSheet) is one component, whatever its connectivity.
+  std::vector<ComponentTopology> components;
+  InsideTest inside_test = InsideTest::kNone;
+  int ClosedComponents() const;
+  int TrustedComponents() const;
+  int FlippedComponents() const;
 };
 
 struct CollisionCheck {
@@ -91,8 +137,16 @@ struct CollisionCheck {
 
 class GroundTruth {
  public:
-  // Builds the BVHs, the pseudonormals and the broadphase, once: 19 ms for 150 trunks of 64
-  // triangles, 2.3 s for a 327,680-triangle mesh (almost all of it FCL's OBBRSS fitting).
+  // [m] vertices of an object closer than this are one vertex for the topology (components,
+  // closedness, pseudonormals); distances always use the original vertices. It must exceed the
+  // jitter of exporters' duplicated vertices (1e-7 m) and the spacing of doubles far from the
+  // origin (2e-9 m at 1e7 m: 500 of them), and stay below any real feature. A pair it fails to
+  // weld leaves a component open: unsigned distance only, never a wrong "inside".
+  static constexpr double kWeldTolerance = 1e-6;
+
+  // Builds the topology, the BVHs, the pseudonormals and the broadphase, once: 19 ms for 150
+  // trunks of 64 triangles, 2.3 s for a 327,680-triangle mesh (almost all of it FCL's OBBRSS
+  // fitting).
   // Throws std::invalid_argument for a triangle with an index out of range or a non-finite
   // vertex, naming it ("world.objects[2].mesh.triangles[7] = ..."). Objects without a
   // non-degenerate triangle are kept but never reported.
@@ -105,8 +159,8 @@ class GroundTruth {
   GroundTruth& operator=(const GroundTruth&) = delete;
 
   // (a) The obstacles near the point p_I (the vehicle's centre): those closer than radius [m]
-  // (> 0, +inf for the whole world) with their true closest point, distance and outward
-  // normal, and the overall minimum clearance. (d), when a check may be skipped after it, is
+  // (> 0, +inf for the whole world) with their true closest point, distance and normal, and
+  // the overall minimum clearance (negative only when p is inside, see the top of this file). (d), when a check may be skipped after it, is
   // CanSkipCollisionCheck in skip_rule.h. Throws std::invalid_argument for a non-finite
   // p_I or a radius that is not > 0.
   ClearanceResult Clearance(const Eigen::Vector3d& p_I, double radius) const;
@@ -118,10 +172,24 @@ class GroundTruth {
                          const Eigen::Quaterniond& q_IB) const;
 
   // (c) Whether the shape can touch an obstacle while its centre moves from p0_I to p1_I
-  // (one dynamics step): a capsule of radius shape.BoundingRadius() around the segment
-  // (a sphere when p0 = p1) collided with the world. Conservative (see the top of this file).
+  // (one dynamics step) along a path within path_deviation [m] (>= 0) of that chord: a
+  // capsule of radius shape.BoundingRadius() + path_deviation around the chord (a sphere when
+  // p0 = p1) collided with the world. It holds every position of the shape along such a path,
+  // in any orientation: exact for a sphere moving along the chord, conservative for a capsule
+  // (by up to length / 2 across its axis) and by path_deviation.
   CollisionCheck SweptCollide(const VehicleShape& shape, const Eigen::Vector3d& p0_I,
-                              const Eigen::Vector3d& p1_I) const;
+                              const Eigen::Vector3d& p1_I, double path_deviation = 0.0) const;
+
+  // The shape's own clearance at a pose [m]: the distance from its surface to the nearest
+  // obstacle within `radius` (> 0) of it (for a capsule, segment distance minus radius), exact;
+  // negative (minus the core's distance to the surface, minus the radius) when the centre is
+  // inside (see the top of this file); +inf when nothing is within radius. *object_id (if not
+  // null) gets the nearest object, -1 for none. Throws like Collide, and for radius <= 0.
+  double ShapeClearance(const VehicleShape& shape, const Eigen::Vector3d& p_I,
+                        const Eigen::Quaterniond& q_IB, double radius, int* object_id = nullptr) const;
+
+  // Per object (by id), computed at load.
+  const std::vector<ObjectTopology>& Topology() const;
 
   int ObjectCount() const;
   std::size_t TriangleCount() const;  // non-degenerate triangles in the BVHs

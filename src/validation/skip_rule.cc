@@ -1,24 +1,44 @@
 #include "src/validation/skip_rule.h"
 
+#include <algorithm>
 #include <cmath>
-#include <limits>
+#include <string>
 
 #include "control/parameter_checks.h"
 
 namespace hoverguard {
 
-bool CanSkipCollisionCheck(double last_clearance, double v_max, double elapsed) {
-  RequireNonNegative("v_max", v_max);
-  RequireNonNegative("elapsed", elapsed);
-  if (!(last_clearance > 0.0)) return false;  // also NaN
-  return last_clearance > v_max * elapsed;
+void AccelerationBoundModel::Validate(const char* path) const {
+  const std::string p(path);
+  RequirePositive(p + ".mass", mass);
+  RequireNonNegative(p + ".gravity", gravity);
+  RequireNonNegative(p + ".body_drag", body_drag);
+  RequireNonNegative(p + ".ram_drag", ram_drag);
 }
 
-double SkippableTime(double last_clearance, double v_max) {
-  RequireNonNegative("v_max", v_max);
-  if (!(last_clearance > 0.0)) return 0.0;
-  if (v_max == 0.0) return std::numeric_limits<double>::infinity();
-  return last_clearance / v_max;
+double StepAccelerationBound(const AccelerationBoundModel& model, double thrust, double air_speed_start,
+                             double dt) {
+  RequireFinite("thrust", thrust);
+  RequireNonNegative("air_speed_start", air_speed_start);
+  RequireNonNegative("dt", dt);
+  const double propulsive = std::abs(thrust) / model.mass + model.gravity;
+  const double v = air_speed_start + propulsive * dt;                          // (b)
+  return propulsive + (model.body_drag * v * v + model.ram_drag * v) / model.mass;  // (a)
+}
+
+double ChordDeviation(double acceleration_bound, double dt) {
+  return acceleration_bound * dt * dt / 8.0;
+}
+
+bool CanSkipStep(double proof_clearance, const Eigen::Vector3d& p_q, const Eigen::Vector3d& p0,
+                 const Eigen::Vector3d& p1, double deviation) {
+  if (!(proof_clearance > 0.0)) return false;  // also NaN
+  if (std::isinf(proof_clearance)) return true;
+  return std::max((p0 - p_q).norm(), (p1 - p_q).norm()) + deviation < proof_clearance;
+}
+
+double ClearanceLowerBound(double proof_clearance, const Eigen::Vector3d& p_q, const Eigen::Vector3d& x) {
+  return proof_clearance - (x - p_q).norm();
 }
 
 }  // namespace hoverguard

@@ -1,5 +1,7 @@
 // Tests of src/validation/point_triangle.h: every Voronoi region against its closed form, and
-// random triangles against a dense sampling of the triangle.
+// random triangles against a dense sampling of the triangle; segment-triangle closest points
+// against closed forms (crossing, parallel, edge-edge) and against a dense sampling of the
+// segment, at the origin and 1e6 m from it.
 
 #include "src/validation/point_triangle.h"
 
@@ -90,6 +92,67 @@ TEST(ClosestPointOnTriangle, StaysAccurateFarFromTheOrigin) {
   EXPECT_EQ(out.feature, TriangleFeature::kFace);
   EXPECT_NEAR(std::sqrt(out.squared_distance), 0.25, 1e-9);
   EXPECT_NEAR((out.point - (offset + Vector3d(0.02, 0.03, 0))).norm(), 0.0, 1e-9);
+}
+
+// Brute force: the segment sampled every 1/n, each sample's exact point-triangle distance.
+double SampledSegmentDistance(const Vector3d& s0, const Vector3d& s1, const Vector3d& a, const Vector3d& b,
+                              const Vector3d& c, int n) {
+  double best = INFINITY;
+  for (int i = 0; i <= n; ++i) {
+    const Vector3d x = s0 + (static_cast<double>(i) / n) * (s1 - s0);
+    best = std::min(best, std::sqrt(ClosestPointOnTriangle(x, a, b, c).squared_distance));
+  }
+  return best;
+}
+
+TEST(ClosestPointsSegmentTriangle, ClosedFormsForCrossingParallelAndEdgeCases) {
+  const Vector3d a(0, 0, 0), b(2, 0, 0), c(0, 2, 0);
+  // Crossing the face at (0.5, 0.5, 0): distance 0, the crossing point, its parameter.
+  SegmentTriangleClosestPoints r = ClosestPointsSegmentTriangle({0.5, 0.5, -1}, {0.5, 0.5, 3}, a, b, c);
+  EXPECT_EQ(r.squared_distance, 0.0);
+  EXPECT_NEAR((r.on_triangle - Vector3d(0.5, 0.5, 0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(r.segment_parameter, 0.25, 1e-15);
+  // Parallel to the face, 0.7 above it: 0.7.
+  r = ClosestPointsSegmentTriangle({0.2, 0.2, 0.7}, {0.9, 0.5, 0.7}, a, b, c);
+  EXPECT_NEAR(std::sqrt(r.squared_distance), 0.7, 1e-15);
+  // Passing the hypotenuse x + y = 2 crosswise, 0.5 above the plane and outside the triangle:
+  // the segment (1.5, 1.5, z) for z in [-1, 1] is sqrt(2)/2 from the edge's point (1, 1, 0).
+  r = ClosestPointsSegmentTriangle({1.5, 1.5, -1}, {1.5, 1.5, 1}, a, b, c);
+  EXPECT_NEAR(std::sqrt(r.squared_distance), std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR((r.on_triangle - Vector3d(1, 1, 0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((r.on_segment - Vector3d(1.5, 1.5, 0)).norm(), 0.0, 1e-15);
+  // A point (s0 = s1) is ClosestPointOnTriangle.
+  r = ClosestPointsSegmentTriangle({3, -1, 0.4}, {3, -1, 0.4}, a, b, c);
+  EXPECT_NEAR(r.squared_distance, ClosestPointOnTriangle({3, -1, 0.4}, a, b, c).squared_distance, 1e-15);
+}
+
+TEST(ClosestPointsSegmentTriangle, RandomSegmentsMatchADenseSamplingAtTheOriginAndFarFromIt) {
+  std::mt19937_64 rng(7);
+  for (const double offset : {0.0, 1e6}) {
+    const Vector3d o = Vector3d::Constant(offset);
+    int crossings = 0;
+    for (int i = 0; i < 400; ++i) {
+      Vector3d v[5];
+      for (Vector3d& x : v) x = Vector3d(Uniform(rng, -1, 1), Uniform(rng, -1, 1), Uniform(rng, -1, 1));
+      if ((v[1] - v[0]).cross(v[2] - v[0]).norm() < 0.05) continue;
+      const SegmentTriangleClosestPoints r =
+          ClosestPointsSegmentTriangle(v[3] + o, v[4] + o, v[0] + o, v[1] + o, v[2] + o);
+      const double d = std::sqrt(r.squared_distance);
+      crossings += d == 0.0;
+      const int n = 4000;
+      const double sampled = SampledSegmentDistance(v[3], v[4], v[0], v[1], v[2], n);
+      // The sampled minimum is >= the true one and exceeds it by at most half a sample spacing.
+      const double spacing = (v[4] - v[3]).norm() / n;
+      const double tol = offset == 0.0 ? 1e-12 : 1e-9;
+      EXPECT_LE(d, sampled + tol) << i;
+      EXPECT_GE(d, sampled - 0.5 * spacing - tol) << i;
+      // The reported points are where they say, and that far apart.
+      EXPECT_NEAR(((r.on_segment - o) - (v[3] + r.segment_parameter * (v[4] - v[3]))).norm(), 0.0, 1e-9);
+      EXPECT_NEAR((r.on_segment - r.on_triangle).norm(), d, 1e-9);
+      EXPECT_NEAR(std::sqrt(ClosestPointOnTriangle(r.on_triangle - o, v[0], v[1], v[2]).squared_distance), 0.0, 1e-9);
+    }
+    EXPECT_GT(crossings, 10);  // the crossing branch was exercised
+  }
 }
 
 }  // namespace
