@@ -5,6 +5,7 @@
 // away, and with some parts' winding flipped. Every verdict is checked against brute force
 // (point-to-triangle over every triangle): no false collision, no missed contact, clearance
 // within 1 mm of brute force wherever it is reported, never negative without a collision.
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -165,6 +166,9 @@ class HouseFlight : public ::testing::TestWithParam<Case> {};
 TEST_P(HouseFlight, VerdictAgreesWithBruteForce) {
   const auto& [variant, approach, speed] = GetParam();
   const Flight f = Fly(variant, kApproaches[approach], speed);
+  std::printf("verdict %s: collided %d, min clearance %.3f m, planes %.2f, goal %d\n",
+              CaseName(GetParam()).c_str(), f.result.collided, f.result.min_clearance_m,
+              f.result.mean_planes, f.result.goal_reached);
   ExpectVerdictAgreesWithBruteForce(f);
 }
 
