@@ -78,7 +78,12 @@ int Run(const RunOptions& options) {
               MissionSummaryText(result).c_str());
   std::printf("wrote %s/telemetry.csv and %s/summary.json\n", options.out_dir.c_str(),
               options.out_dir.c_str());
-  if (!result.completed) return 4;
+  if (!result.completed) {
+    std::fprintf(stderr, "error: %s: the run failed (%s) at t = %.3f s: %s\n",
+                 options.mission.c_str(), FailureKindName(result.failure.kind),
+                 result.failure.time, result.failure.message.c_str());
+    return 4;
+  }
   if (result.collided && options.assert_no_collision) return 3;
   return 0;
 }
@@ -88,6 +93,10 @@ int Run(const RunOptions& options) {
 void AddRunCommand(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<RunOptions>();
   CLI::App* run = app.add_subcommand("run", "Fly one mission and validate it against the ground truth");
+  run->footer(
+      "Exit codes: 0 a completed run (collided or not); 2 bad input (mission, world, --out); 3 a "
+      "collision under --assert-no-collision; 4 a failed run (diverged, bound_violated or "
+      "exception: summary.failure), whose summary and telemetry up to the failure are written.");
   run->add_option("mission", options->mission,
                   "the mission file (YAML, see worlds/README.md); default: the bundled forest");
   run->add_option("--out", options->out_dir, "output directory (created if missing)");
@@ -98,7 +107,7 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
   run->add_option("--run-index", options->run_index, "the run of the batch to replay (0-based)")
       ->check(CLI::NonNegativeNumber);
   run->add_flag("--assert-no-collision", options->assert_no_collision,
-                "exit with code 3 when the run collided");
+                "exit with code 3 when the run collided (a failed run exits 4 regardless)");
   run->callback([options, &exit_code] { exit_code = Run(*options); });
 }
 

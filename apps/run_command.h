@@ -8,7 +8,8 @@
 namespace hoverguard {
 
 // Exit codes: 0 a completed run (collided or not), 2 bad input (mission, world, --out), 3 a
-// collision under --assert-no-collision, 4 a run whose state went non-finite.
+// collision under --assert-no-collision, 4 a failed run (MissionResult::failure: diverged,
+// bound_violated, exception), with its summary and telemetry up to the failure written.
 void AddRunCommand(CLI::App& app, int& exit_code);
 
 }  // namespace hoverguard

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "control/parameter_checks.h"
+#include "control/section_v_pilot.h"
 
 namespace hoverguard {
 
@@ -62,6 +64,11 @@ void ValidationConfig::Validate(const std::string& path) const {
   RequirePositive(path + ".clearance_radius", clearance_radius);
 }
 
+void FailureConfig::Validate(const std::string& path) const {
+  RequireNonNegative(path + ".max_speed_mps", max_speed_mps);
+  RequirePositive(path + ".max_distance_m", max_distance_m);
+}
+
 FlightStackConfig MissionConfig::MissionFlightStack() {
   FlightStackConfig stack;
   stack.vehicle.limits.enabled = true;
@@ -92,6 +99,7 @@ void MissionConfig::Validate(const std::string& path) const {
   }
   validation.Validate(path + ".validation");
   batch.Validate(path + ".batch");
+  failure.Validate(path + ".failure");
 }
 
 BrakingEnvelopeParams ResolveBrakingEnvelope(const MissionConfig& mission) {
@@ -115,6 +123,26 @@ double SensingRange(const MissionConfig& mission) {
   const double reported = mission.avoidance.chi.d_star + mission.perception.planes.range_margin;
   if (mission.perception.mode == PerceptionMode::kOracle) return reported;
   return std::min({mission.perception.lidar.max_range, mission.perception.map.max_range, reported});
+}
+
+double MaxSpeedBound(const MissionConfig& mission) {
+  if (mission.failure.max_speed_mps > 0.0) return mission.failure.max_speed_mps;
+  const PilotParams& pilot = mission.pilot;
+  double stick = 0.0;
+  switch (pilot.kind) {
+    case PilotKind::kCareless: stick = pilot.speed; break;
+    case PilotKind::kRandom: stick = pilot.max_speed; break;
+    case PilotKind::kProfile:
+      for (const Eigen::Vector3d& v : pilot.profile_v) stick = std::max(stick, v.norm());
+      break;
+    case PilotKind::kSectionV:  // its largest phase, whatever the duration: 20 m/s (the sine
+                                // phase peaks at 13 m/s)
+      for (const StickPhase& phase : SectionVConstantPhases(std::numeric_limits<double>::max())) {
+        stick = std::max(stick, std::abs(phase.stick));
+      }
+      break;
+  }
+  return 3.0 * (stick + mission.stack.wind_I.norm()) + 10.0;
 }
 
 }  // namespace hoverguard

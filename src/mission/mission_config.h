@@ -123,6 +123,19 @@ struct MissionVariation {
   void Validate(const std::string& path = "batch") const;
 };
 
+// When a run is a failure rather than a flight (mission_runner.h, RunFailure): the state left
+// the bounds of anything physical. Checked after every dynamics step, before its collision check,
+// so a diverged state is never reported as a collision far away.
+struct FailureConfig {
+  // [m/s] >= 0: a speed above it fails the run ("bound_violated"); 0 = derived
+  // (MaxSpeedBound: 3 x (the pilot's largest stick speed + |wind|) + 10 m/s).
+  double max_speed_mps = 0.0;
+  // [m] > 0: the vehicle farther than this outside the box of the world's obstacles, the start
+  // and the goal fails the run ("bound_violated").
+  double max_distance_m = 1000.0;
+  void Validate(const std::string& path) const;
+};
+
 struct MissionConfig {
   std::string name = "mission";
   std::string world_file;  // resolved path of the world file (required)
@@ -135,6 +148,7 @@ struct MissionConfig {
   GoalConfig goal;
   ValidationConfig validation;
   MissionVariation batch;  // used by batches only
+  FailureConfig failure;
   double duration = 60.0;  // [s] > 0
   std::uint64_t seed = 1;  // sensor noise and the random pilot derive their streams from it
   // When set, replaces the world file's seed (its generators' worlds change); batches set it.
@@ -155,5 +169,12 @@ BrakingEnvelopeParams ResolveBrakingEnvelope(const MissionConfig& mission);
 // The range within which planes are known to the controller: min(lidar max range, map max
 // range, d* + planes.range_margin) in lidar mode, d* + range_margin in oracle mode.
 double SensingRange(const MissionConfig& mission);
+// The speed bound the run uses: failure.max_speed_mps, or when it is 0,
+//   3 (v_stick + |wind|) + 10 m/s,
+// v_stick the pilot's largest stick speed (careless: speed; random: max_speed; profile: the
+// largest |v_k|; section_v: its largest phase, 20 m/s). A vehicle
+// whose commanded speeds are bounded by v_stick cannot go 3x faster plus 10 m/s unless the
+// simulation diverged (the velocity loop overshoots a step by ~12%, README).
+double MaxSpeedBound(const MissionConfig& mission);
 
 }  // namespace hoverguard

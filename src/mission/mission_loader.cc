@@ -74,6 +74,7 @@ const std::pair<const char*, const char*> kPathMap[] = {
     {"mission.validation", "validation"},
     {"mission.validation.shape", "vehicle.shape"},
     {"mission.batch", "batch"},
+    {"mission.failure", "failure"},
 };
 
 bool IsPathChar(char c) {
@@ -585,6 +586,11 @@ MissionConfig ReadMission(const Context& ctx, const YAML::Node& root, const std:
     v.skip_rule = Bool(r, "skip_rule", v.skip_rule);
     v.clearance_radius = Number(r, "clearance_radius", v.clearance_radius, Sign::kPositive);
     v.stop_on_collision = Bool(r, "stop_on_collision", v.stop_on_collision);
+  });
+  Section(top, "failure", [&](MapReader& r) {
+    FailureConfig& f = m.failure;
+    f.max_speed_mps = Number(r, "max_speed_mps", f.max_speed_mps, Sign::kNonNegative);
+    f.max_distance_m = Number(r, "max_distance_m", f.max_distance_m, Sign::kPositive);
   });
   top.Finish();
   return m;

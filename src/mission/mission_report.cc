@@ -35,6 +35,13 @@ nlohmann::json SummaryObject(const MissionResult& r) {
   s["perception_mode"] = r.perception;
   s["duration_s"] = Number(r.duration);
   s["completed"] = r.completed;
+  if (r.failure.kind == FailureKind::kNone) {
+    s["failure"] = nullptr;
+  } else {
+    s["failure"] = {{"kind", FailureKindName(r.failure.kind)},
+                    {"time_s", Number(r.failure.time)},
+                    {"message", r.failure.message}};
+  }
   s["collided"] = r.collided;
   if (r.collided) {
     s["collision"] = {{"time_s", Number(r.collision.time)},
@@ -61,11 +68,26 @@ nlohmann::json SummaryObject(const MissionResult& r) {
                   {"stop_distance_m", Number(r.braking.stop_distance)},
                   {"sensing_range_m", Number(r.sensing_range_m)},
                   {"max_safe_stick_speed_mps", Number(r.max_safe_stick_speed_mps)}};
-  s["perception"] = {{"samples", r.perception_errors.samples},
-                     {"angle_p95_deg", Number(r.perception_errors.angle_p95_deg)},
-                     {"distance_p95_m", Number(r.perception_errors.distance_p95_m)},
-                     {"unmatched_planes", r.perception_errors.unmatched},
+  const PerceptionErrors& p = r.perception_errors;
+  s["perception"] = {{"samples", p.samples},
+                     {"scored_by_ray", p.scored_by_ray},
+                     {"angle_p95_deg", Number(p.angle_p95_deg)},
+                     {"angle_max_deg", Number(p.angle_max_deg)},
+                     {"distance_p95_m", Number(p.distance_p95_m)},
+                     {"distance_max_m", Number(p.distance_max_m)},
+                     {"false_planes", p.false_planes},
+                     {"false_plane_max_error_m", Number(p.false_plane_max_error_m)},
                      {"updates", r.perception_updates}};
+  const AvoidanceExtremes& e = r.extremes;
+  const auto plane = [](int id) { return id >= 0 ? nlohmann::json(id) : nlohmann::json(nullptr); };
+  s["avoidance"] = {{"sigma_max_mps",
+                     {{"value", Number(e.sigma_max)},
+                      {"time_s", Number(e.sigma_max_time)},
+                      {"plane_id", plane(e.sigma_max_plane)}}},
+                    {"xdot_r_max_mps",
+                     {{"value", Number(e.xdot_r_max)},
+                      {"time_s", Number(e.xdot_r_max_time)},
+                      {"plane_id", plane(e.xdot_r_max_plane)}}}};
   const StageTiming& t = r.timing;
   s["timing"] = {{"real_time_factor", Number(t.real_time_factor)},
                  {"wall_ms", Number(t.total_ms)},
@@ -92,6 +114,11 @@ std::string MissionSummaryJson(const MissionResult& result, int indent) {
 std::string MissionSummaryText(const MissionResult& r) {
   char line[512];
   std::ostringstream out;
+  if (r.failure.kind != FailureKind::kNone) {
+    std::snprintf(line, sizeof line, "FAILED (%s) at t = %.3f s: ", FailureKindName(r.failure.kind),
+                  r.failure.time);
+    out << line << r.failure.message << "\n";
+  }
   if (r.collided) {
     std::snprintf(line, sizeof line,
                   "COLLISION at t = %.3f s with %s (object %d) at (%.2f, %.2f, %.2f)\n",
@@ -119,10 +146,16 @@ std::string MissionSummaryText(const MissionResult& r) {
                 100.0 * r.thrust_saturated_fraction);
   out << line;
   if (r.perception == "lidar") {
-    std::snprintf(line, sizeof line, "planes vs ground truth: p95 angle %.2f deg, p95 distance %.3f m (%ld samples)\n",
-                  r.perception_errors.angle_p95_deg, r.perception_errors.distance_p95_m,
-                  r.perception_errors.samples);
-    out << line;
+    const PerceptionErrors& p = r.perception_errors;
+    if (p.samples == 0) {
+      out << "planes vs ground truth: no plane within d* (0 samples)\n";
+    } else {
+      std::snprintf(line, sizeof line,
+                    "planes vs ground truth: p95 angle %.2f deg, p95 distance %.3f m (%ld samples, "
+                    "%ld false planes)\n",
+                    p.angle_p95_deg, p.distance_p95_m, p.samples, p.false_planes);
+      out << line;
+    }
   }
   std::snprintf(line, sizeof line, "%.0fx real time (%.0f ms wall)\n", r.timing.real_time_factor,
                 r.timing.total_ms);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <ctime>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
@@ -30,10 +31,17 @@ double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Nearest-rank 95th percentile; NaN for no samples.
 double Percentile95(std::vector<double> v) {
-  if (v.empty()) return 0.0;
+  if (v.empty()) return kNaN;
   std::sort(v.begin(), v.end());
   return v[static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size()))) - 1];
+}
+
+double Max(const std::vector<double>& v) {
+  return v.empty() ? kNaN : *std::max_element(v.begin(), v.end());
 }
 
 // Whole number of dynamics steps in `period`, or an error naming the field.
@@ -48,34 +56,166 @@ long StepsPer(const std::string& field, double period, double dt) {
   return steps;
 }
 
-// Scores the perceived planes against the true closest points (lidar mode).
+// The obstacle of `clearance` whose surface is nearest (unsigned), or null.
+const ObstacleClearance* NearestSurface(const ClearanceResult& clearance) {
+  const ObstacleClearance* nearest = nullptr;
+  for (const ObstacleClearance& o : clearance.obstacles) {
+    if (nearest == nullptr || o.distance < nearest->distance) nearest = &o;
+  }
+  return nearest;
+}
+
+struct SurfaceHit {
+  double t = 0.0;                                  // [m] along the ray
+  Eigen::Vector3d normal_I = Eigen::Vector3d::Zero();  // the surface's outward normal there
+};
+
+// The first surface of any obstacle along p + t u (u unit), t in [0, t_max], by sphere tracing:
+// no surface is nearer to q = p + t u than the unsigned clearance c at q, so t += c never steps
+// over one; the ray has met a surface when c < kHit. A ray that grazes a surface without meeting
+// it shrinks its steps; after kMaxSteps it counts as a miss.
+std::optional<SurfaceHit> TraceRay(const GroundTruth& truth, const Eigen::Vector3d& p,
+                                   const Eigen::Vector3d& u, double t_max) {
+  constexpr double kHit = 1e-4;  // [m]
+  constexpr int kMaxSteps = 64;
+  double t = 0.0;
+  for (int step = 0; step < kMaxSteps && t <= t_max; ++step) {
+    const ClearanceResult clearance = truth.Clearance(p + t * u, t_max - t + kHit);
+    const ObstacleClearance* nearest = NearestSurface(clearance);
+    if (nearest == nullptr) return std::nullopt;  // nothing within the rest of the ray
+    if (nearest->distance < kHit) return SurfaceHit{t + nearest->distance, nearest->normal_I};
+    t += nearest->distance;
+  }
+  return std::nullopt;
+}
+
+struct PlaneScores {
+  std::vector<double> angles, distances;
+  long by_ray = 0, false_planes = 0;
+  double false_max = kNaN;
+};
+
+// Scores the perceived planes against the true surface (lidar mode), as PerceptionErrors says.
 void ScorePlanes(const GroundTruth& truth, const PerceptionUpdate& update, const Eigen::Vector3d& p,
-                 double d_star, std::vector<double>* angles, std::vector<double>* distances,
-                 long* unmatched) {
-  const ClearanceResult clearance = truth.Clearance(p, d_star + 1.0);
+                 double d_star, double ray_reach, PlaneScores* scores) {
+  std::optional<ClearanceResult> everything;  // the nearest point of any obstacle, when needed
   for (std::size_t i = 0; i < update.planes.size(); ++i) {
     const Plane& plane = update.planes[i];
-    if (plane.Distance(p) > d_star) continue;
-    const ObstacleClearance* best = nullptr;
-    double best_gap = 1.0;  // [m] the contact must lie within this of the obstacle's closest point
-    for (const ObstacleClearance& o : clearance.obstacles) {
-      const double gap = (o.closest_point_I - update.contacts_I[i]).norm();
-      if (gap < best_gap) {
-        best_gap = gap;
-        best = &o;
+    const double d = plane.Distance(p);
+    if (!(d <= d_star)) continue;
+    double d_true = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d n_true = Eigen::Vector3d::Zero();
+    if (const std::optional<SurfaceHit> hit = TraceRay(truth, p, -plane.n_I, ray_reach)) {
+      d_true = hit->t;
+      n_true = hit->normal_I;
+      ++scores->by_ray;
+    } else {
+      if (!everything) everything = truth.Clearance(p, std::numeric_limits<double>::infinity());
+      if (const ObstacleClearance* nearest = NearestSurface(*everything)) {
+        d_true = nearest->distance;
+        n_true = nearest->normal_I;
       }
     }
-    if (best == nullptr) {
-      ++*unmatched;
-      continue;
+    const double error = std::abs(d - d_true);
+    const Eigen::Vector3d& contact = update.contacts_I[i];
+    const ObstacleClearance* surface = nullptr;
+    ClearanceResult at_contact;
+    if (contact.allFinite()) {
+      at_contact = truth.Clearance(contact, kPlaneContactTolerance);
+      surface = NearestSurface(at_contact);
     }
-    const double cos_angle = std::clamp(plane.n_I.dot(best->normal_I), -1.0, 1.0);
-    angles->push_back(std::acos(cos_angle) * 180.0 / M_PI);
-    distances->push_back(std::abs(plane.Distance(p) - best->distance));
+    if (surface == nullptr || surface->distance > kPlaneContactTolerance) {
+      ++scores->false_planes;
+      if (!(error <= scores->false_max)) scores->false_max = error;  // NaN or inf stays the worst
+    }
+    if (!std::isfinite(d_true)) continue;  // a world without obstacles: nothing to compare with
+    const double cos_angle = std::clamp(plane.n_I.dot(n_true), -1.0, 1.0);
+    scores->angles.push_back(std::acos(cos_angle) * 180.0 / M_PI);
+    scores->distances.push_back(error);
   }
 }
 
+// The sigma_i filter with the largest sigma at this tick (its plane id), -1 when there is none.
+int PlaneOfLargestSigma(const MultiPlaneAvoidance& avoidance, const MultiPlaneAvoidanceState& state,
+                        const Eigen::Vector3d& p, const Eigen::Vector3d& xdot,
+                        const Eigen::Vector3d& xddot, const MultiPlaneMeasurementOptions& options) {
+  int id = -1;
+  double best = -std::numeric_limits<double>::infinity();
+  for (const PlaneSigmaState& entry : state.planes) {
+    const double sigma =
+        avoidance.filter().Evaluate(entry.sigma, avoidance.Measure(entry, p, xdot, xddot, options)).sigma;
+    if (sigma > best) {
+      best = sigma;
+      id = entry.plane.id;
+    }
+  }
+  return id;
+}
+
+// Records a new largest sigma_i or |x_dot_r| (AvoidanceExtremes).
+void TrackExtremes(const MultiPlaneAvoidance& avoidance, const MultiPlaneAvoidanceState& state,
+                   const MultiPlaneAvoidanceOutput& avoid, double t, const Eigen::Vector3d& p,
+                   const Eigen::Vector3d& xdot, const Eigen::Vector3d& xddot,
+                   const MultiPlaneMeasurementOptions& options, AvoidanceExtremes* e) {
+  const double xdot_r = avoid.reference.xdot.norm();
+  const bool sigma_record = avoid.sigma_max > e->sigma_max;
+  const bool xdot_record = xdot_r > e->xdot_r_max || std::isnan(e->xdot_r_max_time);
+  if (!sigma_record && !xdot_record) return;
+  const int plane = PlaneOfLargestSigma(avoidance, state, p, xdot, xddot, options);
+  if (sigma_record) {
+    e->sigma_max = avoid.sigma_max;
+    e->sigma_max_time = t;
+    e->sigma_max_plane = plane;
+  }
+  if (xdot_record) {
+    e->xdot_r_max = xdot_r;
+    e->xdot_r_max_time = t;
+    e->xdot_r_max_plane = plane;
+  }
+}
+
+std::string FormatVector(const Eigen::Vector3d& v) {
+  return "(" + FormatValue(v.x()) + ", " + FormatValue(v.y()) + ", " + FormatValue(v.z()) + ")";
+}
+
+// The state's physical bounds (RunFailure): kNone when it is within them.
+RunFailure CheckState(const RigidBodyState& body, double t, double max_speed,
+                      const Eigen::AlignedBox3d& box, double max_distance) {
+  RunFailure failure;
+  failure.time = t;
+  const Eigen::Vector3d v = body.VelocityInertial();
+  if (!body.p_I.allFinite() || !body.v_B.allFinite() || !body.q_IB.coeffs().allFinite() ||
+      !body.w_B.allFinite() || !std::isfinite(v.norm())) {  // |v| = inf: overflowed
+    failure.kind = FailureKind::kDiverged;
+    failure.message = "the state is not finite: p_I = " + FormatVector(body.p_I) + ", v_B = " +
+                      FormatVector(body.v_B) + ", w_B = " + FormatVector(body.w_B) +
+                      ", |x_dot| = " + FormatValue(v.norm());
+  } else if (v.norm() > max_speed) {
+    failure.kind = FailureKind::kBoundViolated;
+    failure.message = "speed " + FormatValue(v.norm()) + " m/s > the bound " +
+                      FormatValue(max_speed) + " m/s (failure.max_speed_mps) at p_I = " +
+                      FormatVector(body.p_I);
+  } else if (box.exteriorDistance(body.p_I) > max_distance) {
+    failure.kind = FailureKind::kBoundViolated;
+    failure.message = "p_I = " + FormatVector(body.p_I) + " is " +
+                      FormatValue(box.exteriorDistance(body.p_I)) +
+                      " m outside the world's bounds (failure.max_distance_m = " +
+                      FormatValue(max_distance) + ")";
+  }
+  return failure;
+}
+
 }  // namespace
+
+const char* FailureKindName(FailureKind kind) {
+  switch (kind) {
+    case FailureKind::kNone: return "none";
+    case FailureKind::kDiverged: return "diverged";
+    case FailureKind::kBoundViolated: return "bound_violated";
+    case FailureKind::kException: return "exception";
+  }
+  return "none";
+}
 
 MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) {
   mission.Validate();
@@ -104,6 +244,10 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   const BrakingEnvelopeParams braking = ResolveBrakingEnvelope(mission);
   const double sensing_range = SensingRange(mission);
   const double safe_speed = MaxSafeStickSpeed(braking, sensing_range);
+  const double speed_bound = MaxSpeedBound(mission);
+  Eigen::AlignedBox3d world_box = world.Bounds();
+  world_box.extend(mission.start.p_I);
+  world_box.extend(mission.goal.p_I);
 
   // World consumers, built once from the same triangles.
   const GroundTruth truth(world);
@@ -157,7 +301,7 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   Eigen::Vector3d omega_d = Eigen::Vector3d::Zero();
   const Eigen::Vector3d& wind = stack.wind_I;
 
-  std::vector<double> angle_errors, distance_errors;
+  PlaneScores plane_scores;
   double intent_sq = 0.0, plane_count_sum = 0.0;
   long intervention_ticks = 0, saturated_ticks = 0;
   StageTiming& timing = result.timing;
@@ -171,13 +315,12 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   }
   TelemetrySample sample;
   long k = 0;
+  // Anything thrown from here on is a failure of the run, not bad input (RunFailure). The loop's
+  // body keeps its indentation inside this try (RunMission is to be split up; see DESIGN.md).
+  try {
   for (; k <= steps; ++k) {
     const double t = k * dt;
     const Eigen::Vector3d xdot = body.VelocityInertial();
-    if (!xdot.allFinite() || !body.p_I.allFinite() || !body.q_IB.coeffs().allFinite()) {
-      result.completed = false;
-      break;
-    }
     result.max_speed_mps = std::max(result.max_speed_mps, xdot.norm());
 
     // Goal.
@@ -197,8 +340,8 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
         timing.map_ms += update.map_ms;
         timing.planes_ms += update.planes_ms;
         const Clock::time_point a = Clock::now();
-        ScorePlanes(truth, update, body.p_I, d_star, &angle_errors, &distance_errors,
-                    &result.perception_errors.unmatched);
+        ScorePlanes(truth, update, body.p_I, d_star, std::max(sensing_range, d_star + 1.0),
+                    &plane_scores);
         timing.validation_ms += Ms(a, Clock::now());
       } else {
         const Clock::time_point a = Clock::now();
@@ -228,6 +371,8 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
       const MultiPlaneAvoidanceOutput avoid = avoidance.Evaluate(
           avoidance_state, ReferenceFilter::Output(reference_state), body.p_I, xdot, xddot,
           measurement);  // eq. (10) summed over planes
+      TrackExtremes(avoidance, avoidance_state, avoid, t, body.p_I, xdot, xddot, measurement,
+                    &result.extremes);
       const VelocityControllerInput in =
           ControllerInput(stack, body, xddot, observer_state, avoid.reference);
       const VelocityControllerOutput command = controller.Compute(controller_state, in);
@@ -280,6 +425,15 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
     const double v0 = xdot.norm();
     input.torque_B = inner_loop.Compute(body.w_B, omega_d);
     body = dynamics.Step(body, input, wind, dt);
+    result.failure = CheckState(body, (k + 1) * dt, speed_bound, world_box,
+                                mission.failure.max_distance_m);  // before the collision check
+    if (result.failure.kind != FailureKind::kNone) {
+      const double speed = body.VelocityInertial().norm();
+      if (std::isfinite(speed)) result.max_speed_mps = std::max(result.max_speed_mps, speed);
+      ++result.steps;
+      ++k;
+      break;
+    }
     ++result.steps;
     const Clock::time_point b = Clock::now();
     timing.dynamics_ms += Ms(a, b);
@@ -297,6 +451,10 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
       }
     }
   }
+  } catch (const std::exception& e) {
+    result.failure = {FailureKind::kException, std::min(k, steps) * dt, e.what()};
+  }
+  result.completed = result.failure.kind == FailureKind::kNone;
 
   result.duration = std::min(k, steps) * dt;
   timing.total_ms = Ms(run_start, Clock::now());
@@ -311,9 +469,15 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   result.min_clearance_time = monitor_state.min_clearance_time;
   result.checked_steps = monitor_state.checked_steps;
   result.clearance_queries = monitor_state.clearance_queries;
-  result.perception_errors.samples = static_cast<long>(angle_errors.size());
-  result.perception_errors.angle_p95_deg = Percentile95(angle_errors);
-  result.perception_errors.distance_p95_m = Percentile95(distance_errors);
+  PerceptionErrors& errors = result.perception_errors;
+  errors.samples = static_cast<long>(plane_scores.angles.size());
+  errors.scored_by_ray = plane_scores.by_ray;
+  errors.angle_p95_deg = Percentile95(plane_scores.angles);
+  errors.angle_max_deg = Max(plane_scores.angles);
+  errors.distance_p95_m = Percentile95(plane_scores.distances);
+  errors.distance_max_m = Max(plane_scores.distances);
+  errors.false_planes = plane_scores.false_planes;
+  errors.false_plane_max_error_m = plane_scores.false_max;
   return result;
 }
 

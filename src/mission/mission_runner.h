@@ -17,6 +17,7 @@
 // Random streams, each from DeriveSeed(mission.seed, k): k = 1 lidar noise, k = 2 the random
 // pilot. Same mission and seed, same run, bit for bit.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -51,11 +52,52 @@ struct StageTiming {
   double real_time_factor = 0;  // simulated time / wall time
 };
 
+// The perceived planes scored against the ground truth (lidar mode; every perception update).
+// Every plane within d* of the vehicle is scored against the true surface along its normal: the
+// ray p - t n_i from the vehicle, traced by sphere tracing over GroundTruth::Clearance (exact, in
+// double), meets the first surface of any obstacle at t = d_true, whose outward normal there is
+// the true one. When the ray meets nothing within the sensing range, d_true and the normal are
+// those of the nearest point of any obstacle. Errors: |d_i - d_true| and the angle between n_i
+// and the true normal. A plane whose contact point (PerceptionUpdate::contacts_I) lies farther
+// than kPlaneContactTolerance from every true surface is a false plane: it is scored too, and
+// also counted. Percentiles are nearest-rank; NaN (JSON null) when there are no samples.
+inline constexpr double kPlaneContactTolerance = 0.5;  // [m] 5 map voxels of 0.1 m
 struct PerceptionErrors {
-  long samples = 0;            // (plane, obstacle) pairs compared, planes within d*
-  double angle_p95_deg = 0.0;  // between the plane's normal and the true one at the closest point
-  double distance_p95_m = 0.0; // |plane's d - true distance|
-  long unmatched = 0;          // planes with no obstacle within 1 m of their contact
+  long samples = 0;              // planes within d* scored, false planes included
+  long scored_by_ray = 0;        // of them, against a surface the ray met
+  double angle_p95_deg = NAN;    // [deg]
+  double angle_max_deg = NAN;
+  double distance_p95_m = NAN;   // [m] |d_i - d_true|
+  double distance_max_m = NAN;
+  long false_planes = 0;
+  double false_plane_max_error_m = NAN;  // [m] largest |d_i - d_true| of a false plane
+};
+
+// Why a run is not a flight (MissionResult::completed = false). Checked after every dynamics
+// step, before the collision check, so a diverged state never counts as a collision:
+//   diverged        a non-finite position, velocity, attitude or body rate;
+//   bound_violated  |x_dot| above MaxSpeedBound(mission), or the vehicle more than
+//                   failure.max_distance_m outside the box of the world, start and goal;
+//   exception       something threw once the loop had started (perception, avoidance, judge).
+// A mission that is invalid before the loop starts throws instead (bad input).
+enum class FailureKind { kNone, kDiverged, kBoundViolated, kException };
+const char* FailureKindName(FailureKind kind);  // "none", "diverged", "bound_violated", "exception"
+
+struct RunFailure {
+  FailureKind kind = FailureKind::kNone;
+  double time = 0.0;     // [s] end of the step where it was found (or the step that threw)
+  std::string message;   // what was out of bounds, with its values, or the exception's what()
+};
+
+// The largest sigma_i and |x_dot_r| over the control ticks, when and on which plane (the plane
+// with the largest sigma_i at that tick; -1 when there was none).
+struct AvoidanceExtremes {
+  double sigma_max = 0.0;            // [m/s]
+  double sigma_max_time = NAN;       // [s] NaN when no sigma_i was ever > 0
+  int sigma_max_plane = -1;
+  double xdot_r_max = 0.0;           // [m/s] |x_dot_r|
+  double xdot_r_max_time = NAN;
+  int xdot_r_max_plane = -1;
 };
 
 struct MissionResult {
@@ -63,7 +105,8 @@ struct MissionResult {
   std::uint64_t seed = 0;
   std::string perception;       // "lidar" or "oracle"
   double duration = 0.0;        // [s] simulated
-  bool completed = true;        // false when the state went non-finite
+  bool completed = true;        // false when the run failed (failure.kind != kNone)
+  RunFailure failure;
   bool collided = false;
   CollisionEvent collision;     // valid when collided
   std::string collision_object; // its name
@@ -80,6 +123,7 @@ struct MissionResult {
   double sensing_range_m = 0.0;
   double max_safe_stick_speed_mps = 0.0;
   PerceptionErrors perception_errors;
+  AvoidanceExtremes extremes;
   StageTiming timing;
   long steps = 0, control_ticks = 0, perception_updates = 0;
   long checked_steps = 0, clearance_queries = 0;  // collision monitor's work
@@ -89,7 +133,9 @@ struct MissionResult {
 
 // Runs the mission on an already loaded world (mission.world_file is only recorded). Throws
 // std::invalid_argument for an invalid mission (Validate) or a perception rate that is not a
-// whole number of dynamics steps.
+// whole number of dynamics steps, and whatever the setup (scene, ground truth) throws; once the
+// loop runs, nothing is thrown: a failure is a result (RunFailure), with everything measured up
+// to it (telemetry, clearance, timing).
 MissionResult RunMission(const MissionConfig& mission, const WorldModel& world);
 
 }  // namespace hoverguard
