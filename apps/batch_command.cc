@@ -38,16 +38,16 @@ class ProgressPrinter {
     if (tty_) {
       const int width = 30;
       const int filled = p.total > 0 ? static_cast<int>(width * p.done / p.total) : width;
-      std::fprintf(stderr, "\r[%s%s] %ld/%ld runs, %ld collisions, %.2f runs/s, ETA %.0f s ",
+      std::fprintf(stderr, "\r[%s%s] %ld/%ld runs, %ld collisions, %ld failures, %.2f runs/s, ETA %.0f s ",
                    std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
-                   p.done, p.total, p.collisions, rate, eta);
+                   p.done, p.total, p.collisions, p.failures, rate, eta);
       if (p.done == p.total) std::fprintf(stderr, "\n");
     } else {
       const long step = std::max(1L, p.total / 10);
       if (p.done == p.total || p.done / step != last_bucket_) {
         last_bucket_ = p.done / step;
-        std::fprintf(stderr, "batch: %ld/%ld runs, %ld collisions, %.2f runs/s, ETA %.0f s\n",
-                     p.done, p.total, p.collisions, rate, eta);
+        std::fprintf(stderr, "batch: %ld/%ld runs, %ld collisions, %ld failures, %.2f runs/s, ETA %.0f s\n",
+                     p.done, p.total, p.collisions, p.failures, rate, eta);
       }
     }
   }
@@ -77,15 +77,27 @@ int RunBatchCommand(BatchCommandOptions& o) {
   const nlohmann::json s = nlohmann::json::parse(result.summary_json);
   const nlohmann::json& all = s["all"];
   std::printf("batch of %ld runs (%ld resumed) of %s, seed %llu: %ld collisions, rate %.4f "
-              "[95%% CI %.4f, %.4f]; min clearance %s m; %.1f s wall, peak RSS %.0f MB\n",
+              "[95%% CI %.4f, %.4f]; %ld failures, rate %.4f [95%% CI %.4f, %.4f]; min clearance "
+              "%s m; %.1f s wall, peak RSS %.0f MB\n",
               static_cast<long>(result.runs.size()), result.resumed, o.batch.mission_path.c_str(),
               static_cast<unsigned long long>(o.batch.seed), all["collisions"].get<long>(),
               all["collision_rate"]["estimate"].get<double>(),
               all["collision_rate"]["ci95_lower"].get<double>(),
-              all["collision_rate"]["ci95_upper"].get<double>(),
+              all["collision_rate"]["ci95_upper"].get<double>(), all["failures"].get<long>(),
+              all["failure_rate"]["estimate"].get<double>(),
+              all["failure_rate"]["ci95_lower"].get<double>(),
+              all["failure_rate"]["ci95_upper"].get<double>(),
               all["min_clearance_m"]["min"].dump().c_str(), result.wall_s, result.peak_rss_mb);
   for (long index : result.collided) {
     std::printf("collided: run %ld; replay: %s\n", index, ReplayCommand(o.batch, index).c_str());
+  }
+  for (const BatchRun& run : result.runs) {
+    if (!run.failed) continue;
+    const nlohmann::json failure = nlohmann::json::parse(run.line).value("failure", nlohmann::json());
+    std::printf("failed: run %ld (%s at t = %s s: %s); replay: %s\n", run.index,
+                failure.value("kind", std::string("?")).c_str(), failure["time_s"].dump().c_str(),
+                failure.value("message", std::string()).c_str(),
+                ReplayCommand(o.batch, run.index).c_str());
   }
   if (!o.junit.empty()) {
     std::vector<JUnitCase> cases;
@@ -99,8 +111,14 @@ int RunBatchCommand(BatchCommandOptions& o) {
         const nlohmann::json& col = j["collision"];
         c.failure = "collision with " + col.value("obstacle", std::string("?")) + " at t = " +
                     col["time_s"].dump() + " s";
-        c.failure_detail = "replay: " + ReplayCommand(o.batch, run.index);
       }
+      if (run.failed) {
+        const nlohmann::json failure = j.value("failure", nlohmann::json());
+        c.failure += std::string(c.failure.empty() ? "" : "; ") + "run failed (" +
+                     failure.value("kind", std::string("?")) + ") at t = " +
+                     failure["time_s"].dump() + " s: " + failure.value("message", std::string());
+      }
+      if (run.collided || run.failed) c.failure_detail = "replay: " + ReplayCommand(o.batch, run.index);
       c.system_out = "seed " + std::to_string(run.seed) + ", min clearance " +
                      j["min_clearance_m"].dump() + " m";
       cases.push_back(std::move(c));
@@ -112,9 +130,9 @@ int RunBatchCommand(BatchCommandOptions& o) {
       return 2;
     }
   }
-  if (o.assert_no_collision && !result.collided.empty()) {
-    std::fprintf(stderr, "error: %zu of %zu runs collided (--assert-no-collision)\n",
-                 result.collided.size(), result.runs.size());
+  if (o.assert_no_collision && (!result.collided.empty() || !result.failed.empty())) {
+    std::fprintf(stderr, "error: %zu of %zu runs collided and %zu failed (--assert-no-collision)\n",
+                 result.collided.size(), result.runs.size(), result.failed.size());
     return 3;
   }
   return 0;
@@ -126,6 +144,9 @@ void AddBatchCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<BatchCommandOptions>();
   o->batch.out_dir = "out/batch";
   CLI::App* cmd = app.add_subcommand("batch", "Fly many varied runs of a mission (Monte Carlo)");
+  cmd->footer(
+      "Exit codes: 0 every run done (collisions and failed runs are counted in summary.json); 2 "
+      "bad input (nothing written); 3 under --assert-no-collision, a run collided or failed.");
   cmd->add_option("mission", o->batch.mission_path, "the mission file; its `batch:` section says what varies")
       ->required();
   cmd->add_option("--runs", o->batch.runs, "number of runs")->required();
@@ -133,7 +154,8 @@ void AddBatchCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", o->batch.seed, "batch seed S: run i's seed derives from (S, i)");
   cmd->add_option("--out", o->batch.out_dir, "output directory (must be new or empty, or --resume)");
   cmd->add_flag("--resume", o->batch.resume, "complete the missing runs of the batch in --out");
-  cmd->add_flag("--assert-no-collision", o->assert_no_collision, "exit 3 when any run collided");
+  cmd->add_flag("--assert-no-collision", o->assert_no_collision,
+                "exit 3 when any run collided or failed (diverged, bound_violated, exception)");
   cmd->add_option("--junit", o->junit, "also write a JUnit XML report, one test case per run");
   cmd->add_option("--shard", o->shard, "run the K-th of M disjoint slices of the runs (K/M)");
   o->batch.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
@@ -152,8 +174,8 @@ void AddMergeCommand(CLI::App& app, int& exit_code) {
   cmd->callback([dirs, out, &exit_code] {
     try {
       const MergeResult r = MergeShards(*dirs, *out);
-      std::printf("merged %zu shards into %s: %ld runs, %ld collisions\n", dirs->size(),
-                  out->c_str(), r.runs, r.collisions);
+      std::printf("merged %zu shards into %s: %ld runs, %ld collisions, %ld failures\n",
+                  dirs->size(), out->c_str(), r.runs, r.collisions, r.failures);
       exit_code = 0;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());

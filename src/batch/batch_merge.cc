@@ -93,7 +93,10 @@ MergeResult MergeShards(const std::vector<std::string>& shard_dirs, const std::s
   result.runs = static_cast<long>(lines.size());
   result.summary_json = BatchSummaryJson(lines, first.mission_path, first.seed, first.runs, timing);
   for (const std::string& line : lines) {
-    result.collisions += nlohmann::json::parse(line)["collided"].get<bool>();
+    const nlohmann::json run = nlohmann::json::parse(line);
+    result.collisions += run["collided"].get<bool>();
+    const auto failure = run.find("failure");
+    result.failures += (failure != run.end() && !failure->is_null()) || !run.value("completed", true);
   }
   WriteFileAtomically((fs::path(out_dir) / "runs.jsonl").string(), text);
   WriteManifest((fs::path(out_dir) / "batch.json").string(), merged);

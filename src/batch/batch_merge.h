@@ -10,7 +10,7 @@
 namespace hoverguard {
 
 struct MergeResult {
-  long runs = 0, collisions = 0;
+  long runs = 0, collisions = 0, failures = 0;  // failures: runs with a non-null "failure"
   std::string summary_json;
 };
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -54,9 +55,8 @@ void ParseShard(const std::string& text, int* index, int* count) {
 }
 
 std::string ReplayCommand(const BatchOptions& options, long index) {
-  return options.hoverguard_binary + " run " + options.mission_path + " --batch-seed " +
-         std::to_string(options.seed) + " --run-index " + std::to_string(index) + " --out " +
-         options.out_dir + "/replay_" + std::to_string(index);
+  return options.hoverguard_binary + " " + ReplayArguments(options.mission_path, options.seed, index) +
+         " --out " + options.out_dir + "/replay_" + std::to_string(index);
 }
 
 namespace {
@@ -99,25 +99,47 @@ void PrepareDirectory(const BatchOptions& options, const BatchManifest& manifest
 }
 
 // One run: its mission, its world (shared unless the batch varies the world's seed), the flight.
+// A run that cannot be set up (its varied mission or its world refused) is a failed run, so one
+// bad draw does not end the batch.
 std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, long index,
-                   const WorldModel* shared_world, bool* collided) {
-  const MissionConfig mission = MissionForRun(base, batch_seed, index);
+                   const WorldModel* shared_world, bool* collided, bool* failed) {
+  MissionConfig mission = base;
   MissionResult result;
-  if (shared_world != nullptr) {
-    result = RunMission(mission, *shared_world);
-  } else {
-    WorldLoadReport report;
-    const WorldModel world = LoadWorld(mission.world_file, report, mission.world_seed);
-    result = RunMission(mission, world);
+  try {
+    mission = MissionForRun(base, batch_seed, index);
+    if (shared_world != nullptr) {
+      result = RunMission(mission, *shared_world);
+    } else {
+      WorldLoadReport report;
+      const WorldModel world = LoadWorld(mission.world_file, report, mission.world_seed);
+      result = RunMission(mission, world);
+    }
+  } catch (const std::exception& e) {
+    result = MissionResult{};
+    result.mission = mission.name;
+    result.world = mission.world_file;
+    result.seed = BatchRunSeed(batch_seed, index);
+    result.perception = PerceptionModeName(mission.perception.mode);
+    result.goal_enabled = mission.goal.enabled;
+    result.min_clearance_m = std::numeric_limits<double>::quiet_NaN();  // nothing was measured
+    result.completed = false;
+    result.failure = {FailureKind::kException, 0.0, std::string("setup: ") + e.what()};
   }
   result.telemetry.clear();
   *collided = result.collided;
+  *failed = !result.completed;
   nlohmann::json line = nlohmann::json::parse(MissionSummaryJson(result, -1));
   nlohmann::json out;
   out["index"] = index;
   for (auto it = line.begin(); it != line.end(); ++it) out[it.key()] = it.value();
   out["world_seed"] = mission.world_seed ? nlohmann::json(*mission.world_seed) : nlohmann::json(nullptr);
   return out.dump();
+}
+
+// Whether a runs.jsonl line is a failed run (lines of older versions have no "failure").
+bool LineFailed(const nlohmann::json& line) {
+  const auto it = line.find("failure");
+  return (it != line.end() && !it->is_null()) || !line.value("completed", true);
 }
 
 }  // namespace
@@ -154,7 +176,8 @@ BatchResult RunBatch(const BatchOptions& options,
       throw std::runtime_error(journal.path() + ": run " + std::to_string(index) +
                                " does not belong to this batch shard");
     }
-    finished[index] = BatchRun{index, j.value("seed", std::uint64_t{0}), j["collided"].get<bool>(), line};
+    finished[index] = BatchRun{index, j.value("seed", std::uint64_t{0}), j["collided"].get<bool>(),
+                               LineFailed(j), line};
   }
   result.resumed = static_cast<long>(finished.size());
 
@@ -171,7 +194,10 @@ BatchResult RunBatch(const BatchOptions& options,
   BatchProgress state;
   state.total = total;
   state.done = result.resumed;
-  for (const auto& [index, run] : finished) state.collisions += run.collided;
+  for (const auto& [index, run] : finished) {
+    state.collisions += run.collided;
+    state.failures += run.failed;
+  }
   if (progress) progress(state);
 
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
@@ -182,15 +208,16 @@ BatchResult RunBatch(const BatchOptions& options,
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         for (std::size_t k = range.begin(); k != range.end(); ++k) {
                           const long index = todo[k];
-                          bool collided = false;
-                          const std::string line =
-                              FlyRun(base, options.seed, index, shared_world.get(), &collided);
+                          bool collided = false, failed = false;
+                          const std::string line = FlyRun(base, options.seed, index,
+                                                          shared_world.get(), &collided, &failed);
                           journal.Append(line);
                           std::lock_guard<std::mutex> lock(mutex);
-                          finished[index] =
-                              BatchRun{index, BatchRunSeed(options.seed, index), collided, line};
+                          finished[index] = BatchRun{index, BatchRunSeed(options.seed, index),
+                                                     collided, failed, line};
                           ++state.done;
                           state.collisions += collided;
+                          state.failures += failed;
                           state.elapsed_s = std::chrono::duration<double>(
                                                 std::chrono::steady_clock::now() - start)
                                                 .count();
@@ -207,6 +234,7 @@ BatchResult RunBatch(const BatchOptions& options,
     result.runs.push_back(run);
     lines.push_back(run.line);
     if (run.collided) result.collided.push_back(index);
+    if (run.failed) result.failed.push_back(index);
   }
   BatchTiming timing{result.wall_s, result.cpu_s, static_cast<long>(todo.size()), result.peak_rss_mb};
   result.summary_json = BatchSummaryJson(lines, options.mission_path, options.seed, total, timing);

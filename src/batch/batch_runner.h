@@ -8,7 +8,10 @@
 //   batch.json    the manifest: mission file and its content hash, seed, runs, shard K/M;
 //   runs.jsonl    one line per finished run (index, seed, then the run's summary fields of
 //                 `hoverguard run`), appended, flushed and fsynced as each run finishes, so a killed
-//                 batch loses no finished run; --resume redoes only the missing (or torn) runs;
+//                 batch loses no finished run; --resume redoes only the missing (or torn) runs.
+//                 A failed run (diverged, bound_violated, exception; also a run whose mission or
+//                 world could not be set up: kind "exception", message "setup: ...") is a line
+//                 like any other, with its `failure`: the batch goes on;
 //   summary.json  the batch's statistics (batch_summary.h), written when every run is done.
 // Without --resume an existing non-empty directory is refused, not overwritten.
 
@@ -40,17 +43,19 @@ struct BatchRun {
   long index = 0;
   std::uint64_t seed = 0;
   bool collided = false;
+  bool failed = false;  // the run failed (its line's "failure" is not null; mission_runner.h)
   std::string line;  // its runs.jsonl line
 };
 
 struct BatchProgress {
-  long done = 0, total = 0, collisions = 0;
+  long done = 0, total = 0, collisions = 0, failures = 0;
   double elapsed_s = 0.0;
 };
 
 struct BatchResult {
   std::vector<BatchRun> runs;     // every run of this shard, by index
   std::vector<long> collided;     // indices
+  std::vector<long> failed;       // indices of the failed runs
   long resumed = 0;               // runs taken from an existing runs.jsonl
   long torn_lines = 0;            // a torn last line found (and its run redone)
   std::string summary_json;       // what summary.json holds
@@ -63,7 +68,8 @@ std::string ReplayCommand(const BatchOptions& options, long index);
 
 // Runs the batch. `progress` (may be empty) is called after every finished run, from one thread
 // at a time. Throws std::invalid_argument for bad options or a bad mission (nothing written),
-// std::runtime_error for an output directory that cannot be used.
+// std::runtime_error for an output directory that cannot be used. A run that fails is recorded,
+// never thrown.
 BatchResult RunBatch(const BatchOptions& options,
                      const std::function<void(const BatchProgress&)>& progress = {});
 

@@ -23,17 +23,40 @@ double Get(const nlohmann::json& run, const char* key) {
 
 nlohmann::json Stats(const std::vector<double>& values) {
   const Summary5 s = Summarise(values);
-  return {{"mean", Number(s.mean)}, {"p50", Number(s.p50)}, {"p95", Number(s.p95)},
-          {"max", Number(s.max)}};
+  return {{"samples", s.count}, {"mean", Number(s.mean)}, {"p50", Number(s.p50)},
+          {"p95", Number(s.p95)}, {"max", Number(s.max)}};
+}
+
+nlohmann::json Rate(long k, long n) {
+  const ProportionInterval rate = WilsonInterval(k, n);
+  return {{"estimate", rate.estimate}, {"ci95_lower", rate.lower}, {"ci95_upper", rate.upper},
+          {"method", "wilson"}};
+}
+
+// A number inside a run's nested object ("perception", "angle_p95_deg"); NaN when absent or null.
+double GetIn(const nlohmann::json& run, const char* object, const char* key) {
+  const auto it = run.find(object);
+  return it == run.end() || !it->is_object() ? NAN : Get(*it, key);
+}
+
+bool Failed(const nlohmann::json& run) {
+  const auto it = run.find("failure");
+  return (it != run.end() && !it->is_null()) || !run.value("completed", true);
 }
 
 // The statistics of one group of runs (all of them, or one perception mode).
 nlohmann::json Group(const std::vector<const nlohmann::json*>& runs) {
-  long collisions = 0, goals = 0;
-  std::vector<double> clearance, intent, intervention, time_to_goal, tilt;
+  long collisions = 0, goals = 0, failures = 0;
+  long plane_samples = 0, false_planes = 0;
+  std::vector<double> clearance, intent, intervention, time_to_goal, tilt, sigma_max, xdot_r_max;
+  std::vector<double> angle_p95, distance_p95, false_plane_error;
   for (const nlohmann::json* r : runs) {
     collisions += (*r)["collided"].get<bool>();
     goals += (*r)["goal_reached"].get<bool>();
+    if (Failed(*r)) {
+      ++failures;
+      continue;  // counted; its metrics describe a diverged simulation
+    }
     const double c = Get(*r, "min_clearance_m");
     if (std::isfinite(c)) clearance.push_back(c);
     for (auto [key, out] : {std::pair{"intent_rms_mps", &intent},
@@ -43,15 +66,31 @@ nlohmann::json Group(const std::vector<const nlohmann::json*>& runs) {
       if (std::isfinite(value)) out->push_back(value);  // null: not measured in that run
     }
     if ((*r)["goal_reached"].get<bool>()) time_to_goal.push_back(Get(*r, "time_to_goal_s"));
+    if (const auto a = r->find("avoidance"); a != r->end() && a->is_object()) {
+      const double s = GetIn(*a, "sigma_max_mps", "value"), x = GetIn(*a, "xdot_r_max_mps", "value");
+      if (std::isfinite(s)) sigma_max.push_back(s);
+      if (std::isfinite(x)) xdot_r_max.push_back(x);
+    }
+    if (const auto p = r->find("perception"); p != r->end() && p->is_object()) {
+      plane_samples += p->value("samples", 0L);
+      false_planes += p->value("false_planes", 0L);
+      for (auto [key, out] : {std::pair{"angle_p95_deg", &angle_p95},
+                              std::pair{"distance_p95_m", &distance_p95},
+                              std::pair{"false_plane_max_error_m", &false_plane_error}}) {
+        const double value = Get(*p, key);
+        if (std::isfinite(value)) out->push_back(value);  // null: no sample in that run
+      }
+    }
   }
   const long n = static_cast<long>(runs.size());
-  const ProportionInterval rate = WilsonInterval(collisions, n);
   const ProportionInterval goal_rate = WilsonInterval(goals, n);
   nlohmann::json g;
   g["runs"] = n;
+  g["runs_completed"] = n - failures;
   g["collisions"] = collisions;
-  g["collision_rate"] = {{"estimate", rate.estimate}, {"ci95_lower", rate.lower},
-                         {"ci95_upper", rate.upper}, {"method", "wilson"}};
+  g["collision_rate"] = Rate(collisions, n);
+  g["failures"] = failures;
+  g["failure_rate"] = Rate(failures, n);
   g["goal_reached"] = goals;
   g["goal_rate"] = {{"estimate", goal_rate.estimate}, {"ci95_lower", goal_rate.lower},
                     {"ci95_upper", goal_rate.upper}};
@@ -64,10 +103,22 @@ nlohmann::json Group(const std::vector<const nlohmann::json*>& runs) {
   g["intervention_fraction"] = Stats(intervention);
   g["max_tilt_deg"] = Stats(tilt);
   g["time_to_goal_s"] = Stats(time_to_goal);
+  g["sigma_max_mps"] = Stats(sigma_max);
+  g["xdot_r_max_mps"] = Stats(xdot_r_max);
+  g["perception"] = {{"samples", plane_samples},
+                     {"false_planes", false_planes},
+                     {"angle_p95_deg", Stats(angle_p95)},
+                     {"distance_p95_m", Stats(distance_p95)},
+                     {"false_plane_max_error_m", Stats(false_plane_error)}};
   return g;
 }
 
 }  // namespace
+
+std::string ReplayArguments(const std::string& mission, std::uint64_t seed, long index) {
+  return "run " + mission + " --batch-seed " + std::to_string(seed) + " --run-index " +
+         std::to_string(index);
+}
 
 std::string BatchSummaryJson(const std::vector<std::string>& run_lines, const std::string& mission,
                              std::uint64_t seed, long runs_expected, const BatchTiming& timing) {
@@ -86,12 +137,20 @@ std::string BatchSummaryJson(const std::vector<std::string>& run_lines, const st
   });
   std::vector<const nlohmann::json*> all;
   std::map<std::string, std::vector<const nlohmann::json*>> by_mode;
-  nlohmann::json collided = nlohmann::json::array();
+  nlohmann::json collided = nlohmann::json::array(), failed = nlohmann::json::array();
   for (const nlohmann::json& r : runs) {
     all.push_back(&r);
     by_mode[r.value("perception_mode", "unknown")].push_back(&r);
+    const long index = r["index"].get<long>();
+    const std::string replay = "hoverguard " + ReplayArguments(mission, seed, index);
     if (r["collided"].get<bool>()) {
-      collided.push_back({{"index", r["index"]}, {"seed", r["seed"]}, {"collision", r["collision"]}});
+      collided.push_back({{"index", index}, {"seed", r["seed"]}, {"collision", r["collision"]},
+                          {"replay", replay}});
+    }
+    if (Failed(r)) {
+      failed.push_back({{"index", index}, {"seed", r["seed"]},
+                        {"failure", r.value("failure", nlohmann::json(nullptr))},
+                        {"replay", replay}});
     }
   }
   nlohmann::json s;
@@ -104,6 +163,7 @@ std::string BatchSummaryJson(const std::vector<std::string>& run_lines, const st
   for (const auto& [mode, group] : by_mode) modes[mode] = Group(group);
   s["by_perception_mode"] = modes;
   s["collided_runs"] = collided;
+  s["failed_runs"] = failed;
   s["timing"] = {{"wall_s", Number(timing.wall_s)},
                  {"cpu_s", Number(timing.cpu_s)},
                  {"runs_run", timing.runs_run},

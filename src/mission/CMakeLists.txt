@@ -6,6 +6,7 @@ add_library(hoverguard_mission
   oracle_perception.cc
   lidar_perception.cc
   mission_runner.cc
+  plane_scoring.cc
   mission_report.cc
   mission_variation.cc
 )

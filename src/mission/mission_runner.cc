@@ -18,6 +18,7 @@
 #include "sensing/sensor_mount.h"
 #include "src/mission/lidar_perception.h"
 #include "src/mission/oracle_perception.h"
+#include "src/mission/plane_scoring.h"
 #include "src/vehicle/actuator_limits.h"
 #include "src/vehicle/controller_input.h"
 #include "src/vehicle/rigid_body_dynamics.h"
@@ -31,19 +32,6 @@ double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// Nearest-rank 95th percentile; NaN for no samples.
-double Percentile95(std::vector<double> v) {
-  if (v.empty()) return kNaN;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size()))) - 1];
-}
-
-double Max(const std::vector<double>& v) {
-  return v.empty() ? kNaN : *std::max_element(v.begin(), v.end());
-}
-
 // Whole number of dynamics steps in `period`, or an error naming the field.
 long StepsPer(const std::string& field, double period, double dt) {
   const double ratio = period / dt;
@@ -54,85 +42,6 @@ long StepsPer(const std::string& field, double period, double dt) {
                                 FormatValue(dt) + " s)");
   }
   return steps;
-}
-
-// The obstacle of `clearance` whose surface is nearest (unsigned), or null.
-const ObstacleClearance* NearestSurface(const ClearanceResult& clearance) {
-  const ObstacleClearance* nearest = nullptr;
-  for (const ObstacleClearance& o : clearance.obstacles) {
-    if (nearest == nullptr || o.distance < nearest->distance) nearest = &o;
-  }
-  return nearest;
-}
-
-struct SurfaceHit {
-  double t = 0.0;                                  // [m] along the ray
-  Eigen::Vector3d normal_I = Eigen::Vector3d::Zero();  // the surface's outward normal there
-};
-
-// The first surface of any obstacle along p + t u (u unit), t in [0, t_max], by sphere tracing:
-// no surface is nearer to q = p + t u than the unsigned clearance c at q, so t += c never steps
-// over one; the ray has met a surface when c < kHit. A ray that grazes a surface without meeting
-// it shrinks its steps; after kMaxSteps it counts as a miss.
-std::optional<SurfaceHit> TraceRay(const GroundTruth& truth, const Eigen::Vector3d& p,
-                                   const Eigen::Vector3d& u, double t_max) {
-  constexpr double kHit = 1e-4;  // [m]
-  constexpr int kMaxSteps = 64;
-  double t = 0.0;
-  for (int step = 0; step < kMaxSteps && t <= t_max; ++step) {
-    const ClearanceResult clearance = truth.Clearance(p + t * u, t_max - t + kHit);
-    const ObstacleClearance* nearest = NearestSurface(clearance);
-    if (nearest == nullptr) return std::nullopt;  // nothing within the rest of the ray
-    if (nearest->distance < kHit) return SurfaceHit{t + nearest->distance, nearest->normal_I};
-    t += nearest->distance;
-  }
-  return std::nullopt;
-}
-
-struct PlaneScores {
-  std::vector<double> angles, distances;
-  long by_ray = 0, false_planes = 0;
-  double false_max = kNaN;
-};
-
-// Scores the perceived planes against the true surface (lidar mode), as PerceptionErrors says.
-void ScorePlanes(const GroundTruth& truth, const PerceptionUpdate& update, const Eigen::Vector3d& p,
-                 double d_star, double ray_reach, PlaneScores* scores) {
-  std::optional<ClearanceResult> everything;  // the nearest point of any obstacle, when needed
-  for (std::size_t i = 0; i < update.planes.size(); ++i) {
-    const Plane& plane = update.planes[i];
-    const double d = plane.Distance(p);
-    if (!(d <= d_star)) continue;
-    double d_true = std::numeric_limits<double>::infinity();
-    Eigen::Vector3d n_true = Eigen::Vector3d::Zero();
-    if (const std::optional<SurfaceHit> hit = TraceRay(truth, p, -plane.n_I, ray_reach)) {
-      d_true = hit->t;
-      n_true = hit->normal_I;
-      ++scores->by_ray;
-    } else {
-      if (!everything) everything = truth.Clearance(p, std::numeric_limits<double>::infinity());
-      if (const ObstacleClearance* nearest = NearestSurface(*everything)) {
-        d_true = nearest->distance;
-        n_true = nearest->normal_I;
-      }
-    }
-    const double error = std::abs(d - d_true);
-    const Eigen::Vector3d& contact = update.contacts_I[i];
-    const ObstacleClearance* surface = nullptr;
-    ClearanceResult at_contact;
-    if (contact.allFinite()) {
-      at_contact = truth.Clearance(contact, kPlaneContactTolerance);
-      surface = NearestSurface(at_contact);
-    }
-    if (surface == nullptr || surface->distance > kPlaneContactTolerance) {
-      ++scores->false_planes;
-      if (!(error <= scores->false_max)) scores->false_max = error;  // NaN or inf stays the worst
-    }
-    if (!std::isfinite(d_true)) continue;  // a world without obstacles: nothing to compare with
-    const double cos_angle = std::clamp(plane.n_I.dot(n_true), -1.0, 1.0);
-    scores->angles.push_back(std::acos(cos_angle) * 180.0 / M_PI);
-    scores->distances.push_back(error);
-  }
 }
 
 // The sigma_i filter with the largest sigma at this tick (its plane id), -1 when there is none.
@@ -340,8 +249,7 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
         timing.map_ms += update.map_ms;
         timing.planes_ms += update.planes_ms;
         const Clock::time_point a = Clock::now();
-        ScorePlanes(truth, update, body.p_I, d_star, std::max(sensing_range, d_star + 1.0),
-                    &plane_scores);
+        plane_scores.Add(truth, update, body.p_I, d_star, std::max(sensing_range, d_star + 1.0));
         timing.validation_ms += Ms(a, Clock::now());
       } else {
         const Clock::time_point a = Clock::now();
@@ -469,15 +377,7 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   result.min_clearance_time = monitor_state.min_clearance_time;
   result.checked_steps = monitor_state.checked_steps;
   result.clearance_queries = monitor_state.clearance_queries;
-  PerceptionErrors& errors = result.perception_errors;
-  errors.samples = static_cast<long>(plane_scores.angles.size());
-  errors.scored_by_ray = plane_scores.by_ray;
-  errors.angle_p95_deg = Percentile95(plane_scores.angles);
-  errors.angle_max_deg = Max(plane_scores.angles);
-  errors.distance_p95_m = Percentile95(plane_scores.distances);
-  errors.distance_max_m = Max(plane_scores.distances);
-  errors.false_planes = plane_scores.false_planes;
-  errors.false_plane_max_error_m = plane_scores.false_max;
+  result.perception_errors = plane_scores.Errors();
   return result;
 }
 

@@ -26,6 +26,7 @@
 #include "control/braking_envelope.h"
 #include "src/mission/collision_monitor.h"
 #include "src/mission/mission_config.h"
+#include "src/mission/plane_scoring.h"
 #include "src/world/world_model.h"
 
 namespace hoverguard {
@@ -50,27 +51,6 @@ struct StageTiming {
   double dynamics_ms = 0, control_ms = 0, lidar_ms = 0, map_ms = 0, planes_ms = 0,
          validation_ms = 0, total_ms = 0, cpu_ms = 0;  // wall per stage; cpu_ms: process CPU
   double real_time_factor = 0;  // simulated time / wall time
-};
-
-// The perceived planes scored against the ground truth (lidar mode; every perception update).
-// Every plane within d* of the vehicle is scored against the true surface along its normal: the
-// ray p - t n_i from the vehicle, traced by sphere tracing over GroundTruth::Clearance (exact, in
-// double), meets the first surface of any obstacle at t = d_true, whose outward normal there is
-// the true one. When the ray meets nothing within the sensing range, d_true and the normal are
-// those of the nearest point of any obstacle. Errors: |d_i - d_true| and the angle between n_i
-// and the true normal. A plane whose contact point (PerceptionUpdate::contacts_I) lies farther
-// than kPlaneContactTolerance from every true surface is a false plane: it is scored too, and
-// also counted. Percentiles are nearest-rank; NaN (JSON null) when there are no samples.
-inline constexpr double kPlaneContactTolerance = 0.5;  // [m] 5 map voxels of 0.1 m
-struct PerceptionErrors {
-  long samples = 0;              // planes within d* scored, false planes included
-  long scored_by_ray = 0;        // of them, against a surface the ray met
-  double angle_p95_deg = NAN;    // [deg]
-  double angle_max_deg = NAN;
-  double distance_p95_m = NAN;   // [m] |d_i - d_true|
-  double distance_max_m = NAN;
-  long false_planes = 0;
-  double false_plane_max_error_m = NAN;  // [m] largest |d_i - d_true| of a false plane
 };
 
 // Why a run is not a flight (MissionResult::completed = false). Checked after every dynamics

@@ -1,0 +1,102 @@
+#include "src/mission/plane_scoring.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace hoverguard {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The obstacle of `clearance` whose surface is nearest (unsigned distance), or null.
+const ObstacleClearance* NearestSurface(const ClearanceResult& clearance) {
+  const ObstacleClearance* nearest = nullptr;
+  for (const ObstacleClearance& o : clearance.obstacles) {
+    if (nearest == nullptr || o.distance < nearest->distance) nearest = &o;
+  }
+  return nearest;
+}
+
+// Nearest-rank 95th percentile; NaN for no samples.
+double Percentile95(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size()))) - 1];
+}
+
+double Max(const std::vector<double>& v) {
+  return v.empty() ? NAN : *std::max_element(v.begin(), v.end());
+}
+
+}  // namespace
+
+std::optional<SurfaceHit> TraceRay(const GroundTruth& truth, const Eigen::Vector3d& p,
+                                   const Eigen::Vector3d& u, double t_max) {
+  constexpr double kHit = 1e-4;  // [m]
+  constexpr int kMaxSteps = 64;
+  double t = 0.0;
+  for (int step = 0; step < kMaxSteps && t <= t_max; ++step) {
+    const ClearanceResult clearance = truth.Clearance(p + t * u, t_max - t + kHit);
+    const ObstacleClearance* nearest = NearestSurface(clearance);
+    if (nearest == nullptr) return std::nullopt;  // nothing within the rest of the ray
+    if (nearest->distance < kHit) {
+      return SurfaceHit{t + nearest->distance, nearest->normal_I, nearest->object_id};
+    }
+    t += nearest->distance;
+  }
+  return std::nullopt;
+}
+
+void PlaneScores::Add(const GroundTruth& truth, const PerceptionUpdate& update,
+                      const Eigen::Vector3d& p, double d_star, double ray_reach) {
+  std::optional<ClearanceResult> everything;  // the nearest point of any obstacle, when needed
+  for (std::size_t i = 0; i < update.planes.size(); ++i) {
+    const Plane& plane = update.planes[i];
+    const double d = plane.Distance(p);
+    if (!(d <= d_star)) continue;
+    double d_true = kInf;
+    Eigen::Vector3d n_true = Eigen::Vector3d::Zero();
+    if (const std::optional<SurfaceHit> hit = TraceRay(truth, p, -plane.n_I, ray_reach)) {
+      d_true = hit->t;
+      n_true = hit->normal_I;
+      ++by_ray_;
+    } else {
+      if (!everything) everything = truth.Clearance(p, kInf);
+      if (const ObstacleClearance* nearest = NearestSurface(*everything)) {
+        d_true = nearest->distance;
+        n_true = nearest->normal_I;
+      }
+    }
+    const double error = std::abs(d - d_true);
+    const Eigen::Vector3d& contact = update.contacts_I[i];
+    bool on_a_surface = false;
+    if (contact.allFinite()) {
+      const ObstacleClearance* surface =
+          NearestSurface(truth.Clearance(contact, kPlaneContactTolerance));
+      on_a_surface = surface != nullptr && surface->distance <= kPlaneContactTolerance;
+    }
+    if (!on_a_surface) {
+      ++false_planes_;
+      if (!(error <= false_max_)) false_max_ = error;  // the first, or a larger (inf) one
+    }
+    if (!std::isfinite(d_true)) continue;  // a world without obstacles: nothing to compare with
+    const double cos_angle = std::clamp(plane.n_I.dot(n_true), -1.0, 1.0);
+    angles_.push_back(std::acos(cos_angle) * 180.0 / M_PI);
+    distances_.push_back(error);
+  }
+}
+
+PerceptionErrors PlaneScores::Errors() const {
+  PerceptionErrors e;
+  e.samples = static_cast<long>(angles_.size());
+  e.scored_by_ray = by_ray_;
+  e.angle_p95_deg = Percentile95(angles_);
+  e.angle_max_deg = Max(angles_);
+  e.distance_p95_m = Percentile95(distances_);
+  e.distance_max_m = Max(distances_);
+  e.false_planes = false_planes_;
+  e.false_plane_max_error_m = false_max_;
+  return e;
+}
+
+}  // namespace hoverguard
