@@ -156,7 +156,7 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   const double speed_bound = MaxSpeedBound(mission);
   Eigen::AlignedBox3d world_box = world.Bounds();
   world_box.extend(mission.start.p_I);
-  world_box.extend(mission.goal.p_I);
+  if (mission.goal.enabled) world_box.extend(mission.goal.p_I);
 
   // World consumers, built once from the same triangles.
   const GroundTruth truth(world);

@@ -71,8 +71,8 @@ void PlaneScores::Add(const GroundTruth& truth, const PerceptionUpdate& update,
     const Eigen::Vector3d& contact = update.contacts_I[i];
     bool on_a_surface = false;
     if (contact.allFinite()) {
-      const ObstacleClearance* surface =
-          NearestSurface(truth.Clearance(contact, kPlaneContactTolerance));
+      const ClearanceResult near_contact = truth.Clearance(contact, kPlaneContactTolerance);
+      const ObstacleClearance* surface = NearestSurface(near_contact);
       on_a_surface = surface != nullptr && surface->distance <= kPlaneContactTolerance;
     }
     if (!on_a_surface) {

@@ -4,7 +4,7 @@ foreach(name mission_loader stick_profile_csv)
   target_compile_definitions(${name}_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
 endforeach()
 
-foreach(name collision_monitor mission_runner)
+foreach(name collision_monitor mission_runner plane_scoring)
   hoverguard_add_test(${name}_test ${name}_test.cc hoverguard_mission)
 endforeach()
 hoverguard_add_test(bundled_missions_test bundled_missions_test.cc hoverguard_mission_io)
