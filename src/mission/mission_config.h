@@ -131,7 +131,7 @@ struct FailureConfig {
   // (MaxSpeedBound: 3 x (the pilot's largest stick speed + |wind|) + 10 m/s).
   double max_speed_mps = 0.0;
   // [m] > 0: the vehicle farther than this outside the box of the world's obstacles, the start
-  // and the goal fails the run ("bound_violated").
+  // and (when enabled) the goal fails the run ("bound_violated").
   double max_distance_m = 1000.0;
   void Validate(const std::string& path) const;
 };

@@ -2,9 +2,13 @@
 #include "src/mission/mission_runner.h"
 
 #include <cmath>
+#include <string>
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
+#include "src/mission/mission_report.h"
 #include "src/world/generators.h"
 #include "src/world/primitives.h"
 
@@ -107,6 +111,132 @@ TEST(MissionRunnerTest, NoStickSpeedCollidesWithTheEnvelope) {
     // term covers it.
     EXPECT_LE(r.max_speed_mps, 1.15 * r.max_safe_stick_speed_mps) << speed;
   }
+}
+
+// An inner rate loop that the explicit step cannot hold (k_omega dt = 3 > 2 at dt = 10 ms): the
+// attitude, then the speed, blow up within a fraction of a second.
+MissionConfig Unstable(MissionConfig mission) {
+  mission.stack.dt = 0.01;
+  mission.stack.control_decimation = 1;
+  mission.stack.inner_loop.k_omega = Eigen::Vector3d::Constant(300.0);
+  return mission;
+}
+
+void ExpectFailedAt(const MissionResult& r, FailureKind kind) {
+  EXPECT_FALSE(r.completed);
+  EXPECT_EQ(FailureKindName(r.failure.kind), std::string(FailureKindName(kind))) << r.failure.message;
+  EXPECT_FALSE(r.collided) << r.collision_object;
+  EXPECT_NEAR(r.duration, r.failure.time, 1e-12);
+  for (const TelemetrySample& s : r.telemetry) ASSERT_TRUE(s.p_I.allFinite() && s.v_I.allFinite());
+}
+
+// Without bounds, in a world with nothing to hit, the state goes non-finite (NaN or overflow).
+// (With bounds off next to the wall, the runaway state's swept step crosses the wall: the
+// far-away "collision" the speed bound exists to prevent, below.)
+TEST(MissionRunnerTest, ADivergingStateIsAFailureNotBadInputNorACollision) {
+  MissionConfig mission = Unstable(TowardTheWall(3.0, PerceptionMode::kOracle));
+  mission.failure.max_speed_mps = 1e300;
+  mission.failure.max_distance_m = 1e300;
+  WorldModel empty;
+  empty.source = "nothing";
+  const MissionResult r = RunMission(mission, empty);
+  ExpectFailedAt(r, FailureKind::kDiverged);
+  EXPECT_LT(r.failure.time, 1.0);
+  EXPECT_NE(r.failure.message.find("not finite"), std::string::npos) << r.failure.message;
+  const nlohmann::json s = nlohmann::json::parse(MissionSummaryJson(r));
+  EXPECT_EQ(s["failure"]["kind"], "diverged");
+  EXPECT_FALSE(s["completed"].get<bool>());
+  EXPECT_TRUE(std::isfinite(s["max_speed_mps"].get<double>()));
+}
+
+TEST(MissionRunnerTest, TheDefaultSpeedBoundStopsADivergenceFirst) {
+  const MissionConfig mission = Unstable(TowardTheWall(3.0, PerceptionMode::kOracle));
+  EXPECT_DOUBLE_EQ(MaxSpeedBound(mission), 3.0 * 3.0 + 10.0);  // 3 x stick + 10 m/s, no wind
+  const MissionResult r = RunMission(mission, WallWorld());
+  ExpectFailedAt(r, FailureKind::kBoundViolated);
+  EXPECT_GT(r.max_speed_mps, MaxSpeedBound(mission));  // the violating speed is reported
+  EXPECT_NE(r.failure.message.find("failure.max_speed_mps"), std::string::npos) << r.failure.message;
+  EXPECT_LT(r.failure.time, 0.5);
+}
+
+// A careless pilot without avoidance at 3 m/s into the wall, the speed bound at 2 m/s: the run
+// fails when the speed passes 2 m/s, long before the wall, and is not a collision.
+TEST(MissionRunnerTest, ASpeedAboveTheBoundFailsTheRunAtThatStep) {
+  MissionConfig mission = TowardTheWall(3.0, PerceptionMode::kOracle);
+  mission.avoidance.chi.kappa_star = 1e-9;
+  mission.avoidance.derive_braking = false;
+  mission.avoidance.braking.enabled = false;
+  mission.avoidance.clamp_stick_speed = false;
+  mission.failure.max_speed_mps = 2.0;
+  const MissionResult r = RunMission(mission, WallWorld());
+  ExpectFailedAt(r, FailureKind::kBoundViolated);
+  EXPECT_GT(r.max_speed_mps, 2.0);
+  EXPECT_LT(r.max_speed_mps, 2.0 + 0.05);  // the first step above it
+  EXPECT_LT(r.telemetry.back().v_I.norm(), 2.0);
+  mission.failure.max_speed_mps = 0.0;  // derived: 19 m/s, never reached: the wall is hit
+  EXPECT_TRUE(RunMission(mission, WallWorld()).collided);
+}
+
+// A pilot flying away from the world: beyond failure.max_distance_m outside the box of the
+// world and the start, the run fails.
+TEST(MissionRunnerTest, FlyingFarOutOfTheWorldIsABoundViolation) {
+  MissionConfig mission = TowardTheWall(3.0, PerceptionMode::kOracle);
+  mission.goal.enabled = false;
+  mission.pilot.kind = PilotKind::kProfile;
+  mission.pilot.profile_t = {0.0};
+  mission.pilot.profile_v = {Eigen::Vector3d(-3.0, 0.0, 0.0)};  // south, away from the wall
+  mission.failure.max_distance_m = 5.0;
+  const MissionResult r = RunMission(mission, WallWorld());
+  ExpectFailedAt(r, FailureKind::kBoundViolated);
+  EXPECT_NE(r.failure.message.find("outside the world's bounds"), std::string::npos)
+      << r.failure.message;
+  // The box's south side is the start, x = -20: the run ends 5 m beyond it.
+  EXPECT_LT(r.telemetry.back().p_I.x(), -24.8);
+  EXPECT_GT(r.telemetry.back().p_I.x(), -25.0);
+}
+
+TEST(MissionRunnerTest, RecordsTheLargestSigmaAndReferenceWithTimeAndPlane) {
+  const MissionResult r = RunMission(TowardTheWall(3.0, PerceptionMode::kOracle), WallWorld());
+  ASSERT_TRUE(r.completed);
+  double sigma = 0.0, xdot_r = 0.0;
+  for (const TelemetrySample& s : r.telemetry) {
+    sigma = std::max(sigma, s.sigma_max);
+    xdot_r = std::max(xdot_r, s.xdot_r_I.norm());
+  }
+  // Every control tick counts, the telemetry only every 20 ms: at least its maxima.
+  EXPECT_GE(r.extremes.sigma_max, sigma);
+  EXPECT_LT(r.extremes.sigma_max, sigma + 0.05);
+  EXPECT_GE(r.extremes.xdot_r_max, xdot_r);
+  EXPECT_LT(r.extremes.xdot_r_max, xdot_r + 0.05);
+  EXPECT_GT(r.extremes.sigma_max, 1.5);  // sigma holds the (envelope-limited) stick at the wall
+  EXPECT_GE(r.extremes.sigma_max_plane, 0);  // the wall's plane
+  EXPECT_GT(r.extremes.sigma_max_time, 0.0);
+  EXPECT_LE(r.extremes.sigma_max_time, r.duration);
+  const nlohmann::json s = nlohmann::json::parse(MissionSummaryJson(r));
+  EXPECT_EQ(s["avoidance"]["sigma_max_mps"]["plane_id"].get<int>(), r.extremes.sigma_max_plane);
+  EXPECT_TRUE(s["failure"].is_null());
+}
+
+TEST(MissionRunnerTest, LidarPlanesOfAWallAreAllScoredByRayAndNoneIsFalse) {
+  MissionConfig mission = TowardTheWall(3.0, PerceptionMode::kLidar);
+  mission.duration = 10.0;
+  const MissionResult r = RunMission(mission, WallWorld());
+  const PerceptionErrors& e = r.perception_errors;
+  EXPECT_GT(e.samples, 30);
+  EXPECT_EQ(e.scored_by_ray, e.samples);
+  EXPECT_EQ(e.false_planes, 0);
+  EXPECT_TRUE(std::isnan(e.false_plane_max_error_m));
+  EXPECT_LT(e.distance_max_m, 0.2);
+  EXPECT_LT(e.angle_max_deg, 5.0);
+}
+
+TEST(MissionRunnerTest, OraclePerceptionHasNoPlaneStatisticsNotZero) {
+  const MissionResult r = RunMission(TowardTheWall(3.0, PerceptionMode::kOracle), WallWorld());
+  EXPECT_EQ(r.perception_errors.samples, 0);
+  const nlohmann::json s = nlohmann::json::parse(MissionSummaryJson(r));
+  EXPECT_EQ(s["perception"]["samples"].get<long>(), 0);
+  EXPECT_TRUE(s["perception"]["angle_p95_deg"].is_null());
+  EXPECT_TRUE(s["perception"]["distance_p95_m"].is_null());
 }
 
 }  // namespace
