@@ -56,6 +56,43 @@ TEST(BatchCommand, CollidedRunsFailTheAssertionWithACommandThatReplaysThem) {
   EXPECT_NE(xml.find("--run-index " + index), std::string::npos);
 }
 
+// Failed runs (here a speed bound of 4 m/s under sticks of 2-8 m/s) are recorded and listed; they
+// fail --assert-no-collision and the JUnit report, and their replay exits 4 with the same failure.
+TEST(BatchCommand, FailedRunsFailTheAssertionAndReplayWithExitFour) {
+  const std::string out = FreshDir("batch_cli_fail"), junit = out + "_junit.xml";
+  const std::string mission = out + "_mission.yaml";
+  std::ofstream(mission) << "name: failing\nworld: " << kRoot << "/worlds/wall.yaml\nduration: 6\n"
+                         << "start: {position: [-12, 0, -2], yaw: 0}\n"
+                         << "goal: {position: [10, 0, -2], radius: 1}\npilot: {kind: careless}\n"
+                         << "perception: {mode: oracle}\nfailure: {max_speed_mps: 4.0}\n"
+                         << "batch:\n  pilot_speed: {min: 2, max: 8}\n";
+  fs::remove(junit);
+  const CommandResult r = RunCli("batch " + mission + " --runs 6 --jobs 2 --seed 3 --out " + out +
+                                 " --assert-no-collision --junit " + junit);
+  ASSERT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("0 of 6 runs collided and"), std::string::npos) << r.output;
+  const nlohmann::json s = nlohmann::json::parse(ReadText(out + "/summary.json"));
+  const long failures = s["all"]["failures"].get<long>();
+  ASSERT_GT(failures, 0);
+  EXPECT_NE(r.output.find(std::to_string(failures) + " failed (--assert-no-collision)"),
+            std::string::npos) << r.output;
+  const std::size_t at = r.output.find("failed: run ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const std::string line = r.output.substr(at, r.output.find('\n', at) - at);
+  const std::string replay = line.substr(line.find("replay: ") + 8);
+  const long index = std::stol(line.substr(12));
+  const std::string xml = ReadText(junit);
+  EXPECT_NE(xml.find("failures=\"" + std::to_string(failures) + "\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("bound_violated"), std::string::npos) << xml;
+  const CommandResult again = RunCli(replay.substr(replay.find(" run ") + 1));
+  ASSERT_EQ(again.exit_code, 4) << again.output;
+  const nlohmann::json alone = nlohmann::json::parse(
+      ReadText(out + "/replay_" + std::to_string(index) + "/summary.json"));
+  EXPECT_EQ(alone["failure"], s["failed_runs"][0]["failure"]);
+  EXPECT_EQ(s["failed_runs"][0]["index"].get<long>(), index);
+  fs::remove(mission);
+}
+
 TEST(BatchCommand, BadInputExitsTwoAndWritesNothing) {
   const std::string out = FreshDir("batch_cli_bad");
   const std::string mission = kRoot + "/tests/batch/data/oracle_wall.yaml";
@@ -102,6 +139,7 @@ TEST_P(BundledBatch, TensOfFullStackRunsDoNotCollide) {
   const nlohmann::json s = nlohmann::json::parse(ReadText(out + "/summary.json"));
   EXPECT_EQ(s["all"]["runs"].get<long>(), runs);
   EXPECT_EQ(s["all"]["collisions"].get<long>(), 0);
+  EXPECT_EQ(s["all"]["failures"].get<long>(), 0);
   EXPECT_EQ(s["by_perception_mode"].begin().key(), "lidar");
 }
 

@@ -1,6 +1,6 @@
 // `hoverguard run` as a user meets it: the bundled default, the files it writes, the exit codes
-// (0 completed, 2 bad input, 3 a collision under --assert-no-collision), and nothing written on
-// bad input.
+// (0 completed, 2 bad input, 3 a collision under --assert-no-collision, 4 a failed run), and
+// nothing written on bad input.
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -44,6 +44,11 @@ TEST(RunCommand, DefaultMissionFliesTheForestWithoutCollision) {
   EXPECT_GT(s["min_clearance_m"].get<double>(), 0.3);
   EXPECT_TRUE(s["goal_reached"].get<bool>());
   EXPECT_GT(s["perception"]["samples"].get<int>(), 100);
+  EXPECT_TRUE(s["completed"].get<bool>());
+  EXPECT_TRUE(s["failure"].is_null());
+  EXPECT_LE(s["perception"]["scored_by_ray"].get<long>(), s["perception"]["samples"].get<long>());
+  EXPECT_TRUE(s["perception"]["distance_p95_m"].is_number());
+  EXPECT_GE(s["avoidance"]["sigma_max_mps"]["plane_id"].get<int>(), 0);
   for (const char* key : {"time_to_goal_s", "intent_rms_mps", "intervention_fraction",
                           "max_tilt_deg", "thrust_saturated_fraction", "timing", "seed"}) {
     EXPECT_TRUE(s.contains(key)) << key;
@@ -101,6 +106,46 @@ TEST(RunCommand, BadInputExitsTwoAndWritesNothing) {
   EXPECT_EQ(unwritable.exit_code, 2);
   EXPECT_NE(unwritable.output.find("--out"), std::string::npos) << unwritable.output;
   fs::remove(file);
+}
+
+// The divergence issue, as reported: the bundled forest with dynamics and control at 100 Hz and
+// k_omega = 300 printed "error: div.yaml: p_I = (nan, nan, nan): must be finite", exited 2 and
+// wrote nothing. It is a failed run: exit 4, its summary and telemetry up to the failure written.
+std::string DivergingMission(const std::string& name, const std::string& extra) {
+  const std::string path = FreshDir(name) + ".yaml";
+  std::ofstream(path) << "name: div\nworld: " << kRoot << "/worlds/forest.yaml\nduration: 40\n"
+                      << "goal: {position: [60, 0, -2], radius: 2}\npilot: {kind: careless, speed: 4}\n"
+                      << "timing: {dt: 0.01, control_rate_hz: 100}\ncontroller: {k_omega: 300}\n"
+                      << extra;
+  return path;
+}
+
+TEST(RunCommand, ADivergingRunExitsFourWithItsFailureWritten) {
+  for (const auto& [extra, kind] :
+       {std::pair<std::string, std::string>{"", "bound_violated"},
+        std::pair<std::string, std::string>{"failure: {max_speed_mps: 1.0e300, max_distance_m: 1.0e300}\n",
+                                            "diverged"}}) {
+    const std::string mission = DivergingMission("run_test_div_mission_" + kind, extra);
+    const std::string out = FreshDir("run_test_div_" + kind);
+    const CommandResult r = RunCli("run " + mission + " --out " + out + " --assert-no-collision");
+    EXPECT_EQ(r.exit_code, 4) << r.output;
+    EXPECT_NE(r.output.find("FAILED (" + kind + ")"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("must be finite"), std::string::npos) << r.output;
+    const nlohmann::json s = ReadJson(out + "/summary.json");
+    EXPECT_FALSE(s["completed"].get<bool>());
+    EXPECT_FALSE(s["collided"].get<bool>());
+    EXPECT_EQ(s["failure"]["kind"], kind);
+    EXPECT_LT(s["failure"]["time_s"].get<double>(), 0.5);
+    EXPECT_FALSE(s["failure"]["message"].get<std::string>().empty());
+    EXPECT_EQ(FirstLine(out + "/telemetry.csv").rfind("t,x,y,z,", 0), 0u);
+    fs::remove(mission);
+  }
+}
+
+TEST(RunCommand, HelpDocumentsTheExitCodes) {
+  const CommandResult r = RunCli("run --help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("4 a failed run"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -239,5 +239,101 @@ TEST(BatchRunner, CollisionsAreCountedWithAWilsonInterval) {
   EXPECT_EQ(s["collided_runs"].size(), r.collided.size());
 }
 
+// The oracle wall with a speed bound of 4 m/s and sticks of 2-8 m/s: the runs with a fast stick
+// fail (bound_violated) within a second, the others fly their 6 s.
+std::string FailingMission() {
+  const std::string path = (fs::temp_directory_path() / "hoverguard_batch_test_failing.yaml").string();
+  std::ofstream(path) << "name: failing\nworld: " << HOVERGUARD_SOURCE_DIR
+                      << "/worlds/wall.yaml\nduration: 6\nstart: {position: [-12, 0, -2], yaw: 0}\n"
+                         "goal: {position: [10, 0, -2], radius: 1}\npilot: {kind: careless, speed: 4}\n"
+                         "perception: {mode: oracle}\nfailure: {max_speed_mps: 4.0}\n"
+                         "batch:\n  pilot_speed: {min: 2, max: 8}\n";
+  return path;
+}
+
+TEST(BatchRunner, FailedRunsAreRecordedCountedAndTheBatchGoesOn) {
+  const std::string dir = FreshDir("failures");
+  BatchOptions o = Options(dir, 10, 2);
+  o.mission_path = FailingMission();
+  const BatchResult r = RunBatch(o);
+  ASSERT_EQ(r.runs.size(), 10u);  // every run was flown and recorded
+  const std::map<long, nlohmann::json> lines = Lines(dir);
+  ASSERT_EQ(lines.size(), 10u);
+  long failed = 0;
+  for (const auto& [index, line] : lines) {
+    if (line["failure"].is_null()) {
+      EXPECT_TRUE(line["completed"].get<bool>()) << index;
+      EXPECT_LE(line["max_speed_mps"].get<double>(), 4.0) << index;
+      continue;
+    }
+    ++failed;
+    EXPECT_FALSE(line["completed"].get<bool>()) << index;
+    EXPECT_EQ(line["failure"]["kind"], "bound_violated") << index;
+    EXPECT_GT(line["max_speed_mps"].get<double>(), 4.0) << index;
+    EXPECT_LT(line["failure"]["time_s"].get<double>(), line["duration_s"].get<double>() + 1e-9);
+  }
+  EXPECT_GT(failed, 0);
+  EXPECT_LT(failed, 10);
+  EXPECT_EQ(static_cast<long>(r.failed.size()), failed);
+
+  const nlohmann::json s = nlohmann::json::parse(r.summary_json);
+  const nlohmann::json& all = s["all"];
+  EXPECT_EQ(all["failures"].get<long>(), failed);
+  EXPECT_EQ(all["runs_completed"].get<long>(), 10 - failed);
+  EXPECT_EQ(all["collisions"].get<long>(), 0);
+  const double n = 10, k = static_cast<double>(failed), z = 1.959963984540054;
+  const double centre = (k + z * z / 2) / (n + z * z);
+  const double half = z * std::sqrt(k * (n - k) / n + z * z / 4) / (n + z * z);
+  EXPECT_DOUBLE_EQ(all["failure_rate"]["estimate"].get<double>(), k / n);
+  EXPECT_NEAR(all["failure_rate"]["ci95_lower"].get<double>(), centre - half, 1e-12);
+  EXPECT_NEAR(all["failure_rate"]["ci95_upper"].get<double>(), centre + half, 1e-12);
+  // The metrics describe the completed runs only.
+  EXPECT_EQ(all["intent_rms_mps"]["samples"].get<long>(), 10 - failed);
+  EXPECT_EQ(s["by_perception_mode"]["oracle"]["failures"].get<long>(), failed);
+  // Oracle planes are not scored: no sample, null statistics (not 0).
+  EXPECT_EQ(all["perception"]["samples"].get<long>(), 0);
+  EXPECT_TRUE(all["perception"]["angle_p95_deg"]["p95"].is_null());
+  EXPECT_EQ(all["perception"]["angle_p95_deg"]["samples"].get<long>(), 0);
+  ASSERT_EQ(s["failed_runs"].size(), static_cast<std::size_t>(failed));
+  for (const nlohmann::json& f : s["failed_runs"]) {
+    const long index = f["index"].get<long>();
+    EXPECT_EQ(f["failure"], lines.at(index)["failure"]);
+    EXPECT_EQ(f["replay"], "hoverguard run " + o.mission_path + " --batch-seed 42 --run-index " +
+                               std::to_string(index));
+  }
+
+  // Resumed after a kill, and merged from shards: the same failures.
+  {
+    std::vector<std::string> kept;
+    std::ifstream in(dir + "/runs.jsonl");
+    for (std::string line; std::getline(in, line);) kept.push_back(line);
+    std::ofstream out(dir + "/runs.jsonl", std::ios::trunc);
+    for (int i = 0; i < 4; ++i) out << kept[i] << "\n";
+  }
+  BatchOptions resume = o;
+  resume.resume = true;
+  const BatchResult resumed = RunBatch(resume);
+  EXPECT_EQ(resumed.resumed, 4);
+  EXPECT_EQ(resumed.failed, r.failed);
+  nlohmann::json again = nlohmann::json::parse(resumed.summary_json), first = s;
+  again.erase("timing");
+  first.erase("timing");
+  EXPECT_EQ(again, first);
+  std::vector<std::string> shards;
+  for (int k = 1; k <= 2; ++k) {
+    BatchOptions shard = o;
+    shard.out_dir = FreshDir("failures_shard" + std::to_string(k));
+    shard.shard_index = k;
+    shard.shard_count = 2;
+    RunBatch(shard);
+    shards.push_back(shard.out_dir);
+  }
+  const MergeResult merged = MergeShards(shards, FreshDir("failures_merged"));
+  EXPECT_EQ(merged.failures, failed);
+  nlohmann::json m = nlohmann::json::parse(merged.summary_json);
+  m.erase("timing");
+  EXPECT_EQ(m, first);
+}
+
 }  // namespace
 }  // namespace hoverguard
