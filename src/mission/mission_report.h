@@ -1,6 +1,6 @@
 #pragma once
 // What `hoverguard run` writes: DIR/telemetry.csv (one row per TelemetrySample) and
-// DIR/summary.json (the fields of MissionResult, listed in worlds/README.md), plus a short
+// DIR/summary.json (the fields of MissionResult, listed in README.md's Missions section), plus a short
 // human summary for the terminal. nlohmann-json stays in the .cc.
 
 #include <string>

@@ -10,7 +10,8 @@
 //   control     every stack.control_decimation steps: pilot stick -> speed clamp and braking
 //               envelope (control/braking_envelope.h) -> joystick prefilter -> sum of sigma_i n_i
 //               over the tracked planes (eq. (10)) -> controller (8) -> actuator limits;
-//   inner loop and dynamics every step; collision monitor every step (collision_monitor.h).
+//   inner loop and dynamics every step; then the state's bounds (RunFailure, below), then the
+//   collision monitor (collision_monitor.h), every step.
 // Between perception updates each plane's d_i = <x, n_i> - c_i follows the vehicle's true
 // position (DESIGN.md: planes live in the world frame); a scan only refreshes n_i, c_i.
 //
