@@ -142,6 +142,16 @@ TEST(RunCommand, ADivergingRunExitsFourWithItsFailureWritten) {
   }
 }
 
+TEST(RunCommand, ABadFailureBoundIsBadInput) {
+  const std::string mission = DivergingMission("run_test_bad_bound", "failure: {max_speed_mps: -1}\n");
+  const std::string out = FreshDir("run_test_bad_bound_out");
+  const CommandResult r = RunCli("run " + mission + " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("failure.max_speed_mps"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(mission);
+}
+
 TEST(RunCommand, HelpDocumentsTheExitCodes) {
   const CommandResult r = RunCli("run --help");
   EXPECT_EQ(r.exit_code, 0);
