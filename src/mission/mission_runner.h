@@ -10,13 +10,15 @@
 //   control     every stack.control_decimation steps: pilot stick -> speed clamp and braking
 //               envelope (control/braking_envelope.h) -> joystick prefilter -> sum of sigma_i n_i
 //               over the tracked planes (eq. (10)) -> controller (8) -> actuator limits;
-//   inner loop and dynamics every step; collision monitor every step (collision_monitor.h).
+//   inner loop and dynamics every step; then the state's bounds (RunFailure, below), then the
+//   collision monitor (collision_monitor.h), every step.
 // Between perception updates each plane's d_i = <x, n_i> - c_i follows the vehicle's true
 // position (DESIGN.md: planes live in the world frame); a scan only refreshes n_i, c_i.
 //
 // Random streams, each from DeriveSeed(mission.seed, k): k = 1 lidar noise, k = 2 the random
 // pilot. Same mission and seed, same run, bit for bit.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,7 @@
 #include "control/braking_envelope.h"
 #include "src/mission/collision_monitor.h"
 #include "src/mission/mission_config.h"
+#include "src/mission/plane_scoring.h"
 #include "src/world/world_model.h"
 
 namespace hoverguard {
@@ -51,11 +54,31 @@ struct StageTiming {
   double real_time_factor = 0;  // simulated time / wall time
 };
 
-struct PerceptionErrors {
-  long samples = 0;            // (plane, obstacle) pairs compared, planes within d*
-  double angle_p95_deg = 0.0;  // between the plane's normal and the true one at the closest point
-  double distance_p95_m = 0.0; // |plane's d - true distance|
-  long unmatched = 0;          // planes with no obstacle within 1 m of their contact
+// Why a run is not a flight (MissionResult::completed = false). Checked after every dynamics
+// step, before the collision check, so a diverged state never counts as a collision:
+//   diverged        a non-finite position, velocity, attitude or body rate;
+//   bound_violated  |x_dot| above MaxSpeedBound(mission), or the vehicle more than
+//                   failure.max_distance_m outside the box of the world, start and goal;
+//   exception       something threw once the loop had started (perception, avoidance, judge).
+// A mission that is invalid before the loop starts throws instead (bad input).
+enum class FailureKind { kNone, kDiverged, kBoundViolated, kException };
+const char* FailureKindName(FailureKind kind);  // "none", "diverged", "bound_violated", "exception"
+
+struct RunFailure {
+  FailureKind kind = FailureKind::kNone;
+  double time = 0.0;     // [s] end of the step where it was found (or the step that threw)
+  std::string message;   // what was out of bounds, with its values, or the exception's what()
+};
+
+// The largest sigma_i and |x_dot_r| over the control ticks, when and on which plane (the plane
+// with the largest sigma_i at that tick; -1 when there was none).
+struct AvoidanceExtremes {
+  double sigma_max = 0.0;            // [m/s]
+  double sigma_max_time = NAN;       // [s] NaN when no sigma_i was ever > 0
+  int sigma_max_plane = -1;
+  double xdot_r_max = 0.0;           // [m/s] |x_dot_r|
+  double xdot_r_max_time = NAN;
+  int xdot_r_max_plane = -1;
 };
 
 struct MissionResult {
@@ -63,7 +86,8 @@ struct MissionResult {
   std::uint64_t seed = 0;
   std::string perception;       // "lidar" or "oracle"
   double duration = 0.0;        // [s] simulated
-  bool completed = true;        // false when the state went non-finite
+  bool completed = true;        // false when the run failed (failure.kind != kNone)
+  RunFailure failure;
   bool collided = false;
   CollisionEvent collision;     // the first contact, valid when collided
   long collision_count = 0;     // contact episodes (runs of colliding steps), all of them
@@ -83,6 +107,7 @@ struct MissionResult {
   double sensing_range_m = 0.0;
   double max_safe_stick_speed_mps = 0.0;
   PerceptionErrors perception_errors;
+  AvoidanceExtremes extremes;
   StageTiming timing;
   long steps = 0, control_ticks = 0, perception_updates = 0;
   long checked_steps = 0, clearance_queries = 0;  // collision monitor's work
@@ -92,7 +117,9 @@ struct MissionResult {
 
 // Runs the mission on an already loaded world (mission.world_file is only recorded). Throws
 // std::invalid_argument for an invalid mission (Validate) or a perception rate that is not a
-// whole number of dynamics steps.
+// whole number of dynamics steps, and whatever the setup (scene, ground truth) throws; once the
+// loop runs, nothing is thrown: a failure is a result (RunFailure), with everything measured up
+// to it (telemetry, clearance, timing).
 MissionResult RunMission(const MissionConfig& mission, const WorldModel& world);
 
 }  // namespace hoverguard
