@@ -10,6 +10,8 @@ add_library(hoverguard_control
   inner_rate_loop.cc
   external_force_observer.cc
   section_v_pilot.cc
+  plane_merge.cc
+  reference_bound.cc
   multi_plane_avoidance.cc
   braking_envelope.cc
   pilot.cc

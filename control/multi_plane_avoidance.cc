@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -30,13 +31,18 @@ void CheckPlane(const Plane& plane) {
 
 MultiPlaneAvoidance::MultiPlaneAvoidance(const SigmaFilterParams& sigma,
                                          std::shared_ptr<const ChiFunction> chi,
-                                         double release_sigma)
-    : filter_(Validated(sigma, chi), chi), release_sigma_(release_sigma) {
+                                         double release_sigma, const PlaneMergeParams& merge,
+                                         const ReferenceBoundParams& bound)
+    : filter_(Validated(sigma, chi), chi), release_sigma_(release_sigma), merge_(merge), bound_(bound) {
   RequirePositive("avoidance.release_sigma", release_sigma_);
+  merge_.Validate("avoidance.merge");
+  bound_.Validate("avoidance.bound");
 }
 
 MultiPlaneAvoidanceState MultiPlaneAvoidance::UpdatePlanes(const MultiPlaneAvoidanceState& state,
-                                                           const std::vector<Plane>& planes) const {
+                                                           const std::vector<Plane>& planes,
+                                                           const Eigen::Vector3d& p_I) const {
+  for (int j = 0; j < 3; ++j) RequireFinite("avoidance.p_I[" + std::to_string(j) + "]", p_I[j]);
   std::vector<Plane> seen = planes;
   for (const Plane& plane : seen) CheckPlane(plane);
   std::sort(seen.begin(), seen.end(), [](const Plane& a, const Plane& b) { return a.id < b.id; });
@@ -46,28 +52,60 @@ MultiPlaneAvoidanceState MultiPlaneAvoidance::UpdatePlanes(const MultiPlaneAvoid
                                   " is given twice");
     }
   }
-  // Merge two id-sorted lists: the tracked entries and the planes now seen.
-  std::vector<PlaneSigmaState> old = state.planes;
-  std::sort(old.begin(), old.end(), [](const PlaneSigmaState& a, const PlaneSigmaState& b) {
-    return a.plane.id < b.plane.id;
-  });
+  const std::vector<PlaneSigmaState>& old = state.planes;
+  std::set<int> used;  // ids of the old entries and of the new ones
+  for (const PlaneSigmaState& entry : old) used.insert(entry.plane.id);
+  std::vector<bool> claimed(old.size(), false);
   MultiPlaneAvoidanceState next;
   next.planes.reserve(old.size() + seen.size());
-  size_t i = 0, k = 0;
-  while (i < old.size() || k < seen.size()) {
-    if (k == seen.size() || (i < old.size() && old[i].plane.id < seen[k].id)) {
-      PlaneSigmaState lost = old[i++];  // no longer seen: keep its last plane, decay its sigma
-      lost.present = false;
-      next.planes.push_back(lost);
-    } else if (i == old.size() || seen[k].id < old[i].plane.id) {
-      next.planes.push_back({seen[k++], true, SigmaState{}});  // new: sigma(0) = 0
-    } else {
-      PlaneSigmaState kept = old[i++];  // known: new n, c, same filter state
-      kept.plane = seen[k++];
+  for (const std::vector<int>& group : GroupSurfaces(merge_, seen, p_I)) {
+    const Plane& surface = seen[group.front()];
+    // The entry it continues: shares a member's id or is the same surface; the largest sigma
+    // (ties: the smaller id).
+    int continued = -1;
+    for (size_t i = 0; i < old.size(); ++i) {
+      if (claimed[i]) continue;
+      bool matches = SameSurface(merge_, old[i].plane, surface, p_I);
+      for (int member : group) matches = matches || seen[member].id == old[i].plane.id;
+      if (!matches) continue;
+      if (continued < 0 || old[i].sigma.sigma > old[continued].sigma.sigma ||
+          (old[i].sigma.sigma == old[continued].sigma.sigma &&
+           old[i].plane.id < old[continued].plane.id)) {
+        continued = static_cast<int>(i);
+      }
+    }
+    if (continued >= 0) {
+      claimed[continued] = true;
+      PlaneSigmaState kept = old[continued];  // same id and filter state, the surface's n, c
+      kept.plane = surface;
+      kept.plane.id = old[continued].plane.id;
       kept.present = true;
       next.planes.push_back(kept);
+      continue;
     }
+    int id = surface.id;
+    if (used.count(id)) {
+      for (int member : group) {
+        if (!used.count(seen[member].id)) {
+          id = seen[member].id;
+          break;
+        }
+      }
+    }
+    if (used.count(id)) id = *used.rbegin() + 1;
+    used.insert(id);
+    PlaneSigmaState fresh{surface, true, SigmaState{}};  // new: sigma(0) = 0
+    fresh.plane.id = id;
+    next.planes.push_back(fresh);
   }
+  for (size_t i = 0; i < old.size(); ++i) {
+    if (claimed[i]) continue;
+    PlaneSigmaState lost = old[i];  // no longer seen: keep its last plane, decay its sigma
+    lost.present = false;
+    next.planes.push_back(lost);
+  }
+  std::sort(next.planes.begin(), next.planes.end(),
+            [](const PlaneSigmaState& a, const PlaneSigmaState& b) { return a.plane.id < b.plane.id; });
   return next;
 }
 
@@ -102,11 +140,20 @@ MultiPlaneAvoidanceOutput MultiPlaneAvoidance::Evaluate(
     const SigmaOutput sigma = filter_.Evaluate(entry.sigma, m);
     terms.push_back({entry.plane.n_I, sigma});
     out.sigma_sum_I += sigma.sigma * entry.plane.n_I;
-    out.sigma_max = first ? sigma.sigma : std::max(out.sigma_max, sigma.sigma);
+    if (first || sigma.sigma > out.sigma_max) {
+      out.sigma_max = sigma.sigma;
+      out.sigma_max_plane_id = entry.plane.id;
+    }
     first = false;
     if (sigma.sigma > 0.0 || (entry.present && m.d < d_star)) ++out.active;
   }
-  out.reference = ModifyReference(joystick, terms);  // eq. (10)
+  const VelocityReference raw = ModifyReference(joystick, terms);  // eq. (10)
+  const BoundedReference bounded = BoundReference(bound_, raw);
+  out.reference = bounded.reference;
+  out.unbounded_speed = raw.xdot.norm();
+  out.reference_speed = out.reference.xdot.norm();
+  out.speed_bounded = bounded.speed_bounded;
+  out.accel_bounded = bounded.accel_bounded;
   return out;
 }
 

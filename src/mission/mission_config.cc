@@ -44,6 +44,7 @@ void PerceptionConfig::Validate(const std::string& path) const {
   map.Validate(path + ".map");
   planes.Validate(path + ".planes");
   tracker.Validate(path + ".tracker");
+  oracle.Validate(path + ".oracle");
   RequireNonNegative(path + ".latency", latency);
 }
 
@@ -55,6 +56,13 @@ void AvoidanceConfig::Validate(const std::string& path) const {
   RequireNonNegative(path + ".stop_margin", stop_margin);
   RequireNonNegative(path + ".velocity_loop_lag", velocity_loop_lag);
   if (!derive_braking) braking.Validate(path + ".braking");
+  merge.Validate(path + ".merge");
+  RequireNonNegative(path + ".max_reference_speed_mps", max_reference_speed_mps);
+  RequireNonNegative(path + ".max_reference_accel_mps2", max_reference_accel_mps2);
+  if (!(reference_bound_knee > 0.0 && reference_bound_knee < 1.0)) {
+    throw std::invalid_argument(path + ".reference_bound_knee = " + FormatValue(reference_bound_knee) +
+                                ": must be in (0, 1)");
+  }
 }
 
 void ValidationConfig::Validate(const std::string& path) const {
@@ -109,6 +117,30 @@ BrakingEnvelopeParams ResolveBrakingEnvelope(const MissionConfig& mission) {
                     3.0 / stack.reference_filter.bandwidth + avoidance.velocity_loop_lag;
   braking.stop_distance = mission.validation.shape.BoundingRadius() + avoidance.stop_margin;
   return braking;
+}
+
+ReferenceBoundParams ResolveReferenceBound(const MissionConfig& mission) {
+  const AvoidanceConfig& avoidance = mission.avoidance;
+  ReferenceBoundParams bound;
+  if (!avoidance.bound_reference) return bound;
+  bound.knee = avoidance.reference_bound_knee;
+  const VehicleParams& vehicle = mission.stack.vehicle;
+  const double thrust_max =
+      vehicle.limits.enabled ? vehicle.limits.thrust_max : 2.0 * vehicle.mass * vehicle.gravity;
+  const double a_thrust = thrust_max / vehicle.mass;
+  const double a_horizontal =
+      std::sqrt(std::max(0.0, a_thrust * a_thrust - vehicle.gravity * vehicle.gravity));
+  bound.max_accel = avoidance.max_reference_accel_mps2 > 0.0 ? avoidance.max_reference_accel_mps2
+                                                             : a_horizontal;
+  bound.max_speed = avoidance.max_reference_speed_mps > 0.0
+                        ? avoidance.max_reference_speed_mps
+                        : std::sqrt(2.0 * bound.max_accel * SensingRange(mission));
+  if (!(bound.max_accel > 0.0)) {
+    throw std::invalid_argument("mission.vehicle.limits.thrust_max = " + FormatValue(thrust_max) +
+                                ": the vehicle cannot hover, so no reference bound can be derived "
+                                "(give avoidance.max_reference_accel_mps2)");
+  }
+  return bound;
 }
 
 double SensingRange(const MissionConfig& mission) {

@@ -14,11 +14,14 @@
 #include "control/braking_envelope.h"
 #include "control/chi_function.h"
 #include "control/pilot.h"
+#include "control/plane_merge.h"
+#include "control/reference_bound.h"
 #include "control/sigma_filter.h"
 #include "sensing/lidar.h"
 #include "sensing/local_map.h"
 #include "sensing/plane_extraction.h"
 #include "sensing/plane_tracker.h"
+#include "src/mission/oracle_perception.h"
 #include "src/validation/vehicle_shape.h"
 #include "src/vehicle/flight_stack_config.h"
 
@@ -26,7 +29,7 @@ namespace hoverguard {
 
 enum class PerceptionMode {
   kLidar,   // lidar -> local map -> plane extraction -> tracker (sensing/)
-  kOracle,  // planes from the ground truth: each obstacle's true tangent plane at its closest point
+  kOracle,  // planes from the ground truth: every surface's true tangent plane (oracle_perception.h)
 };
 const char* PerceptionModeName(PerceptionMode mode);  // "lidar", "oracle"
 PerceptionMode ParsePerceptionMode(const std::string& path, const std::string& text);
@@ -39,6 +42,7 @@ struct PerceptionConfig {
   // how far beyond d* planes are still reported (the braking envelope uses them).
   PlaneExtractionParams planes = MissionPlaneExtraction();
   PlaneTrackerParams tracker;
+  OracleParams oracle;  // oracle mode: how the true surfaces are grouped into planes
   double latency = 0.0;  // [s] >= 0: a scan's planes reach the controller this much later
   // A 16x1800 lidar with 2 cm range noise, 0.5-40 m, gyro-stabilised (the paper's option i).
   static LidarConfig MissionLidar();
@@ -71,6 +75,14 @@ struct AvoidanceConfig {
   // Clamp the stick's norm to MaxSafeStickSpeed (any direction is then safe); false lets the
   // pilot fly faster in the open and relies on the envelope near obstacles it has seen.
   bool clamp_stick_speed = true;
+  // Planes that describe the same surface count once (control/plane_merge.h).
+  PlaneMergeParams merge;
+  // The bound on the reference (control/reference_bound.h; the paper's x_dot_r is unbounded).
+  // 0 derives the bound (ResolveReferenceBound below).
+  bool bound_reference = true;
+  double max_reference_speed_mps = 0.0;   // [m/s] >= 0: |x_dot_r| bound, 0: derived
+  double max_reference_accel_mps2 = 0.0;  // [m/s^2] >= 0: |x_ddot_r| bound, 0: derived
+  double reference_bound_knee = 0.7;      // in (0, 1): the bound acts above this share of it
   void Validate(const std::string& path) const;
 };
 
@@ -152,6 +164,13 @@ struct MissionConfig {
 //           + velocity_loop_lag
 //   d_stop = shape bounding radius + stop_margin
 BrakingEnvelopeParams ResolveBrakingEnvelope(const MissionConfig& mission);
+// The bound on the avoidance's reference (no bound when bound_reference is false):
+//   max_accel = sqrt((T_max/m)^2 - g^2), the largest horizontal acceleration at full thrust
+//               holding altitude (T_max = limits.thrust_max, or 2 m g when the limits are off),
+//   max_speed = sqrt(2 max_accel R), R = SensingRange(): the speed that acceleration still stops
+//               within the range the planes are known in,
+// each replaced by max_reference_speed_mps, max_reference_accel_mps2 when those are > 0.
+ReferenceBoundParams ResolveReferenceBound(const MissionConfig& mission);
 // The range within which planes are known to the controller: min(lidar max range, map max
 // range, d* + planes.range_margin) in lidar mode, d* + range_margin in oracle mode.
 double SensingRange(const MissionConfig& mission);

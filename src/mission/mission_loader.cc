@@ -308,6 +308,17 @@ void ReadAvoidance(MapReader& top, AvoidanceConfig& a) {
     a.measure_d_dot = Bool(r, "measure_d_dot", a.measure_d_dot);
     a.measure_d_ddot = Bool(r, "measure_d_ddot", a.measure_d_ddot);
     a.release_sigma = Number(r, "release_sigma", a.release_sigma, Sign::kPositive);
+    Section(r, "merge", [&](MapReader& m) {
+      a.merge.enabled = Bool(m, "enabled", a.merge.enabled);
+      a.merge.angle_deg = Number(m, "angle_deg", a.merge.angle_deg, Sign::kNonNegative);
+      a.merge.offset = Number(m, "offset", a.merge.offset, Sign::kNonNegative);
+    });
+    a.bound_reference = Bool(r, "bound_reference", a.bound_reference);
+    a.max_reference_speed_mps =
+        Number(r, "max_reference_speed_mps", a.max_reference_speed_mps, Sign::kPositive);
+    a.max_reference_accel_mps2 =
+        Number(r, "max_reference_accel_mps2", a.max_reference_accel_mps2, Sign::kPositive);
+    a.reference_bound_knee = Number(r, "reference_bound_knee", a.reference_bound_knee, Sign::kPositive);
     Section(r, "braking", [&](MapReader& b) {
       a.braking.enabled = Bool(b, "enabled", a.braking.enabled);
       a.derive_braking = Bool(b, "derive", a.derive_braking);
@@ -433,6 +444,18 @@ void ReadPerception(MapReader& top, PerceptionConfig& p) {
       map.elevation_bin_deg = Number(m, "elevation_bin_deg", map.elevation_bin_deg, Sign::kPositive);
     });
     Section(r, "planes", [&](MapReader& s) { ReadPlanes(s, p.planes); });
+    Section(r, "oracle", [&](MapReader& o) {
+      OracleParams& oracle = p.oracle;
+      oracle.patch_angle_deg = Number(o, "patch_angle_deg", oracle.patch_angle_deg, Sign::kNonNegative);
+      oracle.patch_offset = Number(o, "patch_offset", oracle.patch_offset, Sign::kNonNegative);
+      oracle.cell_size = Number(o, "cell_size", oracle.cell_size, Sign::kPositive);
+      oracle.neighbourhood = Number(o, "neighbourhood", oracle.neighbourhood, Sign::kPositive);
+      oracle.visible_only = Bool(o, "visible_only", oracle.visible_only);
+      oracle.merge_angle_deg = Number(o, "merge_angle_deg", oracle.merge_angle_deg, Sign::kNonNegative);
+      oracle.merge_offset = Number(o, "merge_offset", oracle.merge_offset, Sign::kNonNegative);
+      oracle.track_angle_deg = Number(o, "track_angle_deg", oracle.track_angle_deg, Sign::kNonNegative);
+      oracle.track_offset = Number(o, "track_offset", oracle.track_offset, Sign::kNonNegative);
+    });
     Section(r, "tracker", [&](MapReader& t) {
       PlaneTrackerParams& tracker = p.tracker;
       tracker.gate_angle_deg = Number(t, "gate_angle_deg", tracker.gate_angle_deg, Sign::kPositive);

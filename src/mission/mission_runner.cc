@@ -98,7 +98,8 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   const Pilot pilot(mission.pilot);
   const MultiPlaneAvoidance avoidance(mission.avoidance.sigma,
                                       std::make_shared<PiecewiseChi>(mission.avoidance.chi),
-                                      mission.avoidance.release_sigma);
+                                      mission.avoidance.release_sigma, mission.avoidance.merge,
+                                      ResolveReferenceBound(mission));
   const MultiPlaneMeasurementOptions measurement{mission.avoidance.measure_d_dot,
                                                  mission.avoidance.measure_d_ddot};
   const BrakingEnvelopeParams braking = ResolveBrakingEnvelope(mission);
@@ -123,7 +124,8 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
     lidar = std::make_unique<LidarPerception>(*scene, mission.perception, d_star,
                                               DeriveSeed(mission.seed, 1));
   } else {
-    oracle = std::make_unique<OraclePerception>(truth, d_star + mission.perception.planes.range_margin);
+    oracle = std::make_unique<OraclePerception>(world, d_star + mission.perception.planes.range_margin,
+                                                mission.perception.oracle);
   }
   std::mt19937_64 pilot_rng(DeriveSeed(mission.seed, 2));
 
@@ -213,7 +215,7 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
       const Clock::time_point a = Clock::now();
       while (!pending.empty() && pending.front().time + mission.perception.latency <= t + 1e-12) {
         known_planes = pending.front().planes;
-        avoidance_state = avoidance.UpdatePlanes(avoidance_state, known_planes);
+        avoidance_state = avoidance.UpdatePlanes(avoidance_state, known_planes, body.p_I);
         pending.pop_front();
       }
       const Eigen::Vector3d xddot = dynamics.AccelerationInertial(body, input, wind);

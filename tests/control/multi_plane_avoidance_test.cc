@@ -68,7 +68,7 @@ class ClosedLoop {
     v += dt * a;
     return out;
   }
-  void See(const std::vector<Plane>& planes) { state = avoidance_.UpdatePlanes(state, planes); }
+  void See(const std::vector<Plane>& planes) { state = avoidance_.UpdatePlanes(state, planes, p); }
 
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
@@ -91,7 +91,7 @@ TEST(MultiPlaneAvoidance, NewPlaneStartsAtZeroSigmaSoTheReferenceDoesNotJump) {
   for (SigmaMode mode : {SigmaMode::kFirstOrder, SigmaMode::kSecondOrder, SigmaMode::kOpticalFlow,
                          SigmaMode::kTelemetryOpticalFlow}) {
     const MultiPlaneAvoidance avoidance(Mode(mode), IndoorChi());
-    MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {Wall(3, Eigen::Vector3d::UnitX(), 0)});
+    MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {Wall(3, Eigen::Vector3d::UnitX(), 0)}, Eigen::Vector3d(2.5, 1.5, 0));
     const Eigen::Vector3d p(2.5, 1.5, 0), v(-1, 0, 0);
     for (int k = 0; k < 500; ++k) state = avoidance.Step(state, p, v, Eigen::Vector3d::Zero(), kDt);
     const VelocityReference stick = Joystick(Eigen::Vector3d(-1, -1, 0));
@@ -99,7 +99,7 @@ TEST(MultiPlaneAvoidance, NewPlaneStartsAtZeroSigmaSoTheReferenceDoesNotJump) {
     ASSERT_GT(before.sigma_max, 0.2) << SigmaModeName(mode);
     // Plane 7 (the floor of a corner, d = 1.5 m, deep inside d*) appears.
     state = avoidance.UpdatePlanes(state, {Wall(3, Eigen::Vector3d::UnitX(), 0),
-                                           Wall(7, Eigen::Vector3d::UnitY(), 0)});
+                                           Wall(7, Eigen::Vector3d::UnitY(), 0)}, p);
     ASSERT_EQ(state.planes.size(), 2u);
     EXPECT_EQ(state.planes[1].plane.id, 7);
     EXPECT_EQ(state.planes[1].sigma.sigma, 0.0);
@@ -113,7 +113,7 @@ TEST(MultiPlaneAvoidance, NewPlaneStartsAtZeroSigmaSoTheReferenceDoesNotJump) {
   }
   // The static mode has no state: sigma = chi(d) appears with the plane (Theorem 1's choice).
   const MultiPlaneAvoidance fixed(Mode(SigmaMode::kStatic), IndoorChi());
-  const auto state = fixed.UpdatePlanes({}, {Wall(7, Eigen::Vector3d::UnitY(), 0)});
+  const auto state = fixed.UpdatePlanes({}, {Wall(7, Eigen::Vector3d::UnitY(), 0)}, Eigen::Vector3d(0, 1.5, 0));
   const auto out = fixed.Evaluate(state, {}, Eigen::Vector3d(0, 1.5, 0), Eigen::Vector3d::Zero(),
                                   Eigen::Vector3d::Zero());
   EXPECT_NEAR(out.reference.xdot.y(), 32.0 / 1.5, 1e-12);
@@ -122,7 +122,7 @@ TEST(MultiPlaneAvoidance, NewPlaneStartsAtZeroSigmaSoTheReferenceDoesNotJump) {
 TEST(MultiPlaneAvoidance, KnownPlaneTakesTheNewGeometryAndKeepsItsFilterState) {
   const MultiPlaneAvoidance avoidance(Mode(SigmaMode::kFirstOrder), IndoorChi());
   MultiPlaneAvoidanceState state =
-      avoidance.UpdatePlanes({}, {Wall(5, Eigen::Vector3d::UnitX(), 0), Wall(2, -Eigen::Vector3d::UnitX(), -5)});
+      avoidance.UpdatePlanes({}, {Wall(5, Eigen::Vector3d::UnitX(), 0), Wall(2, -Eigen::Vector3d::UnitX(), -5)}, Eigen::Vector3d(2, 0, 0));
   ASSERT_EQ(state.planes.size(), 2u);
   EXPECT_EQ(state.planes[0].plane.id, 2);  // by increasing id
   EXPECT_EQ(state.planes[1].plane.id, 5);
@@ -132,7 +132,7 @@ TEST(MultiPlaneAvoidance, KnownPlaneTakesTheNewGeometryAndKeepsItsFilterState) {
   ASSERT_GT(sigma5, 0.0);
   // A refit of plane 5 (slightly tilted, shifted), and plane 2 lost.
   const Plane refit = Wall(5, Eigen::Vector3d(1, 0.05, 0), 0.1);
-  state = avoidance.UpdatePlanes(state, {refit});
+  state = avoidance.UpdatePlanes(state, {refit}, p);
   ASSERT_EQ(state.planes.size(), 2u);
   EXPECT_FALSE(state.planes[0].present);
   EXPECT_EQ(state.planes[0].plane.c, -5.0);  // its last plane
@@ -143,7 +143,7 @@ TEST(MultiPlaneAvoidance, KnownPlaneTakesTheNewGeometryAndKeepsItsFilterState) {
   // Plane 2 seen again: it resumes with its decayed state, not from zero.
   const double sigma2 = state.planes[0].sigma.sigma;
   ASSERT_GT(sigma2, 0.0);
-  state = avoidance.UpdatePlanes(state, {refit, Wall(2, -Eigen::Vector3d::UnitX(), -5)});
+  state = avoidance.UpdatePlanes(state, {refit, Wall(2, -Eigen::Vector3d::UnitX(), -5)}, p);
   EXPECT_TRUE(state.planes[0].present);
   EXPECT_EQ(state.planes[0].sigma.sigma, sigma2);
 }
@@ -203,7 +203,7 @@ TEST(MultiPlaneAvoidance, SumOverTwoPlanesEqualsTwoSingleFilters) {
       const Plane b = Wall(2, Eigen::Vector3d(0.2, 1, -0.1), 0.4);
       MultiPlaneMeasurementOptions options;
       options.has_d_dot = options.has_d_ddot = has_rates;
-      MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {b, a});
+      MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {b, a}, Eigen::Vector3d(4, 3, 0));
       SigmaState sa, sb;
       const auto measure = [&](const Plane& plane, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
                                const Eigen::Vector3d& acc) {
@@ -250,7 +250,7 @@ TEST(MultiPlaneAvoidance, SumOverTwoPlanesEqualsTwoSingleFilters) {
 TEST(MultiPlaneAvoidance, UnmeasuredRatesAreSuppliedAsZero) {
   // Simulation 2, case 1: eq. (15) without d_dot gives sigma_ddot = 0, so x_r^(3) = x_xi^(3).
   const MultiPlaneAvoidance avoidance(Mode(SigmaMode::kFirstOrder), IndoorChi());
-  MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {Wall(1, Eigen::Vector3d::UnitX(), 0)});
+  MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {Wall(1, Eigen::Vector3d::UnitX(), 0)}, Eigen::Vector3d(3, 0, 0));
   state.planes[0].sigma.sigma = 2.0;
   const Eigen::Vector3d p(3, 0, 0), v(-1, 0, 0);
   MultiPlaneMeasurementOptions none{false, false};
@@ -503,17 +503,17 @@ TEST(MultiPlaneAvoidance, RefusesBadParametersAndPlanesNamingThem) {
   const MultiPlaneAvoidance avoidance(SigmaFilterParams{}, IndoorChi());
   EXPECT_EQ(error([&] {
               avoidance.UpdatePlanes({}, {Wall(4, Eigen::Vector3d::UnitX(), 0),
-                                          Wall(4, Eigen::Vector3d::UnitY(), 0)});
+                                          Wall(4, Eigen::Vector3d::UnitY(), 0)}, Eigen::Vector3d::Zero());
             }),
             "avoidance.planes: id 4 is given twice");
   Plane unnormalised;
   unnormalised.id = 9;
   unnormalised.n_I = Eigen::Vector3d(0, 2, 0);
-  EXPECT_EQ(error([&] { avoidance.UpdatePlanes({}, {unnormalised}); }),
+  EXPECT_EQ(error([&] { avoidance.UpdatePlanes({}, {unnormalised}, Eigen::Vector3d::Zero()); }),
             "avoidance.planes[id 9].|n_I| = 2: must be in [0.9999, 1.0001]");
   Plane broken = Wall(3, Eigen::Vector3d::UnitZ(), 0);
   broken.c = std::nan("");
-  EXPECT_EQ(error([&] { avoidance.UpdatePlanes({}, {broken}); }),
+  EXPECT_EQ(error([&] { avoidance.UpdatePlanes({}, {broken}, Eigen::Vector3d::Zero()); }),
             "avoidance.planes[id 3].c = nan: must be finite");
 }
 
