@@ -18,6 +18,8 @@ namespace {
 constexpr double kDominanceTolerance = 1e-6;  // [m] a point closer by less is not closer
 constexpr double kMinPlaneDistance = 1e-9;    // [m] nearer: no direction, no plane
 constexpr int kLeafSize = 4;
+constexpr double kLargeTriangle = 16.0;  // [m] at least this large: not in the hierarchy
+constexpr int kNeighbourSteps = 8;  // step 2 first tries this many triangles next to q's own
 
 double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / M_PI;
@@ -43,6 +45,24 @@ bool SegmentCrosses(const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double
 }
 
 }  // namespace
+
+bool OraclePerception::Dominates(const Triangle& tri, const Eigen::Vector3d& tp, double ft,
+                                 const Eigen::Vector3d& p, const Eigen::Vector3d& q, double fq) const {
+  if (ft >= fq - kDominanceTolerance) return false;  // no point of it is closer than q
+  const double r = params_.neighbourhood;
+  if (tri.box.squaredExteriorDistance(q) > r * r) return false;
+  if ((tp - q).squaredNorm() <= r * r) return true;
+  // The distance to p is convex on the triangle and least at tp: along s -> tp (s its point
+  // nearest q) it decreases, so its least value within the ball is where s -> tp leaves it.
+  const Eigen::Vector3d s = ClosestPointOnTriangle(q, tri.a, tri.b, tri.c).point;
+  const Eigen::Vector3d w = s - q, e = tp - s;
+  if (w.squaredNorm() > r * r) return false;
+  const double ee = e.squaredNorm();
+  const double we = w.dot(e);
+  const double lambda = (-we + std::sqrt(std::max(0.0, we * we - ee * (w.squaredNorm() - r * r)))) / ee;
+  const Eigen::Vector3d u = s + std::clamp(lambda, 0.0, 1.0) * e;
+  return (p - u).norm() < fq - kDominanceTolerance;
+}
 
 void OracleParams::Validate(const std::string& path) const {
   RequireInRange(path + ".patch_angle_deg", patch_angle_deg, 0.0, 89.0);
@@ -92,10 +112,14 @@ OraclePerception::OraclePerception(const WorldModel& world, double range, const 
     }
   }
   BuildPatches();
-  order_.resize(triangles_.size());
-  std::iota(order_.begin(), order_.end(), 0);
-  nodes_.reserve(2 * triangles_.size() / kLeafSize + 2);
-  if (!triangles_.empty()) BuildNode(0, static_cast<int>(triangles_.size()));
+  // Triangles much larger than the range (a ground plane's two) would widen every box above
+  // them: they are tested one by one instead.
+  const double large = std::max(kLargeTriangle, 2.0 * (range_ + params_.neighbourhood));
+  for (int i = 0; i < static_cast<int>(triangles_.size()); ++i) {
+    (triangles_[i].box.sizes().maxCoeff() > large ? large_ : order_).push_back(i);
+  }
+  nodes_.reserve(2 * order_.size() / kLeafSize + 2);
+  if (!order_.empty()) BuildNode(0, static_cast<int>(order_.size()));
   best_slot_.assign(patch_object_.size(), -1);
 }
 
@@ -174,8 +198,11 @@ int OraclePerception::BuildNode(int begin, int end) {
 
 void OraclePerception::Gather(const Eigen::Vector3d& p, double radius, std::vector<int>* out) const {
   out->clear();
-  if (nodes_.empty()) return;
   const double r2 = radius * radius;
+  for (int i : large_) {
+    if (triangles_[i].box.squaredExteriorDistance(p) <= r2) out->push_back(i);
+  }
+  if (nodes_.empty()) return;
   int stack[128];
   int top = 0;
   stack[top++] = 0;
@@ -191,7 +218,6 @@ void OraclePerception::Gather(const Eigen::Vector3d& p, double radius, std::vect
       stack[top++] = node.right;
     }
   }
-  std::sort(out->begin(), out->end());  // deterministic ties below
 }
 
 int OraclePerception::PatchOf(int object, int triangle) const {
@@ -204,12 +230,18 @@ PerceptionUpdate OraclePerception::Update(double t, const Eigen::Vector3d& p_I) 
   update.time = t;
   const double r = params_.neighbourhood;
   Gather(p_I, range_ + r, &near_);
+  std::sort(near_.begin(), near_.end());  // index order: a mesh's neighbours next to each other
   closest_.resize(near_.size());
+  distance_.resize(near_.size());
+  distance_.resize(near_.size());
   touched_.clear();
-  // 1. Each patch's nearest point (the first triangle in index order on ties).
+  // 1. Each patch's nearest point (on ties the first triangle found: the hierarchy is fixed, so
+  // the order is too).
   for (std::size_t j = 0; j < near_.size(); ++j) {
     const Triangle& tri = triangles_[near_[j]];
     closest_[j] = ClosestPointOnTriangle(p_I, tri.a, tri.b, tri.c);
+    distance_[j] = std::sqrt(closest_[j].squared_distance);
+    distance_[j] = std::sqrt(closest_[j].squared_distance);
     int& slot = best_slot_[tri.patch];
     if (slot < 0) {
       slot = static_cast<int>(j);
@@ -226,7 +258,7 @@ PerceptionUpdate OraclePerception::Update(double t, const Eigen::Vector3d& p_I) 
   for (int patch : touched_) {
     const int slot = best_slot_[patch];
     best_slot_[patch] = -1;
-    const double f = std::sqrt(closest_[slot].squared_distance);
+    const double f = distance_[slot];
     if (f <= range_ && f > kMinPlaneDistance) candidates.push_back({f, patch, slot});
   }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
@@ -240,28 +272,23 @@ PerceptionUpdate OraclePerception::Update(double t, const Eigen::Vector3d& p_I) 
     const Eigen::Vector3d& q = closest_[cand.slot].point;
     const double fq = cand.f;
     bool keep = true;
-    // 2. A local minimum of the distance over the world's surface.
+    // 2. A local minimum of the distance over the world's surface. First the triangles next to
+    // q's own in index order, where a mesh keeps the neighbours that usually dominate (a trunk's
+    // next facet), then all triangles within the neighbourhood of q.
     if (closest_[cand.slot].feature != TriangleFeature::kFace) {
-      for (std::size_t j = 0; j < near_.size() && keep; ++j) {
-        const double ft = std::sqrt(closest_[j].squared_distance);
-        if (ft >= fq - kDominanceTolerance) continue;  // no point of it is closer
-        const Triangle& tri = triangles_[near_[j]];
-        if (tri.box.squaredExteriorDistance(q) > r * r) continue;
-        const Eigen::Vector3d& tp = closest_[j].point;
-        if ((tp - q).norm() <= r) {
-          keep = false;
-          break;
+      const int count = static_cast<int>(near_.size());
+      for (int step = 1; step <= kNeighbourSteps && keep; ++step) {
+        const int j = cand.slot + (step % 2 ? (step + 1) / 2 : -(step / 2));
+        if (j < 0 || j >= count) continue;
+        keep = !Dominates(triangles_[near_[j]], closest_[j].point, distance_[j], p_I, q, fq);
+      }
+      if (keep) {
+        Gather(q, r, &around_);
+        for (std::size_t k = 0; k < around_.size() && keep; ++k) {
+          const Triangle& tri = triangles_[around_[k]];
+          const TriangleClosestPoint c = ClosestPointOnTriangle(p_I, tri.a, tri.b, tri.c);
+          keep = !Dominates(tri, c.point, std::sqrt(c.squared_distance), p_I, q, fq);
         }
-        // The distance is convex on the triangle and least at tp: along s -> tp (s its point
-        // nearest q) it decreases, so its least value within the ball is where s -> tp leaves it.
-        const Eigen::Vector3d s = ClosestPointOnTriangle(q, tri.a, tri.b, tri.c).point;
-        const Eigen::Vector3d w = s - q, e = tp - s;
-        if (w.squaredNorm() > r * r) continue;
-        const double ee = e.squaredNorm();
-        const double we = w.dot(e);
-        const double lambda = (-we + std::sqrt(std::max(0.0, we * we - ee * (w.squaredNorm() - r * r)))) / ee;
-        const Eigen::Vector3d u = s + std::clamp(lambda, 0.0, 1.0) * e;
-        if ((p_I - u).norm() < fq - kDominanceTolerance) keep = false;
       }
     }
     // 3. Visible from p: the segment p -> q crosses no triangle nearer than q.
@@ -269,7 +296,7 @@ PerceptionUpdate OraclePerception::Update(double t, const Eigen::Vector3d& p_I) 
       const Eigen::Vector3d dir = q - p_I;
       const double t_max = 1.0 - kDominanceTolerance / fq;
       for (std::size_t j = 0; j < near_.size() && keep; ++j) {
-        if (std::sqrt(closest_[j].squared_distance) >= fq - kDominanceTolerance) continue;
+        if (distance_[j] >= fq - kDominanceTolerance) continue;
         const Triangle& tri = triangles_[near_[j]];
         if (SegmentCrosses(p_I, dir, t_max, tri.a, tri.b, tri.c)) keep = false;
       }

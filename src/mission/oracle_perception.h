@@ -12,7 +12,8 @@
 //    patch_offset, else seeds a new patch. So the coplanar pieces of a split wall form one patch,
 //    the walls, floor and ceiling of a one-piece room one patch each, a round trunk one patch per
 //    facet (or per few facets);
-//  - a bounding-volume hierarchy over the triangles (for the queries below).
+//  - a bounding-volume hierarchy over the triangles (for the queries below); triangles larger than
+//    max(16 m, twice the range) (a ground plane's) are kept aside and tested one by one.
 // Each Update(p):
 //  1. every patch's nearest point q to p over its triangles (exact point-triangle test), kept
 //     when |p - q| <= range;
@@ -96,6 +97,10 @@ class OraclePerception {
   void BuildPatches();
   int BuildNode(int begin, int end);
   void Gather(const Eigen::Vector3d& p, double radius, std::vector<int>* out) const;
+  // Whether triangle `tri` (closest point tp to p, at distance ft) has a point within
+  // `neighbourhood` of q closer to p than fq = |p - q| (by more than the tolerance).
+  bool Dominates(const Triangle& tri, const Eigen::Vector3d& tp, double ft, const Eigen::Vector3d& p,
+                 const Eigen::Vector3d& q, double fq) const;
 
   double range_;
   OracleParams params_;
@@ -103,7 +108,8 @@ class OraclePerception {
   std::vector<std::vector<int>> triangle_of_;  // [object][mesh triangle] -> triangles_ index or -1
   std::vector<int> patch_object_;              // the object of each patch's seed
   std::vector<Node> nodes_;
-  std::vector<int> order_;
+  std::vector<int> order_;  // the hierarchy's triangles, leaves' ranges into it
+  std::vector<int> large_;  // triangles too large for the hierarchy
   std::vector<Previous> previous_;
   std::vector<int> last_patches_;
   int next_id_ = 1;
@@ -111,6 +117,8 @@ class OraclePerception {
   // each patch's nearest one among them (-1: none) and the patches touched.
   std::vector<int> near_;
   std::vector<TriangleClosestPoint> closest_;
+  std::vector<double> distance_;  // |p - closest point|
+  std::vector<int> around_;       // the triangles near one contact (step 2)
   std::vector<int> best_slot_;
   std::vector<int> touched_;
 };
