@@ -9,8 +9,8 @@
 //  1. speed:  x_dot_r = S_v(u), u the raw x_dot_r of eq. (10), S_v the radial map
 //             S(u) = s(|u|) u / |u| with s(x) = x for x <= k L, and
 //             s(x) = k L + (1 - k) L tanh((x - k L) / ((1 - k) L)) beyond (k = knee, L = max_speed):
-//             C^2 at the knee (s' = 1, s'' = 0 there), |S(u)| < L. x_ddot_r and x_r^(3) are its
-//             exact chain-rule derivatives d/dt S_v(u), d^2/dt^2 S_v(u).
+//             C^2 at the knee (s' = 1, s'' = 0 there), |S(u)| <= L (up to rounding). x_ddot_r
+//             and x_r^(3) are its exact chain-rule derivatives d/dt S_v(u), d^2/dt^2 S_v(u).
 //  2. acceleration: x_ddot_r = S_a(d/dt S_v(u)) with the same map at L = max_accel, and
 //             x_r^(3) = its exact derivative J_{S_a} d^2/dt^2 S_v(u). While S_a is active
 //             (|x_ddot_r| > knee max_accel) the feedforward x_ddot_r is not the derivative of

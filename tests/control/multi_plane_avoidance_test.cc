@@ -483,6 +483,104 @@ TEST(MultiPlaneAvoidance, PullingAwayFromAWallIsNeverResisted) {
 // ---------------------------------------------------------------------------------------------
 // Bad input.
 
+// ---------------------------------------------------------------------------------------------
+// One surface counts once (control/plane_merge.h).
+
+TEST(MultiPlaneAvoidance, OneWallGivenAsOneOrFortyCoplanarPlanesFliesTheSameTrajectory) {
+  for (SigmaMode mode : kClosedLoopModes) {
+    const MultiPlaneAvoidance avoidance(Mode(mode), IndoorChi());
+    PlaneMergeParams no_merge;
+    no_merge.enabled = false;
+    const MultiPlaneAvoidance counting(Mode(mode), IndoorChi(), 1e-4, no_merge);
+    ClosedLoop one(avoidance), forty(avoidance), naive(counting);
+    for (ClosedLoop* loop : {&one, &forty, &naive}) loop->p = Eigen::Vector3d(6, 0.5, 0);
+    const Eigen::Vector3d stick(-2, 0.3, 0);
+    double max_diff = 0.0, max_naive_diff = 0.0;
+    for (int k = 0; k < 4000; ++k) {
+      if (k % 100 == 0) {  // a perception update every 0.1 s
+        std::vector<Plane> pieces;
+        for (int i = 0; i < 40; ++i) pieces.push_back(Wall(100 + (i + k / 100) % 40, Eigen::Vector3d::UnitX(), 0));
+        one.See({Wall(1, Eigen::Vector3d::UnitX(), 0)});
+        forty.See(pieces);
+        naive.See(pieces);
+        ASSERT_EQ(forty.state.planes.size(), 1u);
+      }
+      const auto a = one.Advance(stick, kDt), b = forty.Advance(stick, kDt), c = naive.Advance(stick, kDt);
+      max_diff = std::max(max_diff, (a.reference.xdot - b.reference.xdot).norm());
+      max_naive_diff = std::max(max_naive_diff, (a.reference.xdot - c.reference.xdot).norm());
+    }
+    EXPECT_LE(max_diff, 1e-9) << SigmaModeName(mode);
+    EXPECT_GT(max_naive_diff, 1.0) << SigmaModeName(mode);  // counted 40 times, it pushes far harder
+    EXPECT_GT(one.p.x(), 1.0);
+    std::printf("one wall, 1 vs 40 planes, %-12s: max |dx_dot_r| %.1e (counted 40 times: %.2f m/s)\n",
+                SigmaModeName(mode), max_diff, max_naive_diff);
+  }
+}
+
+TEST(MultiPlaneAvoidance, SurfaceThatSplitsAndMergesAgainNeverJumpsTheReference) {
+  const Eigen::Vector3d tilted = Eigen::Vector3d(std::cos(0.14), std::sin(0.14), 0);  // 8 deg
+  // The updates: one plane; split into the wall and a tilted piece (beyond the 5 deg merge);
+  // merged again under the piece's id 2 with the wall's geometry; given as two pieces 5 cm apart
+  // (within merge.offset); then the tilted piece alone, under a new id.
+  const std::vector<std::vector<Plane>> updates = {
+      {Wall(1, Eigen::Vector3d::UnitX(), 0)},
+      {Wall(1, Eigen::Vector3d::UnitX(), 0), Wall(2, tilted, 0)},
+      {Wall(2, Eigen::Vector3d::UnitX(), 0)},
+      {Wall(4, Eigen::Vector3d::UnitX(), 0.05), Wall(5, Eigen::Vector3d::UnitX(), 0)},
+      {Wall(9, tilted, 0)}};
+  for (SigmaMode mode : {SigmaMode::kFirstOrder, SigmaMode::kSecondOrder}) {
+    const MultiPlaneAvoidance avoidance(Mode(mode), IndoorChi());
+    ClosedLoop loop(avoidance);
+    loop.p = Eigen::Vector3d(4.5, 0, 0);
+    const Eigen::Vector3d stick(-1.5, 0.2, 0);
+    double max_jump = 0.0;
+    for (std::size_t u = 0; u < updates.size(); ++u) {
+      const auto before = avoidance.Evaluate(loop.state, Joystick(stick), loop.p, loop.v, loop.a);
+      loop.See(updates[u]);
+      const auto after = avoidance.Evaluate(loop.state, Joystick(stick), loop.p, loop.v, loop.a);
+      max_jump = std::max(max_jump, (after.reference.xdot - before.reference.xdot).norm());
+      if (u == 2) {  // merged again: the wall's entry (id 1, the larger sigma) goes on
+        ASSERT_EQ(loop.state.planes.size(), 2u);
+        EXPECT_TRUE(loop.state.planes[0].present);
+        EXPECT_EQ(loop.state.planes[0].plane.id, 1);
+        EXPECT_FALSE(loop.state.planes[1].present);
+        EXPECT_GT(after.sigma_max, 0.1);
+        EXPECT_EQ(after.sigma_max_plane_id, 1);
+      }
+      for (int k = 0; k < 700; ++k) loop.Advance(stick, kDt);
+    }
+    EXPECT_LE(max_jump, 1e-12) << SigmaModeName(mode);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The bound on the reference (control/reference_bound.h).
+
+TEST(MultiPlaneAvoidance, BoundKeepsTheReferenceWithinLimitsOnAPlaneOneCentimetreAway) {
+  ReferenceBoundParams bound;
+  bound.max_speed = 10;
+  bound.max_accel = 17;
+  const Eigen::Vector3d p(0.01, 0, 0), v(-1, 0, 0);  // 1 cm from the wall x = 0, closing
+  const VelocityReference stick = Joystick(Eigen::Vector3d(-1, 0.5, 0));
+  for (SigmaMode mode : {SigmaMode::kStatic, SigmaMode::kFirstOrder}) {
+    const MultiPlaneAvoidance avoidance(Mode(mode), IndoorChi(), 1e-4, PlaneMergeParams{}, bound);
+    const MultiPlaneAvoidance unbounded(Mode(mode), IndoorChi());
+    MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {Wall(3, Eigen::Vector3d::UnitX(), 0)}, p);
+    state.planes[0].sigma.sigma = 3850.0;  // first order: a sigma that chi = 32/d let grow
+    const auto out = avoidance.Evaluate(state, stick, p, v, Eigen::Vector3d::Zero());
+    const auto raw = unbounded.Evaluate(state, stick, p, v, Eigen::Vector3d::Zero());
+    EXPECT_GT(raw.reference.xdot.norm(), 3000.0) << SigmaModeName(mode);  // chi(0.01) = 3200
+    EXPECT_NEAR(out.unbounded_speed, raw.reference.xdot.norm(), 1e-9);
+    EXPECT_LE(out.reference_speed, 10.0 * (1 + 1e-15));
+    EXPECT_EQ(out.reference_speed, out.reference.xdot.norm());
+    EXPECT_LE(out.reference.xddot.norm(), 17.0 * (1 + 1e-15));
+    EXPECT_TRUE(out.speed_bounded);
+    EXPECT_TRUE(out.reference.xdot.x() > 9.0);  // still away from the wall
+    EXPECT_EQ(out.sigma_max_plane_id, 3);
+    EXPECT_EQ(out.sigma_max, raw.sigma_max);  // sigma itself is the paper's, only x_dot_r is bounded
+  }
+}
+
 TEST(MultiPlaneAvoidance, RefusesBadParametersAndPlanesNamingThem) {
   const auto error = [](const std::function<void()>& f) -> std::string {
     try {
