@@ -68,7 +68,7 @@ class ClosedLoop {
     v += dt * a;
     return out;
   }
-  void See(const std::vector<Plane>& planes) { state = avoidance_.UpdatePlanes(state, planes); }
+  void See(const std::vector<Plane>& planes) { state = avoidance_.UpdatePlanes(state, planes, p); }
 
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
@@ -91,7 +91,7 @@ TEST(MultiPlaneAvoidance, NewPlaneStartsAtZeroSigmaSoTheReferenceDoesNotJump) {
   for (SigmaMode mode : {SigmaMode::kFirstOrder, SigmaMode::kSecondOrder, SigmaMode::kOpticalFlow,
                          SigmaMode::kTelemetryOpticalFlow}) {
     const MultiPlaneAvoidance avoidance(Mode(mode), IndoorChi());
-    MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {Wall(3, Eigen::Vector3d::UnitX(), 0)});
+    MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {Wall(3, Eigen::Vector3d::UnitX(), 0)}, Eigen::Vector3d(2.5, 1.5, 0));
     const Eigen::Vector3d p(2.5, 1.5, 0), v(-1, 0, 0);
     for (int k = 0; k < 500; ++k) state = avoidance.Step(state, p, v, Eigen::Vector3d::Zero(), kDt);
     const VelocityReference stick = Joystick(Eigen::Vector3d(-1, -1, 0));
@@ -99,7 +99,7 @@ TEST(MultiPlaneAvoidance, NewPlaneStartsAtZeroSigmaSoTheReferenceDoesNotJump) {
     ASSERT_GT(before.sigma_max, 0.2) << SigmaModeName(mode);
     // Plane 7 (the floor of a corner, d = 1.5 m, deep inside d*) appears.
     state = avoidance.UpdatePlanes(state, {Wall(3, Eigen::Vector3d::UnitX(), 0),
-                                           Wall(7, Eigen::Vector3d::UnitY(), 0)});
+                                           Wall(7, Eigen::Vector3d::UnitY(), 0)}, p);
     ASSERT_EQ(state.planes.size(), 2u);
     EXPECT_EQ(state.planes[1].plane.id, 7);
     EXPECT_EQ(state.planes[1].sigma.sigma, 0.0);
@@ -113,7 +113,7 @@ TEST(MultiPlaneAvoidance, NewPlaneStartsAtZeroSigmaSoTheReferenceDoesNotJump) {
   }
   // The static mode has no state: sigma = chi(d) appears with the plane (Theorem 1's choice).
   const MultiPlaneAvoidance fixed(Mode(SigmaMode::kStatic), IndoorChi());
-  const auto state = fixed.UpdatePlanes({}, {Wall(7, Eigen::Vector3d::UnitY(), 0)});
+  const auto state = fixed.UpdatePlanes({}, {Wall(7, Eigen::Vector3d::UnitY(), 0)}, Eigen::Vector3d(0, 1.5, 0));
   const auto out = fixed.Evaluate(state, {}, Eigen::Vector3d(0, 1.5, 0), Eigen::Vector3d::Zero(),
                                   Eigen::Vector3d::Zero());
   EXPECT_NEAR(out.reference.xdot.y(), 32.0 / 1.5, 1e-12);
@@ -122,7 +122,7 @@ TEST(MultiPlaneAvoidance, NewPlaneStartsAtZeroSigmaSoTheReferenceDoesNotJump) {
 TEST(MultiPlaneAvoidance, KnownPlaneTakesTheNewGeometryAndKeepsItsFilterState) {
   const MultiPlaneAvoidance avoidance(Mode(SigmaMode::kFirstOrder), IndoorChi());
   MultiPlaneAvoidanceState state =
-      avoidance.UpdatePlanes({}, {Wall(5, Eigen::Vector3d::UnitX(), 0), Wall(2, -Eigen::Vector3d::UnitX(), -5)});
+      avoidance.UpdatePlanes({}, {Wall(5, Eigen::Vector3d::UnitX(), 0), Wall(2, -Eigen::Vector3d::UnitX(), -5)}, Eigen::Vector3d(2, 0, 0));
   ASSERT_EQ(state.planes.size(), 2u);
   EXPECT_EQ(state.planes[0].plane.id, 2);  // by increasing id
   EXPECT_EQ(state.planes[1].plane.id, 5);
@@ -132,7 +132,7 @@ TEST(MultiPlaneAvoidance, KnownPlaneTakesTheNewGeometryAndKeepsItsFilterState) {
   ASSERT_GT(sigma5, 0.0);
   // A refit of plane 5 (slightly tilted, shifted), and plane 2 lost.
   const Plane refit = Wall(5, Eigen::Vector3d(1, 0.05, 0), 0.1);
-  state = avoidance.UpdatePlanes(state, {refit});
+  state = avoidance.UpdatePlanes(state, {refit}, p);
   ASSERT_EQ(state.planes.size(), 2u);
   EXPECT_FALSE(state.planes[0].present);
   EXPECT_EQ(state.planes[0].plane.c, -5.0);  // its last plane
@@ -143,7 +143,7 @@ TEST(MultiPlaneAvoidance, KnownPlaneTakesTheNewGeometryAndKeepsItsFilterState) {
   // Plane 2 seen again: it resumes with its decayed state, not from zero.
   const double sigma2 = state.planes[0].sigma.sigma;
   ASSERT_GT(sigma2, 0.0);
-  state = avoidance.UpdatePlanes(state, {refit, Wall(2, -Eigen::Vector3d::UnitX(), -5)});
+  state = avoidance.UpdatePlanes(state, {refit, Wall(2, -Eigen::Vector3d::UnitX(), -5)}, p);
   EXPECT_TRUE(state.planes[0].present);
   EXPECT_EQ(state.planes[0].sigma.sigma, sigma2);
 }
@@ -203,7 +203,7 @@ TEST(MultiPlaneAvoidance, SumOverTwoPlanesEqualsTwoSingleFilters) {
       const Plane b = Wall(2, Eigen::Vector3d(0.2, 1, -0.1), 0.4);
       MultiPlaneMeasurementOptions options;
       options.has_d_dot = options.has_d_ddot = has_rates;
-      MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {b, a});
+      MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {b, a}, Eigen::Vector3d(4, 3, 0));
       SigmaState sa, sb;
       const auto measure = [&](const Plane& plane, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
                                const Eigen::Vector3d& acc) {
@@ -250,7 +250,7 @@ TEST(MultiPlaneAvoidance, SumOverTwoPlanesEqualsTwoSingleFilters) {
 TEST(MultiPlaneAvoidance, UnmeasuredRatesAreSuppliedAsZero) {
   // Simulation 2, case 1: eq. (15) without d_dot gives sigma_ddot = 0, so x_r^(3) = x_xi^(3).
   const MultiPlaneAvoidance avoidance(Mode(SigmaMode::kFirstOrder), IndoorChi());
-  MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {Wall(1, Eigen::Vector3d::UnitX(), 0)});
+  MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {Wall(1, Eigen::Vector3d::UnitX(), 0)}, Eigen::Vector3d(3, 0, 0));
   state.planes[0].sigma.sigma = 2.0;
   const Eigen::Vector3d p(3, 0, 0), v(-1, 0, 0);
   MultiPlaneMeasurementOptions none{false, false};
@@ -483,6 +483,104 @@ TEST(MultiPlaneAvoidance, PullingAwayFromAWallIsNeverResisted) {
 // ---------------------------------------------------------------------------------------------
 // Bad input.
 
+// ---------------------------------------------------------------------------------------------
+// One surface counts once (control/plane_merge.h).
+
+TEST(MultiPlaneAvoidance, OneWallGivenAsOneOrFortyCoplanarPlanesFliesTheSameTrajectory) {
+  for (SigmaMode mode : kClosedLoopModes) {
+    const MultiPlaneAvoidance avoidance(Mode(mode), IndoorChi());
+    PlaneMergeParams no_merge;
+    no_merge.enabled = false;
+    const MultiPlaneAvoidance counting(Mode(mode), IndoorChi(), 1e-4, no_merge);
+    ClosedLoop one(avoidance), forty(avoidance), naive(counting);
+    for (ClosedLoop* loop : {&one, &forty, &naive}) loop->p = Eigen::Vector3d(6, 0.5, 0);
+    const Eigen::Vector3d stick(-2, 0.3, 0);
+    double max_diff = 0.0, max_naive_diff = 0.0;
+    for (int k = 0; k < 4000; ++k) {
+      if (k % 100 == 0) {  // a perception update every 0.1 s
+        std::vector<Plane> pieces;
+        for (int i = 0; i < 40; ++i) pieces.push_back(Wall(100 + (i + k / 100) % 40, Eigen::Vector3d::UnitX(), 0));
+        one.See({Wall(1, Eigen::Vector3d::UnitX(), 0)});
+        forty.See(pieces);
+        naive.See(pieces);
+        ASSERT_EQ(forty.state.planes.size(), 1u);
+      }
+      const auto a = one.Advance(stick, kDt), b = forty.Advance(stick, kDt), c = naive.Advance(stick, kDt);
+      max_diff = std::max(max_diff, (a.reference.xdot - b.reference.xdot).norm());
+      max_naive_diff = std::max(max_naive_diff, (a.reference.xdot - c.reference.xdot).norm());
+    }
+    EXPECT_LE(max_diff, 1e-9) << SigmaModeName(mode);
+    EXPECT_GT(max_naive_diff, 1.0) << SigmaModeName(mode);  // counted 40 times, it pushes far harder
+    EXPECT_GT(one.p.x(), 1.0);
+    std::printf("one wall, 1 vs 40 planes, %-12s: max |dx_dot_r| %.1e (counted 40 times: %.2f m/s)\n",
+                SigmaModeName(mode), max_diff, max_naive_diff);
+  }
+}
+
+TEST(MultiPlaneAvoidance, SurfaceThatSplitsAndMergesAgainNeverJumpsTheReference) {
+  const Eigen::Vector3d tilted = Eigen::Vector3d(std::cos(0.14), std::sin(0.14), 0);  // 8 deg
+  // The updates: one plane; split into the wall and a tilted piece (beyond the 5 deg merge);
+  // merged again under the piece's id 2 with the wall's geometry; given as two pieces 5 cm apart
+  // (within merge.offset); then the tilted piece alone, under a new id.
+  const std::vector<std::vector<Plane>> updates = {
+      {Wall(1, Eigen::Vector3d::UnitX(), 0)},
+      {Wall(1, Eigen::Vector3d::UnitX(), 0), Wall(2, tilted, 0)},
+      {Wall(2, Eigen::Vector3d::UnitX(), 0)},
+      {Wall(4, Eigen::Vector3d::UnitX(), 0.05), Wall(5, Eigen::Vector3d::UnitX(), 0)},
+      {Wall(9, tilted, 0)}};
+  for (SigmaMode mode : {SigmaMode::kFirstOrder, SigmaMode::kSecondOrder}) {
+    const MultiPlaneAvoidance avoidance(Mode(mode), IndoorChi());
+    ClosedLoop loop(avoidance);
+    loop.p = Eigen::Vector3d(4.5, 0, 0);
+    const Eigen::Vector3d stick(-1.5, 0.2, 0);
+    double max_jump = 0.0;
+    for (std::size_t u = 0; u < updates.size(); ++u) {
+      const auto before = avoidance.Evaluate(loop.state, Joystick(stick), loop.p, loop.v, loop.a);
+      loop.See(updates[u]);
+      const auto after = avoidance.Evaluate(loop.state, Joystick(stick), loop.p, loop.v, loop.a);
+      max_jump = std::max(max_jump, (after.reference.xdot - before.reference.xdot).norm());
+      if (u == 2) {  // merged again: the wall's entry (id 1, the larger sigma) goes on
+        ASSERT_EQ(loop.state.planes.size(), 2u);
+        EXPECT_TRUE(loop.state.planes[0].present);
+        EXPECT_EQ(loop.state.planes[0].plane.id, 1);
+        EXPECT_FALSE(loop.state.planes[1].present);
+        EXPECT_GT(after.sigma_max, 0.1);
+        EXPECT_EQ(after.sigma_max_plane_id, 1);
+      }
+      for (int k = 0; k < 700; ++k) loop.Advance(stick, kDt);
+    }
+    EXPECT_LE(max_jump, 1e-12) << SigmaModeName(mode);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The bound on the reference (control/reference_bound.h).
+
+TEST(MultiPlaneAvoidance, BoundKeepsTheReferenceWithinLimitsOnAPlaneOneCentimetreAway) {
+  ReferenceBoundParams bound;
+  bound.max_speed = 10;
+  bound.max_accel = 17;
+  const Eigen::Vector3d p(0.01, 0, 0), v(-1, 0, 0);  // 1 cm from the wall x = 0, closing
+  const VelocityReference stick = Joystick(Eigen::Vector3d(-1, 0.5, 0));
+  for (SigmaMode mode : {SigmaMode::kStatic, SigmaMode::kFirstOrder}) {
+    const MultiPlaneAvoidance avoidance(Mode(mode), IndoorChi(), 1e-4, PlaneMergeParams{}, bound);
+    const MultiPlaneAvoidance unbounded(Mode(mode), IndoorChi());
+    MultiPlaneAvoidanceState state = avoidance.UpdatePlanes({}, {Wall(3, Eigen::Vector3d::UnitX(), 0)}, p);
+    state.planes[0].sigma.sigma = 3850.0;  // first order: a sigma that chi = 32/d let grow
+    const auto out = avoidance.Evaluate(state, stick, p, v, Eigen::Vector3d::Zero());
+    const auto raw = unbounded.Evaluate(state, stick, p, v, Eigen::Vector3d::Zero());
+    EXPECT_GT(raw.reference.xdot.norm(), 3000.0) << SigmaModeName(mode);  // chi(0.01) = 3200
+    EXPECT_NEAR(out.unbounded_speed, raw.reference.xdot.norm(), 1e-9);
+    EXPECT_LE(out.reference_speed, 10.0 * (1 + 1e-15));
+    EXPECT_EQ(out.reference_speed, out.reference.xdot.norm());
+    EXPECT_LE(out.reference.xddot.norm(), 17.0 * (1 + 1e-15));
+    EXPECT_TRUE(out.speed_bounded);
+    EXPECT_TRUE(out.reference.xdot.x() > 9.0);  // still away from the wall
+    EXPECT_EQ(out.sigma_max_plane_id, 3);
+    EXPECT_EQ(out.sigma_max, raw.sigma_max);  // sigma itself is the paper's, only x_dot_r is bounded
+  }
+}
+
 TEST(MultiPlaneAvoidance, RefusesBadParametersAndPlanesNamingThem) {
   const auto error = [](const std::function<void()>& f) -> std::string {
     try {
@@ -503,17 +601,17 @@ TEST(MultiPlaneAvoidance, RefusesBadParametersAndPlanesNamingThem) {
   const MultiPlaneAvoidance avoidance(SigmaFilterParams{}, IndoorChi());
   EXPECT_EQ(error([&] {
               avoidance.UpdatePlanes({}, {Wall(4, Eigen::Vector3d::UnitX(), 0),
-                                          Wall(4, Eigen::Vector3d::UnitY(), 0)});
+                                          Wall(4, Eigen::Vector3d::UnitY(), 0)}, Eigen::Vector3d::Zero());
             }),
             "avoidance.planes: id 4 is given twice");
   Plane unnormalised;
   unnormalised.id = 9;
   unnormalised.n_I = Eigen::Vector3d(0, 2, 0);
-  EXPECT_EQ(error([&] { avoidance.UpdatePlanes({}, {unnormalised}); }),
+  EXPECT_EQ(error([&] { avoidance.UpdatePlanes({}, {unnormalised}, Eigen::Vector3d::Zero()); }),
             "avoidance.planes[id 9].|n_I| = 2: must be in [0.9999, 1.0001]");
   Plane broken = Wall(3, Eigen::Vector3d::UnitZ(), 0);
   broken.c = std::nan("");
-  EXPECT_EQ(error([&] { avoidance.UpdatePlanes({}, {broken}); }),
+  EXPECT_EQ(error([&] { avoidance.UpdatePlanes({}, {broken}, Eigen::Vector3d::Zero()); }),
             "avoidance.planes[id 3].c = nan: must be finite");
 }
 
