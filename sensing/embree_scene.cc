@@ -36,6 +36,7 @@ void EmbreeSceneConfig::Validate(const std::string& path) const {
   if (threads < 0) {
     throw std::invalid_argument(path + ".threads = " + std::to_string(threads) + ": must be >= 0");
   }
+  RequirePositive(path + ".max_vertex_rounding", max_vertex_rounding);
   switch (build_quality) {
     case BvhQuality::kLow:
     case BvhQuality::kMedium:
@@ -91,6 +92,12 @@ void ValidateMesh(const std::string& path, const TriangleMesh& mesh) {
   }
 }
 
+// Half a float ulp at |x| = e: the most a coordinate of magnitude <= e rounds by.
+double HalfUlp(double e) {
+  const float f = static_cast<float>(e);
+  return 0.5 * (static_cast<double>(std::nextafter(f, std::numeric_limits<float>::infinity())) - f);
+}
+
 inline void FillRay(RTCRayHit& rh, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_near,
                     float t_far) {
   rh.ray.org_x = o.x();
@@ -129,6 +136,9 @@ template <> struct Packet<16> {
 
 struct EmbreeScene::Impl {
   EmbreeSceneConfig config;
+  Eigen::Vector3d origin_I = Eigen::Vector3d::Zero();  // the scene frame W's origin
+  double extent = 0.0;                                 // largest |v_W| coordinate
+  Eigen::Vector3f ToScene(const Eigen::Vector3d& p_I) const { return (p_I - origin_I).cast<float>(); }
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::vector<std::int32_t> object_of_geometry;  // geomID -> WorldObject::id
@@ -173,6 +183,28 @@ EmbreeScene::EmbreeScene(const WorldModel& world, const EmbreeSceneConfig& confi
   }
   Impl& s = *impl_;
   s.config = config;
+  // The scene frame W: centred on the world's bounding box, so floats hold coordinates relative
+  // to it, whatever the georeferenced offset (embree_scene.h, "Coordinates and precision").
+  Eigen::AlignedBox3d bounds;
+  for (const WorldObject& object : world.objects) {
+    for (const Eigen::Vector3d& v : object.mesh.vertices_I) bounds.extend(v);
+  }
+  if (!bounds.isEmpty()) {
+    s.origin_I = bounds.center();
+    for (const WorldObject& object : world.objects) {
+      for (const Eigen::Vector3d& v : object.mesh.vertices_I) {
+        s.extent = std::max(s.extent, (v - s.origin_I).lpNorm<Eigen::Infinity>());
+      }
+    }
+  }
+  if (HalfUlp(s.extent) > config.max_vertex_rounding) {
+    throw std::invalid_argument(
+        "world: vertices extend " + FormatValue(s.extent) + " m from the scene centre (" +
+        FormatValue(s.origin_I.x()) + ", " + FormatValue(s.origin_I.y()) + ", " +
+        FormatValue(s.origin_I.z()) + "); Embree's floats round them by up to " +
+        FormatValue(HalfUlp(s.extent)) + " m > embree.max_vertex_rounding = " +
+        FormatValue(config.max_vertex_rounding) + " m (1 mm holds for an extent below 32768 m)");
+  }
   const std::string device_config =
       config.threads > 0 ? "threads=" + std::to_string(config.threads) : std::string();
   s.device = rtcNewDevice(device_config.empty() ? nullptr : device_config.c_str());
@@ -206,7 +238,8 @@ EmbreeScene::EmbreeScene(const WorldModel& world, const EmbreeSceneConfig& confi
       throw std::runtime_error("Embree rtcSetNewGeometryBuffer failed for " + object.name);
     }
     for (std::size_t k = 0; k < mesh.vertices_I.size(); ++k) {
-      for (int j = 0; j < 3; ++j) vertices[3 * k + j] = static_cast<float>(mesh.vertices_I[k][j]);
+      const Eigen::Vector3f v_W = s.ToScene(mesh.vertices_I[k]);
+      for (int j = 0; j < 3; ++j) vertices[3 * k + j] = v_W[j];
     }
     for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
       for (int j = 0; j < 3; ++j) indices[3 * k + j] = static_cast<unsigned int>(mesh.triangles[k][j]);
@@ -233,12 +266,12 @@ std::int32_t EmbreeScene::ObjectIdOfGeometry(unsigned int geom_id) const {
   return impl_->object_of_geometry[geom_id];
 }
 
-RayHit EmbreeScene::CastRay(const Eigen::Vector3f& origin_I, const Eigen::Vector3f& direction_I,
+RayHit EmbreeScene::CastRay(const Eigen::Vector3d& origin_I, const Eigen::Vector3f& direction_I,
                             float t_near, float t_far) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh;
-  FillRay(rh, origin_I, direction_I, t_near, t_far);
+  FillRay(rh, impl_->ToScene(origin_I), direction_I, t_near, t_far);
   rtcIntersect1(impl_->scene, &context, &rh);
   RayHit out;
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
@@ -257,11 +290,12 @@ void EmbreeScene::Impl::CastPackets(const RayFan& fan, float* range,
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // all rays of a fan share the origin
   alignas(64) int valid[N];
   typename Packet<N>::Type rh;
+  const Eigen::Vector3f origin_W = ToScene(fan.origin_I);  // once per fan
   // Embree updates only tfar and the hit: the other inputs are set once for the whole fan.
   for (int k = 0; k < N; ++k) {
-    rh.ray.org_x[k] = fan.origin_I.x();
-    rh.ray.org_y[k] = fan.origin_I.y();
-    rh.ray.org_z[k] = fan.origin_I.z();
+    rh.ray.org_x[k] = origin_W.x();
+    rh.ray.org_y[k] = origin_W.y();
+    rh.ray.org_z[k] = origin_W.z();
     rh.ray.tnear[k] = 0.0f;
     rh.ray.dir_x[k] = 1.0f;
     rh.ray.dir_y[k] = 0.0f;
@@ -315,8 +349,9 @@ void EmbreeScene::CastFan(const RayFan& fan, RayBatching batching, float* range,
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   RTCRayHit rh;
+  const Eigen::Vector3f origin_W = impl_->ToScene(fan.origin_I);
   for (std::size_t i = 0; i < fan.count; ++i) {
-    FillRay(rh, fan.origin_I, fan.R_IS * fan.directions_S[i], 0.0f, fan.t_far);
+    FillRay(rh, origin_W, fan.R_IS * fan.directions_S[i], 0.0f, fan.t_far);
     rtcIntersect1(impl_->scene, &context, &rh);
     const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
     range[i] = hit ? rh.ray.tfar : std::numeric_limits<float>::infinity();
@@ -324,6 +359,13 @@ void EmbreeScene::CastFan(const RayFan& fan, RayBatching batching, float* range,
   }
 }
 
+const Eigen::Vector3d& EmbreeScene::origin_I() const { return impl_->origin_I; }
+Eigen::Vector3f EmbreeScene::ToScene(const Eigen::Vector3d& p_I) const { return impl_->ToScene(p_I); }
+Eigen::Vector3d EmbreeScene::RayOrigin(const Eigen::Vector3d& p_I) const {
+  return impl_->origin_I + impl_->ToScene(p_I).cast<double>();
+}
+double EmbreeScene::extent() const { return impl_->extent; }
+double EmbreeScene::vertex_rounding() const { return HalfUlp(impl_->extent); }
 std::size_t EmbreeScene::geometry_count() const { return impl_->object_of_geometry.size(); }
 std::size_t EmbreeScene::triangle_count() const { return impl_->triangle_count; }
 double EmbreeScene::build_seconds() const { return impl_->build_seconds; }

@@ -7,8 +7,25 @@
 // Embree is not included here: consumers see only the opaque RTCSceneTy (Embree's RTCScene is
 // `RTCSceneTy*`), for the benchmarks and tests that call Embree directly.
 //
-// Coordinates: Embree works in float, so vertices, origins and ranges carry float rounding
-// (about 1e-7 relative: 1e-5 m at 100 m from the origin).
+// Coordinates and precision (georeferenced worlds sit 1e4..1e7 m from the origin, where a float
+// step is 1 mm..1 m). Embree works in float, so the scene keeps its vertices in a frame W parallel
+// to the world frame I, whose origin origin_I() is the centre of the world's bounding box, held in
+// double: v_W = float(v_I - origin_I()). Callers give ray origins in the world frame in double;
+// they are moved into W once per call (CastRay) or once per fan (CastFan), never per ray. So:
+//  - Offset invariance: the same world translated by any offset (1e4, 1e6, 1e7 m tested) has the
+//    same W-frame floats to one rounding of ~1e-16 x offset, so the same hits and ranges as at
+//    the origin (tests: within 1e-5 m).
+//  - Absolute precision: a coordinate x_W rounds by at most half a float ulp, <= 2^-24 |x_W|
+//    (6e-8 |x_W|: 0.06 mm at 1 km, 0.2 mm at 3.3 km). Vertices: <= vertex_rounding(), half an
+//    ulp of the extent E (the largest |v_W| coordinate, half the bounding box's longest side).
+//    A ray leaves from RayOrigin(o_I), within 2^-24 |o_I - origin_I()| per axis of o_I; a ray
+//    within a lidar's range r of a surface starts at most E + r from the centre. A range then errs
+//    by at most about 2 (vertex_rounding() + 2^-24 (E + r)) sqrt(3) / |cos incidence| plus Embree's
+//    own float error (~1e-7 t / |cos incidence|); tests/sensing/embree_scene_test.cc checks a wall
+//    3.3 km from the centre of a world 1e6 m from the origin against the exact range.
+//  - The constructor refuses (std::invalid_argument, with the extent and the limit) a world whose
+//    vertex_rounding() exceeds config.max_vertex_rounding (1 mm: E < 32768 m, a world up to
+//    65 km across); raise it knowingly for larger worlds, or split them.
 
 #include <cstddef>
 #include <cstdint>
@@ -36,6 +53,10 @@ struct EmbreeSceneConfig {
   // edge or vertex) at some speed cost. Off by default: random lidar rays almost never graze edges.
   bool robust = false;
   int threads = 0;  // >= 0: Embree/TBB worker threads for the build; 0 = Embree's default (all)
+  // [m] > 0: the largest float rounding accepted for a vertex in the scene frame W (see
+  // "Coordinates and precision" above): 1 mm admits worlds whose extent around their centre is
+  // below 32768 m.
+  double max_vertex_rounding = 1e-3;
   // Throws std::invalid_argument, e.g. "embree.threads = -1: must be >= 0".
   void Validate(const std::string& path = "embree") const;
 };
@@ -56,7 +77,7 @@ const char* RayBatchingName(RayBatching batching);  // "single", "packet8", "pac
 // A fan of rays from one origin: direction i in the world is R_IS * directions_S[i]. Consecutive
 // rays are packed together, so order them coherently (a spinning lidar: one column after another).
 struct RayFan {
-  Eigen::Vector3f origin_I = Eigen::Vector3f::Zero();         // [m]
+  Eigen::Vector3d origin_I = Eigen::Vector3d::Zero();         // [m] world frame (double)
   Eigen::Matrix3f R_IS = Eigen::Matrix3f::Identity();         // fan frame S to world
   const Eigen::Vector3f* directions_S = nullptr;              // unit vectors, `count` of them
   std::size_t count = 0;
@@ -66,8 +87,9 @@ struct RayFan {
 class EmbreeScene {
  public:
   // Validates `config` (path "embree") and every object's mesh (indices in range, finite
-  // vertices: std::invalid_argument naming "world.objects[k]..."); Embree errors become
-  // std::runtime_error with Embree's error code and message.
+  // vertices: std::invalid_argument naming "world.objects[k]..."), and the world's extent against
+  // config.max_vertex_rounding (std::invalid_argument naming the extent, the centre and the
+  // limit); Embree errors become std::runtime_error with Embree's error code and message.
   explicit EmbreeScene(const WorldModel& world, const EmbreeSceneConfig& config = {});
   ~EmbreeScene();
   EmbreeScene(EmbreeScene&&) noexcept;
@@ -75,16 +97,25 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-  // The first surface along origin_I + t direction_I for t in [t_near, t_far] (direction unit
-  // for a range in metres). Thread-safe, as are all const methods.
-  RayHit CastRay(const Eigen::Vector3f& origin_I, const Eigen::Vector3f& direction_I,
+  // The first surface along RayOrigin(origin_I) + t direction_I for t in [t_near, t_far]
+  // (direction unit for a range in metres). Thread-safe, as are all const methods.
+  RayHit CastRay(const Eigen::Vector3d& origin_I, const Eigen::Vector3f& direction_I,
                  float t_near = 0.0f,
                  float t_far = std::numeric_limits<float>::infinity()) const;
 
-  // Casts fan.count rays from fan.origin_I over [0, fan.t_far]; writes range[i] (inf on a miss)
-  // and object_id[i] (-1 on a miss). No allocation: packets live on the stack.
+  // Casts fan.count rays from RayOrigin(fan.origin_I) over [0, fan.t_far]; writes range[i] (inf
+  // on a miss) and object_id[i] (-1 on a miss). No allocation: packets live on the stack.
   void CastFan(const RayFan& fan, RayBatching batching, float* range,
                std::int32_t* object_id) const;
+
+  // The scene frame W: its origin in the world (the centre of the world's bounding box; zero for
+  // a world without vertices), a world point in W as Embree sees it, and the world point a ray
+  // given origin p_I actually leaves from (p_I rounded to W's floats).
+  const Eigen::Vector3d& origin_I() const;
+  Eigen::Vector3f ToScene(const Eigen::Vector3d& p_I) const;
+  Eigen::Vector3d RayOrigin(const Eigen::Vector3d& p_I) const;
+  double extent() const;           // [m] E: the largest |v_W| coordinate of a vertex
+  double vertex_rounding() const;  // [m] half a float ulp at E: the most a vertex rounds by
 
   // WorldObject::id of an Embree geomID, -1 for RTC_INVALID_GEOMETRY_ID or out of range.
   std::int32_t ObjectIdOfGeometry(unsigned int geom_id) const;
@@ -93,7 +124,8 @@ class EmbreeScene {
   std::size_t triangle_count() const;
   double build_seconds() const;  // wall time of geometry upload and BVH build (rtcCommitScene)
   const EmbreeSceneConfig& config() const;
-  RTCSceneTy* native_scene() const;  // Embree's RTCScene, for code that calls Embree directly
+  // Embree's RTCScene, for code that calls Embree directly: its coordinates are in W (ToScene).
+  RTCSceneTy* native_scene() const;
 
  private:
   struct Impl;

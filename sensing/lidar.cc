@@ -75,11 +75,11 @@ void LidarScan::Resize(int beams_in, int columns_in) {
   true_range.resize(n);
   object_id.resize(n);
   points_S.resize(n);
-  points_I.resize(n);
+  points_L.resize(n);
 }
 
-void LidarScan::CopyReturnPoints(bool world_frame, std::vector<Eigen::Vector3f>* out) const {
-  const std::vector<Eigen::Vector3f>& points = world_frame ? points_I : points_S;
+void LidarScan::CopyReturnPoints(bool sensor_frame, std::vector<Eigen::Vector3f>* out) const {
+  const std::vector<Eigen::Vector3f>& points = sensor_frame ? points_S : points_L;
   out->clear();
   out->reserve(return_count);
   for (std::size_t i = 0; i < status.size(); ++i) {
@@ -108,8 +108,10 @@ void Lidar::Scan(const EmbreeScene& scene, const Eigen::Vector3d& p_IB,
   scan->T_IB.translation() = p_IB;
   scan->T_IS = config_.mount.SensorPose(p_IB, q_IB);
 
+  // The scene moves the origin into its own float frame once per fan (embree_scene.h); the points
+  // are computed relative to the sensor (frame L), so nothing here is a world-frame float.
   RayFan fan;
-  fan.origin_I = scan->T_IS.translation().cast<float>();
+  fan.origin_I = scan->T_IS.translation();
   fan.R_IS = scan->T_IS.linear().cast<float>();
   fan.t_far = static_cast<float>(config_.max_range);
 
@@ -157,10 +159,10 @@ void Lidar::Scan(const EmbreeScene& scene, const Eigen::Vector3d& p_IB,
         ++returns;
         const Eigen::Vector3f& d_S = directions_S_[i];
         scan->points_S[i] = r * d_S;
-        scan->points_I[i] = fan.origin_I + r * (fan.R_IS * d_S);
+        scan->points_L[i] = r * (fan.R_IS * d_S);
       } else {
         scan->points_S[i] = no_point;
-        scan->points_I[i] = no_point;
+        scan->points_L[i] = no_point;
       }
     }
   }

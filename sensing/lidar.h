@@ -68,8 +68,16 @@ const char* ReturnStatusName(ReturnStatus status);  // "hit", "miss", "too_close
 inline bool HasReturn(ReturnStatus s) { return s == ReturnStatus::kHit || s == ReturnStatus::kSpurious; }
 
 // One revolution, organised: ray i = column * beams + beam (beam_pattern.h). Arrays are float and
-// contiguous so later stages take them without conversion: points_I.data() is 3 * size() floats
+// contiguous so later stages take them without conversion: points_L.data() is 3 * size() floats
 // (Eigen::Map<Eigen::Matrix3Xf> over it, or octomap::point3d's layout, 3 floats).
+//
+// Frames: the returns are never held as world-frame floats (at 1e6 m from the origin a float step
+// is 6 cm). points_S are in the sensor frame; points_L in the scan's local frame L: the world's
+// axes, origin at the sensor position T_IS.translation() (double), so p_I = T_IS.translation() +
+// points_L[i] (PointI). Rays leave from EmbreeScene::RayOrigin(T_IS.translation()), the sensor
+// position rounded to the scene's floats (within 2^-24 x its distance from the scene's centre per
+// axis: 0.2 mm at 3.3 km); points_L are range * R_IS d_S from the sensor position, so a point errs
+// by at most that rounding (embree_scene.h, "Coordinates and precision").
 struct LidarScan {
   double time = 0.0;                                          // [s] stamp given to Scan()
   Eigen::Isometry3d T_IS = Eigen::Isometry3d::Identity();     // sensor pose at `time`
@@ -82,7 +90,8 @@ struct LidarScan {
                                   // max_range (also for kTooClose, kDropout, kSpurious); inf if none
   std::vector<std::int32_t> object_id;  // WorldObject::id of that surface; -1 if none
   std::vector<Eigen::Vector3f> points_S;  // [m] range * d_S; NaN without a return
-  std::vector<Eigen::Vector3f> points_I;  // [m] T_IS * points_S; NaN without a return
+  std::vector<Eigen::Vector3f> points_L;  // [m] R_IS * points_S: world axes, from the sensor
+                                          // position (frame L above); NaN without a return
   std::size_t return_count = 0;           // rays with HasReturn(status)
 
   std::size_t size() const { return status.size(); }
@@ -92,9 +101,14 @@ struct LidarScan {
   }
   // Sizes every array for beams x columns; allocates only when the capacity is short.
   void Resize(int beams, int columns);
-  // The returns only (no NaN), in ray order, into *out (capacity reused): for consumers that want
-  // a dense cloud, e.g. a local map's InsertScan(T_IS, points_I).
-  void CopyReturnPoints(bool world_frame, std::vector<Eigen::Vector3f>* out) const;
+  // Ray i's point in the world frame, in double: T_IS.translation() + points_L[i].
+  Eigen::Vector3d PointI(std::size_t i) const {
+    return T_IS.translation() + points_L[i].cast<double>();
+  }
+  // The returns only (no NaN), in ray order, into *out (capacity reused): points_S when
+  // sensor_frame, else points_L; for consumers that want a dense cloud, e.g. a local map's
+  // InsertScan(T_IS, points_L).
+  void CopyReturnPoints(bool sensor_frame, std::vector<Eigen::Vector3f>* out) const;
 };
 
 class Lidar {

@@ -25,9 +25,19 @@ void LocalMapParams::Validate(const std::string& path) const {
   RequireNonNegative(path + ".carve_margin", carve_margin);
   RequireInRange(path + ".azimuth_bin_deg", azimuth_bin_deg, 1e-3, 90.0);
   RequireInRange(path + ".elevation_bin_deg", elevation_bin_deg, 1e-3, 90.0);
+  // M-frame coordinates stay within 2 window_radius of the map origin (local_map.h).
+  if (window_radius / resolution > 16383.5) {
+    throw std::invalid_argument(path + ".window_radius = " + FormatValue(window_radius) + " is " +
+                                std::to_string(std::llround(window_radius / resolution)) + " voxels of " +
+                                path + ".resolution = " + FormatValue(resolution) +
+                                ": must be <= 16383 (the octree's key range, 32767 voxels)");
+  }
 }
 
 namespace {
+
+using Index3 = Eigen::Matrix<long long, 3, 1>;
+constexpr long long kKeyMax = 65535;  // OctoMap's keys (16 levels): voxel [0, res) is key 32768
 
 // atan2 within 1e-5 rad (Abramowitz and Stegun 4.4.49 on [0, 1], extended by octant symmetry):
 // 0.0006 deg, far below the range image's bins, and ~5x cheaper than std::atan2, which was a
@@ -196,10 +206,20 @@ struct LocalMap::Impl {
     if (tree.size() != before) ++leaves;
     return node;
   }
-  // Steps 2-4 of the header, after the range image is built. for_each_return(f) calls f(p_I)
-  // for every return of the scan in order.
+  // Steps 2-4 of the header, after the range image is built. for_each_return(f) calls f(p_L)
+  // for every return of the scan in order (relative to the sensor position, world axes).
   template <typename ForEachReturn>
   LocalMapStats CarveInsertAndWindow(const Eigen::Isometry3d& T_IS, ForEachReturn for_each_return);
+
+  // The map frame M: its origin in the world, and a leaf's centre in M, from its key in double.
+  Eigen::Vector3d OriginI() const { return origin_index.cast<double>() * params.resolution; }
+  Eigen::Vector3d KeyCentre(const octomap::OcTreeKey& key, unsigned depth) const {
+    return Eigen::Vector3d(tree.keyToCoord(key.k[0], depth), tree.keyToCoord(key.k[1], depth),
+                           tree.keyToCoord(key.k[2], depth));
+  }
+  // Step 4: keeps the occupied leaves within window_radius of the sensor at p_I and re-centres M
+  // on the voxel nearest it, shifting the kept keys by whole voxels.
+  void RebuildWindow(const Eigen::Vector3d& p_I, LocalMapStats* stats);
 
   const LocalMapParams params;
   mutable octomap::OcTree tree;
@@ -213,23 +233,61 @@ struct LocalMap::Impl {
   std::vector<DirectionBin> cached_bins;
   std::size_t leaves = 0;  // leaves in the tree, kept up to date by Update and the rebuild
   Eigen::Vector3d last_window_center = Eigen::Vector3d::Constant(NAN);
+  Index3 origin_index = Index3::Zero();  // M's origin: origin_index x resolution in the world
 };
+
+void LocalMap::Impl::RebuildWindow(const Eigen::Vector3d& p_I, LocalMapStats* stats) {
+  // (Rebuilding, not OctoMap's deleteNode: in 1.9.7 deleting leaves of a lazily updated tree
+  // trips the assertion `children == NULL`.)
+  const Index3 new_index = (p_I / params.resolution).array().round().cast<long long>();
+  const Index3 shift = origin_index - new_index;  // new key = old key + shift
+  const Eigen::Vector3d p_M = p_I - OriginI();
+  octomap::OcTree kept(params.resolution);
+  const double radius2 = params.window_radius * params.window_radius;
+  std::size_t dropped = 0, kept_leaves = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const octomap::OcTreeKey key = it.getKey();
+    const bool inside = (KeyCentre(key, it.getDepth()) - p_M).squaredNorm() <= radius2;
+    octomap::OcTreeKey moved;
+    bool in_keys = true;
+    for (int j = 0; j < 3; ++j) {
+      const long long k = static_cast<long long>(key.k[j]) + shift[j];
+      in_keys = in_keys && k >= 0 && k <= kKeyMax;
+      moved.k[j] = static_cast<octomap::key_type>(in_keys ? k : 0);
+    }
+    if (inside && in_keys && tree.isNodeOccupied(*it)) {
+      kept.setNodeValue(moved, it->getLogOdds(), true);
+      ++kept_leaves;
+    } else {
+      ++dropped;
+    }
+  }
+  tree.swapContent(kept);
+  leaves = kept_leaves;
+  stats->deleted += dropped;
+  last_window_center = p_I;
+  origin_index = new_index;
+}
 
 template <typename ForEachReturn>
 LocalMapStats LocalMap::Impl::CarveInsertAndWindow(const Eigen::Isometry3d& T_IS,
                                                    ForEachReturn for_each_return) {
   LocalMapStats stats;
-  const Eigen::Vector3d origin = T_IS.translation();
+  const Eigen::Vector3d origin_I = T_IS.translation();
   const Eigen::Matrix3d R_SI = T_IS.linear().transpose();
   const double max_range = params.max_range;
+  // A sensor far from M's origin (a jump, or the first scan): re-centre before inserting.
+  if ((origin_I - OriginI()).lpNorm<Eigen::Infinity>() > params.window_radius) {
+    RebuildWindow(origin_I, &stats);
+  }
+  const Eigen::Vector3d origin = origin_I - OriginI();  // the sensor in M
 
   // 2. Carve voxels that rays passed through.
   scratch_keys.clear();
   const octomap::point3d lo(origin.x() - max_range, origin.y() - max_range, origin.z() - max_range);
   const octomap::point3d hi(origin.x() + max_range, origin.y() + max_range, origin.z() + max_range);
   for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
-    const octomap::point3d c = it.getCoordinate();
-    const Eigen::Vector3d c_S = R_SI * (Eigen::Vector3d(c.x(), c.y(), c.z()) - origin);
+    const Eigen::Vector3d c_S = R_SI * (KeyCentre(it.getKey(), it.getDepth()) - origin);
     const double range = c_S.norm();
     if (range > max_range || range <= params.resolution) continue;
     const int row = Row(c_S.x(), c_S.y(), c_S.z());
@@ -248,41 +306,42 @@ LocalMapStats LocalMap::Impl::CarveInsertAndWindow(const Eigen::Isometry3d& T_IS
   hit_keys.Clear();
   const double max_range2 = max_range * max_range;
   octomap::OcTreeKey key;
-  for_each_return([&](const Eigen::Vector3f& p) {
-    if ((p.cast<double>() - origin).squaredNorm() > max_range2) return;
-    if (tree.coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), key)) hit_keys.Insert(key);
+  for_each_return([&](const Eigen::Vector3f& p_L) {
+    const Eigen::Vector3d q = p_L.cast<double>();
+    if (!q.allFinite()) {
+      ++stats.rejected_non_finite;
+      return;
+    }
+    if (q.squaredNorm() > max_range2) return;
+    const Eigen::Vector3d m = origin + q;  // in M, in double
+    if (tree.coordToKeyChecked(m.x(), m.y(), m.z(), key)) {
+      hit_keys.Insert(key);
+    } else {
+      ++stats.rejected_out_of_keys;
+    }
   });
   for (const octomap::OcTreeKey& hit : hit_keys.keys()) Update(hit, true);
   stats.inserted = hit_keys.keys().size();
 
   // 4. The window: whenever the vehicle has moved a quarter of the slack, rebuild the tree from
-  // its occupied leaves within window_radius. (Rebuilding, not OctoMap's deleteNode: in 1.9.7
-  // deleting leaves of a lazily updated tree trips the assertion `children == NULL`.)
+  // its occupied leaves within window_radius, re-centring M on the sensor.
   const double slack = params.window_radius - max_range + params.resolution;
   if (!(std::isfinite(last_window_center.x())) ||
-      (origin - last_window_center).norm() > 0.25 * slack) {
-    octomap::OcTree kept(params.resolution);
-    const double radius2 = params.window_radius * params.window_radius;
-    std::size_t dropped = 0, kept_leaves = 0;
-    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-      const octomap::point3d c = it.getCoordinate();
-      const bool inside = (Eigen::Vector3d(c.x(), c.y(), c.z()) - origin).squaredNorm() <= radius2;
-      if (inside && tree.isNodeOccupied(*it)) {
-        kept.setNodeValue(it.getKey(), it->getLogOdds(), true);
-        ++kept_leaves;
-      } else {
-        ++dropped;
-      }
-    }
-    tree.swapContent(kept);
-    leaves = kept_leaves;
-    stats.deleted += dropped;
-    last_window_center = origin;
+      (origin_I - last_window_center).norm() > 0.25 * slack) {
+    RebuildWindow(origin_I, &stats);
   }
   stats.occupied_voxels = leaves;
   stats.memory_bytes = MemoryBytes(tree, leaves);
   return stats;
 }
+
+namespace {
+void RequireFinitePose(const Eigen::Isometry3d& T_IS) {
+  if (!T_IS.matrix().allFinite()) {
+    throw std::invalid_argument("LocalMap::InsertScan: the sensor pose T_IS is not finite");
+  }
+}
+}  // namespace
 
 LocalMap::LocalMap(const LocalMapParams& params) : params_(params) {
   params_.Validate();
@@ -293,17 +352,17 @@ LocalMap::LocalMap(LocalMap&&) noexcept = default;
 LocalMap& LocalMap::operator=(LocalMap&&) noexcept = default;
 
 LocalMapStats LocalMap::InsertScan(const Eigen::Isometry3d& T_IS,
-                                   const std::vector<Eigen::Vector3f>& points_I,
+                                   const std::vector<Eigen::Vector3f>& points_L,
                                    const std::vector<Eigen::Vector3f>& miss_directions_S,
                                    double miss_range) {
+  RequireFinitePose(T_IS);
   Impl& m = *impl_;
-  const Eigen::Vector3d origin = T_IS.translation();
   const Eigen::Matrix3d R_SI = T_IS.linear().transpose();
 
   // 1. Range image of this scan.
   m.ClearRangeImage();
-  for (const Eigen::Vector3f& p : points_I) {
-    const Eigen::Vector3d p_S = R_SI * (p.cast<double>() - origin);
+  for (const Eigen::Vector3f& p : points_L) {
+    const Eigen::Vector3d p_S = R_SI * p.cast<double>();
     const double range = p_S.norm();
     if (range > 0.0) m.Record(p_S, range);
   }
@@ -311,7 +370,7 @@ LocalMapStats LocalMap::InsertScan(const Eigen::Isometry3d& T_IS,
     m.Record(direction.cast<double>(), miss_range);
   }
   return m.CarveInsertAndWindow(T_IS, [&](auto&& f) {
-    for (const Eigen::Vector3f& p : points_I) f(p);
+    for (const Eigen::Vector3f& p : points_L) f(p);
   });
 }
 
@@ -321,28 +380,26 @@ LocalMapStats LocalMap::InsertScan(const LidarScan& scan, const std::vector<Eige
     throw std::invalid_argument("LocalMap::InsertScan: " + std::to_string(directions_S.size()) +
                                 " directions for a scan of " + std::to_string(scan.size()) + " rays");
   }
+  RequireFinitePose(scan.T_IS);
   Impl& m = *impl_;
   const std::vector<Impl::DirectionBin>& bins = m.DirectionBins(directions_S);
-  const Eigen::Vector3d origin = scan.T_IS.translation();
   const Eigen::Matrix3d R_SI = scan.T_IS.linear().transpose();
-  const double origin_size = origin.lpNorm<Eigen::Infinity>();
 
   // 1. Range image of this scan, from the cached bins. The other overload bins a return by its
-  // point brought back into the sensor frame, which float rounding of points_I moves off the
-  // ray's direction by at most ~1e-7 (|o| + |p|) / range + 4e-7 rad (o, p: the origin and the
-  // point, in the world frame). A return closer than 4x that to its bin's edge is binned the
-  // other overload's way, so both give the same range image. The range is |p - o| (there
-  // |R_SI (p - o)|, equal to 1e-16 relative).
+  // point brought back into the sensor frame, which float rounding of points_L (relative to the
+  // sensor) moves off the ray's direction by at most ~1.2e-7 |p|_inf / range + 4e-7 rad. A
+  // return closer than 4x that to its bin's edge is binned the other overload's way, so both
+  // give the same range image. The range is |p| (there |R_SI p|, equal to 1e-16 relative).
   m.ClearRangeImage();
   const std::size_t n = scan.size();
   for (std::size_t i = 0; i < n; ++i) {
     const ReturnStatus status = scan.status[i];
     if (HasReturn(status)) {
-      const Eigen::Vector3f& p = scan.points_I[i];
-      const Eigen::Vector3d offset = p.cast<double>() - origin;
+      const Eigen::Vector3f& p = scan.points_L[i];
+      const Eigen::Vector3d offset = p.cast<double>();
       const double range = offset.norm();
       if (!(range > 0.0)) continue;
-      const double rounding = 1.2e-7 * (origin_size + p.lpNorm<Eigen::Infinity>()) / range + 4e-7;
+      const double rounding = 1.2e-7 * p.lpNorm<Eigen::Infinity>() / range + 4e-7;
       if (bins[i].margin > 4.0 * rounding) {
         m.Record(bins[i].index, range);
       } else {
@@ -354,29 +411,46 @@ LocalMapStats LocalMap::InsertScan(const LidarScan& scan, const std::vector<Eige
   }
   return m.CarveInsertAndWindow(scan.T_IS, [&](auto&& f) {
     for (std::size_t i = 0; i < n; ++i) {
-      if (HasReturn(scan.status[i])) f(scan.points_I[i]);
+      if (HasReturn(scan.status[i])) f(scan.points_L[i]);
     }
   });
 }
 
-std::vector<Eigen::Vector3d> LocalMap::OccupiedVoxels(const Eigen::Vector3d& center,
-                                                      double radius) const {
+std::vector<Eigen::Vector3d> LocalMap::OccupiedVoxels(const Eigen::Vector3d& center_I,
+                                                      double radius,
+                                                      const Eigen::Vector3d& relative_to_I) const {
   std::vector<Eigen::Vector3d> voxels;
-  const octomap::OcTree& tree = impl_->tree;
-  const octomap::point3d lo(center.x() - radius, center.y() - radius, center.z() - radius);
-  const octomap::point3d hi(center.x() + radius, center.y() + radius, center.z() + radius);
+  const Impl& m = *impl_;
+  const octomap::OcTree& tree = m.tree;
+  const Eigen::Vector3d origin_I = m.OriginI();
+  const Eigen::Vector3d center = center_I - origin_I;  // in M
+  // The box's keys, clamped to the key range (nothing lies outside it).
+  octomap::OcTreeKey lo, hi;
+  for (int j = 0; j < 3; ++j) {
+    const double a = std::floor((center[j] - radius) / params_.resolution) + 32768.0;
+    const double b = std::floor((center[j] + radius) / params_.resolution) + 32768.0;
+    if (!(a <= static_cast<double>(kKeyMax) && b >= 0.0)) return voxels;  // also NaN
+    lo.k[j] = static_cast<octomap::key_type>(std::max(a, 0.0));
+    hi.k[j] = static_cast<octomap::key_type>(std::min(b, static_cast<double>(kKeyMax)));
+  }
+  const Eigen::Vector3d shift = origin_I - relative_to_I;
   for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
-    const octomap::point3d c = it.getCoordinate();
-    const Eigen::Vector3d p(c.x(), c.y(), c.z());
-    if ((p - center).norm() <= radius && tree.isNodeOccupied(*it)) voxels.push_back(p);
+    const Eigen::Vector3d p = m.KeyCentre(it.getKey(), it.getDepth());
+    if ((p - center).norm() <= radius && tree.isNodeOccupied(*it)) voxels.push_back(shift + p);
   }
   return voxels;
 }
 
-bool LocalMap::IsOccupied(const Eigen::Vector3d& p) const {
-  const octomap::OcTreeNode* node = impl_->tree.search(p.x(), p.y(), p.z());
+bool LocalMap::IsOccupied(const Eigen::Vector3d& p_I) const {
+  const Eigen::Vector3d p = p_I - impl_->OriginI();
+  octomap::OcTreeKey key;
+  if (!impl_->tree.coordToKeyChecked(p.x(), p.y(), p.z(), key)) return false;  // nothing there
+  const octomap::OcTreeNode* node = impl_->tree.search(key);
   return node != nullptr && impl_->tree.isNodeOccupied(node);
 }
+
+Eigen::Vector3d LocalMap::map_origin_I() const { return impl_->OriginI(); }
+Eigen::Matrix<long long, 3, 1> LocalMap::map_origin_index() const { return impl_->origin_index; }
 
 LocalMapStats LocalMap::Stats() const {
   LocalMapStats stats;

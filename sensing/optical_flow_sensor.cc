@@ -43,7 +43,7 @@ void OpticalFlowSensor::Measure(const EmbreeScene& scene, const Eigen::Vector3d&
   out->time = time;
   out->T_IS = config_.mount.SensorPose(p_IB, q_IB);
   out->readings.resize(directions_S_.size());
-  const Eigen::Vector3f origin_I = out->T_IS.translation().cast<float>();
+  const Eigen::Vector3d origin_I = out->T_IS.translation();  // the scene takes it in double
   std::normal_distribution<double> gaussian(0.0, config_.flow_sigma > 0.0 ? config_.flow_sigma : 1.0);
   for (std::size_t i = 0; i < directions_S_.size(); ++i) {
     FlowReading& reading = out->readings[i];

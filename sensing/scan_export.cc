@@ -18,9 +18,9 @@ void ScanExportOptions::Validate(const std::string& path) const {
     throw std::invalid_argument(path + ".format = " + std::to_string(static_cast<int>(format)) +
                                 ": must be pcd or ply");
   }
-  if (frame != ScanFrame::kWorld && frame != ScanFrame::kSensor) {
+  if (frame != ScanFrame::kWorld && frame != ScanFrame::kSensor && frame != ScanFrame::kLocal) {
     throw std::invalid_argument(path + ".frame = " + std::to_string(static_cast<int>(frame)) +
-                                ": must be world or sensor");
+                                ": must be world, sensor or local");
   }
 }
 
@@ -30,13 +30,29 @@ std::size_t WriteScanFile(const LidarScan& scan, const std::string& path,
   pcl::PointCloud<pcl::PointXYZL> cloud;
   cloud.reserve(scan.return_count);
   const bool world = options.frame == ScanFrame::kWorld;
-  const auto& points = world ? scan.points_I : scan.points_S;
+  const auto& points = options.frame == ScanFrame::kSensor ? scan.points_S : scan.points_L;
+  // A float rounds by at most 2^-10 m (< 1 mm) below 32768 m, by 2 mm or more beyond.
+  constexpr double kMaxWorldCoordinate = 32768.0;
   for (std::size_t i = 0; i < scan.size(); ++i) {
     if (!HasReturn(scan.status[i])) continue;
     pcl::PointXYZL p;
-    p.x = points[i].x();
-    p.y = points[i].y();
-    p.z = points[i].z();
+    if (world) {
+      const Eigen::Vector3d p_I = scan.PointI(i);
+      if (!(p_I.lpNorm<Eigen::Infinity>() < kMaxWorldCoordinate)) {
+        throw std::invalid_argument(
+            "cannot write scan to " + path + " in the world frame: point " + std::to_string(i) +
+            " lies " + std::to_string(p_I.lpNorm<Eigen::Infinity>()) +
+            " m from the origin, where a float rounds by more than 1 mm (limit 32768 m); "
+            "use the local frame (points relative to the sensor)");
+      }
+      p.x = static_cast<float>(p_I.x());
+      p.y = static_cast<float>(p_I.y());
+      p.z = static_cast<float>(p_I.z());
+    } else {
+      p.x = points[i].x();
+      p.y = points[i].y();
+      p.z = points[i].z();
+    }
     p.label = scan.status[i] == ReturnStatus::kSpurious
                   ? 0xFFFFFFFFu
                   : static_cast<std::uint32_t>(scan.object_id[i]);
@@ -48,6 +64,8 @@ std::size_t WriteScanFile(const LidarScan& scan, const std::string& path,
   if (world) {
     const Eigen::Vector3f p_IS = scan.T_IS.translation().cast<float>();
     cloud.sensor_origin_ = Eigen::Vector4f(p_IS.x(), p_IS.y(), p_IS.z(), 0.0f);
+    cloud.sensor_orientation_ = Eigen::Quaternionf(scan.T_IS.linear().cast<float>());
+  } else if (options.frame == ScanFrame::kLocal) {
     cloud.sensor_orientation_ = Eigen::Quaternionf(scan.T_IS.linear().cast<float>());
   }
 

@@ -10,11 +10,15 @@
 namespace hoverguard {
 
 enum class ScanFileFormat { kPcd, kPly };
-enum class ScanFrame { kWorld, kSensor };
+// kWorld: world coordinates, as floats: refused (std::invalid_argument) when a point is 32768 m
+// or more from the world's origin, where a float rounds by more than 1 mm (georeferenced worlds);
+// kLocal: LidarScan::points_L (world axes, relative to the sensor position: exact anywhere);
+// kSensor: points_S.
+enum class ScanFrame { kWorld, kSensor, kLocal };
 
 struct ScanExportOptions {
   ScanFileFormat format = ScanFileFormat::kPcd;
-  ScanFrame frame = ScanFrame::kWorld;  // points_I, or points_S
+  ScanFrame frame = ScanFrame::kWorld;
   // PCD: savePCDFileBinary or ASCII (8 digits); PLY: binary or ASCII (PCL prints 6 significant
   // digits: 5e-5 m at 10 m). Binary files hold the floats exactly.
   bool binary = true;
@@ -24,7 +28,8 @@ struct ScanExportOptions {
 
 // Writes the scan's returns (kHit, kSpurious; in ray order) as PCL PointXYZL points: x y z in
 // metres and label = WorldObject::id (0xFFFFFFFF for spurious returns). The PCD viewpoint is the
-// sensor pose (world frame) or identity (sensor frame). Returns the number of points written;
+// sensor pose (world frame), the sensor's orientation at the origin (local frame) or identity
+// (sensor frame). Returns the number of points written;
 // throws std::runtime_error naming the path if PCL cannot write it. A scan without returns gives
 // a PCD file with a header and no points; PCL's PLY writer refuses it (std::runtime_error).
 std::size_t WriteScanFile(const LidarScan& scan, const std::string& path,

@@ -1,6 +1,7 @@
 #include "src/mission/lidar_perception.h"
 
 #include <chrono>
+#include <cmath>
 
 namespace hoverguard {
 namespace {
@@ -15,7 +16,20 @@ PlaneExtractionParams WithThreshold(PlaneExtractionParams params, double d_star)
   return params;
 }
 
+// An extracted plane from the local frame (origin o_I) back to the world, in double:
+// <p_L, n> - c_L = <p_I - o_I, n> - c_L, so c_I = c_L + <n, o_I>; points move by o_I.
+void ToWorld(const Eigen::Vector3d& o_I, ExtractedPlane* plane) {
+  plane->plane.c += plane->plane.n_I.dot(o_I);
+  plane->contact_I += o_I;
+  plane->support_min_I += o_I;
+  plane->support_max_I += o_I;
+}
+
 }  // namespace
+
+Eigen::Vector3d LidarPerception::LocalOrigin(const Eigen::Vector3d& p_I) {
+  return (p_I / kLocalLattice).array().round() * kLocalLattice;
+}
 
 LidarPerception::LidarPerception(const EmbreeScene& scene, const PerceptionConfig& config,
                                  double d_star, std::uint64_t noise_seed)
@@ -34,10 +48,16 @@ PerceptionUpdate LidarPerception::Update(double t, const Eigen::Vector3d& p_IB,
   lidar_.Scan(scene_, p_IB, q_IB, t, rng_, &scan_);
   const Clock::time_point t1 = Clock::now();
   // The rays that returned nothing within the lidar's range are free space up to it.
-  map_.InsertScan(scan_, lidar_.directions_S(), lidar_.config().max_range);
+  map_stats_ = map_.InsertScan(scan_, lidar_.directions_S(), lidar_.config().max_range);
+  map_rejected_total_ += map_stats_.rejected();
   const Clock::time_point t2 = Clock::now();
-  const PlaneExtractionResult extraction =
-      extractor_.Extract(map_.OccupiedVoxels(p_IB, extractor_.CropRadius()), p_IB);
+  // The extractor sees only local coordinates (double subtraction first); its planes come back
+  // to the world in double, where the tracker keeps its state (so a moving local origin does
+  // not disturb the tracks or their ids).
+  local_origin_I_ = LocalOrigin(p_IB);
+  PlaneExtractionResult extraction = extractor_.Extract(
+      map_.OccupiedVoxels(p_IB, extractor_.CropRadius(), local_origin_I_), p_IB - local_origin_I_);
+  for (ExtractedPlane& plane : extraction.planes) ToWorld(local_origin_I_, &plane);
   PlaneTrackerOutput tracked = tracker_.Update(tracker_state_, extraction.planes, p_IB);
   tracker_state_ = std::move(tracked.state);
   const Clock::time_point t3 = Clock::now();
@@ -52,6 +72,7 @@ PerceptionUpdate LidarPerception::Update(double t, const Eigen::Vector3d& p_IB,
     update.contacts_I.push_back(contact);
   }
   update.returns = scan_.return_count;
+  update.map_rejected = map_stats_.rejected();
   update.lidar_ms = Ms(t0, t1);
   update.map_ms = Ms(t1, t2);
   update.planes_ms = Ms(t2, t3);

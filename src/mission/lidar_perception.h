@@ -3,6 +3,14 @@
 // vehicle's pose -> local map (OctoMap, with the rays that returned nothing as free space) ->
 // per-obstacle planes from the map's occupied voxels near the vehicle -> tracker (stable ids).
 // Holds the chain's state (map, tracker, scan buffers) and its noise generator.
+//
+// Georeferenced worlds (1e4..1e7 m from the origin): no stage holds world coordinates as floats.
+// The scene casts in its own centred frame (embree_scene.h), the scan's points are relative to
+// the sensor (LidarScan::points_L), the map follows the vehicle (local_map.h). The plane
+// extractor is handed the voxel centres and the vehicle position relative to a local origin o_I
+// (the vehicle position rounded to a kLocalLattice grid, subtracted in double), and its planes
+// come back to the world in double: c_I = c_L + <n, o_I>, contacts and support boxes + o_I. The
+// tracker works in the world frame (Eigen double), so its ids survive the moves of o_I.
 
 #include <cstdint>
 #include <random>
@@ -28,10 +36,21 @@ class LidarPerception {
   LidarPerception(const EmbreeScene& scene, const PerceptionConfig& config, double d_star,
                   std::uint64_t noise_seed);
 
+  // PerceptionUpdate::map_rejected counts the returns the map could not insert (none normally).
   PerceptionUpdate Update(double t, const Eigen::Vector3d& p_IB, const Eigen::Quaterniond& q_IB);
 
   const LocalMap& map() const { return map_; }
   const LidarScan& last_scan() const { return scan_; }
+  const LocalMapStats& last_map_stats() const { return map_stats_; }
+  std::size_t map_rejected_total() const { return map_rejected_total_; }  // over every update
+  // The plane extractor's frame at the last update: world axes, origin LocalOrigin(p_IB).
+  const Eigen::Vector3d& local_origin_I() const { return local_origin_I_; }
+
+  // [m] the local origin's grid: a multiple of every voxel and cell size, so re-centring keeps
+  // the extractor's grids where they were in the world; local coordinates stay within
+  // sqrt(3)/2 x 100 m + the crop radius (float rounding < 1e-5 m).
+  static constexpr double kLocalLattice = 100.0;
+  static Eigen::Vector3d LocalOrigin(const Eigen::Vector3d& p_I);
 
  private:
   const EmbreeScene& scene_;
@@ -42,6 +61,9 @@ class LidarPerception {
   PlaneTrackerState tracker_state_;
   std::mt19937_64 rng_;
   LidarScan scan_;
+  LocalMapStats map_stats_;
+  std::size_t map_rejected_total_ = 0;
+  Eigen::Vector3d local_origin_I_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace hoverguard

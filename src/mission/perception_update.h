@@ -17,6 +17,8 @@ struct PerceptionUpdate {
   std::vector<Eigen::Vector3d> contacts_I;  // one per plane
   double lidar_ms = 0.0, map_ms = 0.0, planes_ms = 0.0;  // wall time per stage (lidar mode)
   std::size_t returns = 0;                  // lidar returns inserted (lidar mode)
+  std::size_t map_rejected = 0;             // returns the local map could not insert (lidar
+                                            // mode; non-finite or out of its key range)
 };
 
 }  // namespace hoverguard

@@ -93,7 +93,7 @@ void BM_BareEmbree1(benchmark::State& state) {
   const std::vector<Eigen::Vector3f>& dirs = Directions16();
   std::vector<float> range(dirs.size());
   std::vector<unsigned int> geom(dirs.size());
-  const Eigen::Vector3f o = kSensor.cast<float>();
+  const Eigen::Vector3f o = ForestScene().ToScene(kSensor);  // Embree's frame
   for (auto _ : state) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
@@ -125,7 +125,7 @@ void BarePackets(benchmark::State& state, bool ring) {
   const std::size_t beams = 16, columns = dirs.size() / beams;
   std::vector<float> range(dirs.size());
   std::vector<unsigned int> geom(dirs.size());
-  const Eigen::Vector3f o = kSensor.cast<float>();
+  const Eigen::Vector3f o = ForestScene().ToScene(kSensor);  // Embree's frame
   alignas(64) int valid[N];
   for (int k = 0; k < N; ++k) valid[k] = -1;
   auto index = [&](std::size_t packet, int k) {
@@ -178,7 +178,7 @@ void BM_BareStream1M(benchmark::State& state) {
   const std::vector<Eigen::Vector3f>& dirs = Directions16();
   std::vector<RTCRayHit> rays(dirs.size());
   std::vector<float> range(dirs.size());
-  const Eigen::Vector3f o = kSensor.cast<float>();
+  const Eigen::Vector3f o = ForestScene().ToScene(kSensor);  // Embree's frame
   for (auto _ : state) {
     for (std::size_t i = 0; i < dirs.size(); ++i) {
       RTCRayHit& rh = rays[i];
@@ -219,7 +219,7 @@ void BM_LidarScan16(benchmark::State& state) {
   for (auto _ : state) {
     lidar.Scan(scene, kSensor, Eigen::Quaterniond::Identity(), t, rng, &scan);
     t += lidar.period();
-    benchmark::DoNotOptimize(scan.points_I.data());
+    benchmark::DoNotOptimize(scan.points_L.data());
   }
   state.counters["returns"] = static_cast<double>(scan.return_count);
   state.SetLabel(std::string(RayBatchingName(config.batching)) +
@@ -252,7 +252,7 @@ void BM_LidarScan16WorldsForest(benchmark::State& state) {
   LidarScan scan;
   for (auto _ : state) {
     lidar.Scan(*scene, kSensor, Eigen::Quaterniond::Identity(), 0.0, rng, &scan);
-    benchmark::DoNotOptimize(scan.points_I.data());
+    benchmark::DoNotOptimize(scan.points_L.data());
   }
   state.counters["returns"] = static_cast<double>(scan.return_count);
   state.counters["triangles"] = static_cast<double>(scene->triangle_count());
@@ -268,7 +268,7 @@ void BM_LidarScan64(benchmark::State& state) {
   LidarScan scan;
   for (auto _ : state) {
     lidar.Scan(ForestScene(), kSensor, Eigen::Quaterniond::Identity(), 0.0, rng, &scan);
-    benchmark::DoNotOptimize(scan.points_I.data());
+    benchmark::DoNotOptimize(scan.points_L.data());
   }
   SetRate(state, scan.size());
 }

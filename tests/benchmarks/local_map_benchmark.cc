@@ -50,12 +50,12 @@ LidarScan PerRayScan(const Eigen::Isometry3d& T_IS, const std::vector<Eigen::Ali
         scan.status[i] = ReturnStatus::kHit;
         scan.range[i] = static_cast<float>(t);
         scan.points_S[i] = (t * d_S).cast<float>();
-        scan.points_I[i] = (o + t * d_I).cast<float>();
+        scan.points_L[i] = (t * d_I).cast<float>();
         ++scan.return_count;
       } else {
         scan.status[i] = ReturnStatus::kMiss;
         scan.range[i] = std::numeric_limits<float>::quiet_NaN();
-        scan.points_S[i] = scan.points_I[i] = Eigen::Vector3f::Constant(scan.range[i]);
+        scan.points_S[i] = scan.points_L[i] = Eigen::Vector3f::Constant(scan.range[i]);
       }
     }
   }
@@ -91,7 +91,10 @@ void BM_OctomapInsertPointCloud(benchmark::State& state) {
   octomap::OcTree tree(0.1);
   std::vector<octomap::Pointcloud> clouds(data.scans.size());
   for (std::size_t k = 0; k < data.scans.size(); ++k) {
-    for (const Eigen::Vector3f& p : data.scans[k].points_I) clouds[k].push_back(p.x(), p.y(), p.z());
+    for (std::size_t i = 0; i < data.scans[k].points_L.size(); ++i) {
+      const Eigen::Vector3d p = data.scans[k].PointI(i);
+      clouds[k].push_back(p.x(), p.y(), p.z());
+    }
   }
   std::size_t k = 0;
   for (auto _ : state) {
@@ -109,7 +112,7 @@ void BM_LocalMapInsertScan(benchmark::State& state) {
   std::size_t k = 0;
   for (auto _ : state) {
     const auto& scan = data.scans[k];
-    benchmark::DoNotOptimize(map.InsertScan(data.poses[k], scan.points_I, scan.miss_directions_S, 100.0));
+    benchmark::DoNotOptimize(map.InsertScan(data.poses[k], scan.points_L, scan.miss_directions_S, 100.0));
     k = (k + 1) % data.scans.size();
   }
   state.counters["voxels"] = static_cast<double>(map.Stats().occupied_voxels);

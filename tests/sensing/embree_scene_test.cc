@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "src/world/primitives.h"
+#include "tests/sensing/far_world.h"
 
 namespace hoverguard {
 namespace {
@@ -118,7 +119,7 @@ TEST(EmbreeScene, BoxRangesMatchTheSlabMethodTo1e4) {
     const Eigen::Vector3d target = pose.translation() + Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng));
     const Eigen::Vector3d d = (target - o).normalized();
     const double expected = RayBoxEntry(pose, extents, o, d);
-    const RayHit hit = scene.CastRay(o.cast<float>(), d.cast<float>());
+    const RayHit hit = scene.CastRay(o, d.cast<float>());
     ++checked;
     ASSERT_EQ(hit.hit, std::isfinite(expected)) << "ray " << i;
     if (!hit.hit) continue;
@@ -163,7 +164,7 @@ TEST(EmbreeScene, SphereRaysThroughVerticesMatchTheAnalyticSphereTo1e4) {
       const double analytic = RaySphereEntry(c, r, o, d);
       ASSERT_NEAR(analytic, (v - o).norm(), 1e-9);
       const Eigen::Vector3d aim = v + 1e-5 * (facet_centre[k] - v).normalized();
-      const RayHit hit = scene.CastRay(o.cast<float>(), (aim - o).normalized().cast<float>());
+      const RayHit hit = scene.CastRay(o, (aim - o).normalized().cast<float>());
       ASSERT_TRUE(hit.hit) << "robust " << robust << " vertex " << k;
       EXPECT_NEAR(hit.range, analytic, kTol) << "robust " << robust << " vertex " << k;
       EXPECT_EQ(hit.object_id, 3);
@@ -194,7 +195,7 @@ TEST(EmbreeScene, SphereRangesLieBetweenTheCircumscribedAndInscribedSpheres) {
     const Eigen::Vector3d o = c + 6.0 * RandomUnit(rng);
     const Eigen::Vector3d d = ((c + 1.2 * r * RandomUnit(rng)) - o).normalized();
     const double t_outer = RaySphereEntry(c, r, o, d), t_inner = RaySphereEntry(c, r_in, o, d);
-    const RayHit hit = scene.CastRay(o.cast<float>(), d.cast<float>());
+    const RayHit hit = scene.CastRay(o, d.cast<float>());
     if (!std::isfinite(t_outer)) {
       EXPECT_FALSE(hit.hit) << "ray " << i << " misses the circumscribed sphere";
       continue;
@@ -248,9 +249,9 @@ TEST(EmbreeScene, AgreesWithBruteForceMollerTrumboreOnRandomRays) {
       d = RandomUnit(rng);
     }
     // Embree works in float: compare with the brute force on the same float-rounded ray.
-    const Eigen::Vector3f of = o.cast<float>(), df = d.cast<float>();
-    const BruteHit expected = BruteForce(world, of.cast<double>(), df.cast<double>());
-    const RayHit hit = scene.CastRay(of, df);
+    const Eigen::Vector3f df = d.cast<float>();
+    const BruteHit expected = BruteForce(world, scene.RayOrigin(o), df.cast<double>());
+    const RayHit hit = scene.CastRay(o, df);
     ASSERT_EQ(hit.hit, std::isfinite(expected.range)) << "ray " << i;
     if (!hit.hit) continue;
     ++hits;
@@ -267,7 +268,7 @@ TEST(EmbreeScene, FanBatchingsAgreeWithSingleRays) {
   std::vector<Eigen::Vector3f> directions;
   for (int i = 0; i < 1001; ++i) directions.push_back(RandomUnit(rng).cast<float>());  // not a multiple of 16
   RayFan fan;
-  fan.origin_I = Eigen::Vector3f(0.5f, -0.25f, 1.0f);
+  fan.origin_I = Eigen::Vector3d(0.5, -0.25, 1.0);
   fan.R_IS = RandomRotation(rng).cast<float>();
   fan.directions_S = directions.data();
   fan.count = directions.size();
@@ -295,7 +296,8 @@ TEST(EmbreeScene, RangeWindowAndEmptyWorld) {
   WorldModel world;
   world.objects.push_back(MakeBox("wall", Pose({10.0, 0.0, 0.0}), {2.0, 20.0, 20.0}));
   const EmbreeScene scene(world);
-  const Eigen::Vector3f o = Eigen::Vector3f::Zero(), x = Eigen::Vector3f::UnitX();
+  const Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  const Eigen::Vector3f x = Eigen::Vector3f::UnitX();
   EXPECT_NEAR(scene.CastRay(o, x).range, 9.0, kTol);
   EXPECT_FALSE(scene.CastRay(o, x, 0.0f, 8.5f).hit);                 // beyond t_far: a miss
   EXPECT_NEAR(scene.CastRay(o, x, 9.5f).range, 11.0, kTol);          // t_near skips the near face
@@ -320,7 +322,7 @@ TEST(EmbreeScene, IsMovableAndMapsGeometriesToObjectIds) {
   EXPECT_EQ(scene.ObjectIdOfGeometry(1), 17);
   EXPECT_EQ(scene.ObjectIdOfGeometry(2), -1);
   EXPECT_EQ(scene.ObjectIdOfGeometry(static_cast<unsigned int>(-1)), -1);
-  EXPECT_EQ(scene.CastRay(Eigen::Vector3f::Zero(), -Eigen::Vector3f::UnitX()).object_id, 17);
+  EXPECT_EQ(scene.CastRay(Eigen::Vector3d::Zero(), -Eigen::Vector3f::UnitX()).object_id, 17);
   EXPECT_GT(scene.build_seconds(), 0.0);
   EXPECT_NE(scene.native_scene(), nullptr);
 }
@@ -334,7 +336,8 @@ TEST(EmbreeScene, BuildQualitiesGiveTheSameRanges) {
   high.threads = 1;
   const EmbreeScene a(world, low), b(world, high);
   for (int i = 0; i < 500; ++i) {
-    const Eigen::Vector3f o = Eigen::Vector3f::Zero(), d = RandomUnit(rng).cast<float>();
+    const Eigen::Vector3d o = Eigen::Vector3d::Zero();
+    const Eigen::Vector3f d = RandomUnit(rng).cast<float>();
     const RayHit ha = a.CastRay(o, d), hb = b.CastRay(o, d);
     ASSERT_EQ(ha.hit, hb.hit);
     if (ha.hit) {
@@ -366,6 +369,112 @@ TEST(EmbreeScene, RefusesBadMeshesAndConfigs) {
   EmbreeSceneConfig config;
   config.threads = -1;
   EXPECT_EQ(ErrorOf(WorldModel{}, config), "embree.threads = -1: must be >= 0");
+}
+
+// The scene keeps its floats relative to the world's centre, so a world translated by a
+// georeferenced offset gives the same hits as at the origin. In world-frame floats a coordinate
+// at 1e7 m rounds by 0.5 m: ranges would differ by up to a metre.
+TEST(EmbreeScene, FarFromTheOriginGivesTheSameRangesAsAtTheOrigin) {
+  const WorldModel near = testing::FarTestScene();
+  const EmbreeScene at_origin(near);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> xy(-3.0, 3.0), z(-4.0, -0.5);
+  std::vector<Eigen::Vector3d> origins;
+  std::vector<Eigen::Vector3f> directions;
+  for (int i = 0; i < 3000; ++i) {
+    origins.emplace_back(xy(rng), xy(rng), z(rng));
+    directions.push_back(RandomUnit(rng).cast<float>());
+  }
+  for (const Eigen::Vector3d& offset : testing::FarOffsets()) {
+    const EmbreeScene far(testing::Translated(near, offset));
+    EXPECT_LT((far.origin_I() - (at_origin.origin_I() + offset)).norm(), 1e-8 * offset.norm());
+    EXPECT_EQ(far.extent(), at_origin.extent());
+    int hits = 0;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < origins.size(); ++i) {
+      const RayHit a = at_origin.CastRay(origins[i], directions[i]);
+      const RayHit b = far.CastRay(origins[i] + offset, directions[i]);
+      ASSERT_EQ(a.hit, b.hit) << "offset " << offset.x() << " ray " << i;
+      ASSERT_EQ(a.object_id, b.object_id) << "offset " << offset.x() << " ray " << i;
+      if (!a.hit) continue;
+      ++hits;
+      worst = std::max(worst, std::abs(double(a.range) - double(b.range)));
+    }
+    EXPECT_GT(hits, 1500);
+    EXPECT_LE(worst, 1e-5) << "offset " << offset.x();  // embree_scene.h's offset invariance
+    // A fan (one conversion of its origin) agrees with the single rays.
+    RayFan fan;
+    fan.origin_I = origins[0] + offset;
+    fan.directions_S = directions.data();
+    fan.count = directions.size();
+    fan.t_far = 50.0f;
+    std::vector<float> range(fan.count);
+    std::vector<std::int32_t> id(fan.count);
+    far.CastFan(fan, RayBatching::kPacket16, range.data(), id.data());
+    for (std::size_t i = 0; i < fan.count; ++i) {
+      const RayHit one = at_origin.CastRay(origins[0], directions[i], 0.0f, fan.t_far);
+      ASSERT_EQ(id[i], one.object_id) << "ray " << i;
+      if (one.hit) {
+        ASSERT_NEAR(range[i], one.range, 1e-5) << "ray " << i;
+      }
+    }
+  }
+}
+
+// Absolute precision where it is weakest: a wall 3.3 km from the centre of a world 1e6 m from
+// the origin, against the exact range, within the bound embree_scene.h states.
+TEST(EmbreeScene, AWall3p3KmFromTheCentreOfAFarWorldIsWithinTheStatedBound) {
+  const Eigen::Vector3d offset(1e6, -4e5, -300.0);
+  WorldModel world;
+  world.objects.push_back(WithId(MakeGroundPlane("ground", 0.0, 8000.0), 0));
+  world.objects.push_back(WithId(MakeBox("wall", Pose({3300.2, 0.0, -5.0}), {0.4, 40.0, 10.0}), 1));
+  const EmbreeScene scene(testing::Translated(world, offset));
+  EXPECT_NEAR(scene.extent(), 4000.0, 1e-9);
+  EXPECT_EQ(scene.vertex_rounding(), std::ldexp(1.0, 11 - 24));  // half an ulp in [2048, 4096)
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0.0;
+  int checked = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d o = offset + Eigen::Vector3d(3295.0 + 2.0 * u(rng), 3.0 * u(rng), -2.0 + u(rng));
+    // The ray leaves from o rounded to the scene's floats: within 2^-24 |o - centre| per axis.
+    const Eigen::Vector3d from = scene.RayOrigin(o);
+    EXPECT_LE((from - o).lpNorm<Eigen::Infinity>(),
+              std::ldexp(1.0, -24) * (o - scene.origin_I()).lpNorm<Eigen::Infinity>());
+    const Eigen::Vector3d d = Eigen::Vector3d(1.0, 0.6 * u(rng), 0.1 * u(rng)).normalized();
+    const RayHit hit = scene.CastRay(o, d.cast<float>());
+    ASSERT_TRUE(hit.hit);
+    ASSERT_EQ(hit.object_id, 1);
+    const double cos_incidence = d.x();
+    const double exact = (offset.x() + 3300.0 - from.x()) / d.x();  // the wall's face x = 3300
+    const double bound = 2.0 * (scene.vertex_rounding() + std::ldexp(1.0, -24) * (scene.extent() + exact)) *
+                             std::sqrt(3.0) / cos_incidence + 1e-7 * exact / cos_incidence;
+    const double error = std::abs(hit.range - exact);
+    EXPECT_LE(error, bound) << "ray " << i;
+    worst = std::max(worst, error);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2000);
+  EXPECT_LT(worst, 1e-3);  // the 1 mm the default max_vertex_rounding promises
+}
+
+TEST(EmbreeScene, RefusesAWorldTooLargeForItsFloats) {
+  WorldModel world;
+  world.objects.push_back(MakeGroundPlane("ground", 0.0, 80000.0));  // extent 40 km
+  try {
+    const EmbreeScene scene(testing::Translated(world, {1e6, 0.0, 0.0}));
+    ADD_FAILURE() << "an 80 km world was accepted at 1 mm";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("vertices extend 4e+04 m"), std::string::npos) << what;
+    EXPECT_NE(what.find("0.001953125 m > embree.max_vertex_rounding = 0.001 m"), std::string::npos) << what;
+  }
+  EmbreeSceneConfig lenient;
+  lenient.max_vertex_rounding = 0.002;
+  const EmbreeScene scene(world, lenient);
+  EXPECT_EQ(scene.vertex_rounding(), std::ldexp(1.0, -9));
+  lenient.max_vertex_rounding = 0.0;
+  EXPECT_THROW(EmbreeScene(world, lenient), std::invalid_argument);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "src/world/primitives.h"
+#include "tests/sensing/far_world.h"
 
 // Every operator new in this executable is counted, to show that a scan in steady state does not
 // allocate (Embree's own allocations go through its aligned allocator and are only made at build).
@@ -104,7 +105,7 @@ TEST(Lidar, RoomRangesMatchAnalyticWallsForEveryRayAndBatching) {
       ASSERT_NEAR(scan.range[i], expected, kTol) << RayBatchingName(batching) << " ray " << i;
       EXPECT_EQ(scan.range[i], scan.true_range[i]);  // noise-free
       EXPECT_EQ(scan.object_id[i], 5);
-      EXPECT_LT((scan.points_I[i].cast<double>() - (o + expected * d_I)).norm(), kTol);
+      EXPECT_LT((scan.PointI(i) - (o + expected * d_I)).norm(), kTol);
       EXPECT_LT((scan.points_S[i].cast<double>() - expected * d_S).norm(), kTol);
     }
   }
@@ -138,13 +139,13 @@ TEST(Lidar, GyroStabilisedRingsHitLevelGroundAtHOverSinElevation) {
       } else {
         ASSERT_EQ(scan.status[i], ReturnStatus::kMiss) << "beam " << b << " column " << c;
         ASSERT_TRUE(std::isnan(scan.range[i]));
-        ASSERT_TRUE(std::isnan(scan.points_I[i].x()));
+        ASSERT_TRUE(std::isnan(scan.points_L[i].x()));
       }
     }
   }
   EXPECT_EQ(hits, 1800 * 7);  // -15 ... -3 deg reach the ground within 100 m; -1 deg (172 m) not
   // Column 0 looks along the body's heading: its ground points lie at azimuth = yaw.
-  const Eigen::Vector3f p = scan.points_I[scan.Index(0, 0)];
+  const Eigen::Vector3f p = scan.points_L[scan.Index(0, 0)];  // from the sensor
   EXPECT_NEAR(std::atan2(p.y(), p.x()), yaw, 1e-5);
 }
 
@@ -173,8 +174,8 @@ TEST(Lidar, BodyFixedMountFollowsTheBodyAttitudeAndTheMountRotation) {
       // t * 1e-7 / |d_z|: 2e-4 m at 88 m where d_z = 0.034.
       const double tol = kTol + t * 3e-7 / d_I.z();
       ASSERT_NEAR(scan.range[i], t, tol) << "ray " << i;
-      EXPECT_NEAR(scan.points_I[i].z(), 0.0, tol);
-      EXPECT_LT((scan.points_I[i] - scan.T_IS.cast<float>() * scan.points_S[i]).norm(), 1e-4f);
+      EXPECT_NEAR(scan.PointI(i).z(), 0.0, tol);
+      EXPECT_LT((scan.points_L[i] - scan.T_IS.linear().cast<float>() * scan.points_S[i]).norm(), 1e-4f);
       ++hits;
     } else {
       ASSERT_EQ(scan.status[i], ReturnStatus::kMiss) << "ray " << i;
@@ -274,7 +275,7 @@ bool SameBytes(const LidarScan& a, const LidarScan& b) {
     return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
   };
   return same(a.status, b.status) && same(a.range, b.range) && same(a.true_range, b.true_range) &&
-         same(a.object_id, b.object_id) && same(a.points_S, b.points_S) && same(a.points_I, b.points_I);
+         same(a.object_id, b.object_id) && same(a.points_S, b.points_S) && same(a.points_L, b.points_L);
 }
 
 TEST(Lidar, SameSeedGivesAnIdenticalScanAndNoiseFreeScansLeaveTheGeneratorAlone) {
@@ -343,15 +344,17 @@ TEST(Lidar, DropoutAndSpuriousRatesAreWithinThreeSigma) {
   EXPECT_EQ(scan.return_count, static_cast<std::size_t>(n - dropout));
 
   std::vector<Eigen::Vector3f> dense;
-  scan.CopyReturnPoints(true, &dense);
-  ASSERT_EQ(dense.size(), scan.return_count);
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < scan.size(); ++i) {
-    if (HasReturn(scan.status[i])) {
-      ASSERT_EQ(dense[k++], scan.points_I[i]);
+  for (const bool sensor_frame : {false, true}) {
+    scan.CopyReturnPoints(sensor_frame, &dense);
+    ASSERT_EQ(dense.size(), scan.return_count);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      if (HasReturn(scan.status[i])) {
+        ASSERT_EQ(dense[k++], sensor_frame ? scan.points_S[i] : scan.points_L[i]);
+      }
     }
+    for (const Eigen::Vector3f& p : dense) ASSERT_TRUE(p.allFinite());
   }
-  for (const Eigen::Vector3f& p : dense) ASSERT_TRUE(p.allFinite());
 }
 
 TEST(Lidar, SteadyStateScansDoNotAllocate) {
@@ -368,14 +371,14 @@ TEST(Lidar, SteadyStateScansDoNotAllocate) {
     lidar.Scan(scene, kInRoom, kTilted, 0.0, rng, &scan);  // the first scan sizes the buffers
     EXPECT_GE(g_allocations.load() - first, 6);             // (and the counter does count)
     const float* range_data = scan.range.data();
-    const Eigen::Vector3f* points_data = scan.points_I.data();
+    const Eigen::Vector3f* points_data = scan.points_L.data();
     const long before = g_allocations.load();
     for (int k = 1; k <= 3; ++k) {
       lidar.Scan(scene, kInRoom + Eigen::Vector3d(0.5 * k, 0, 0), kTilted, 0.1 * k, rng, &scan);
     }
     EXPECT_EQ(g_allocations.load() - before, 0) << RayBatchingName(batching);
     EXPECT_EQ(scan.range.data(), range_data);
-    EXPECT_EQ(scan.points_I.data(), points_data);
+    EXPECT_EQ(scan.points_L.data(), points_data);
     EXPECT_GT(scan.return_count, 20000u);
   }
 }
@@ -430,6 +433,37 @@ TEST(Lidar, ValidateNamesTheField) {
   config.mount.p_BS.x() = std::numeric_limits<double>::infinity();
   EXPECT_EQ(ErrorOf(config), "lidar.mount.p_BS[0] = inf: must be finite");
   EXPECT_THROW(Lidar{config}, std::invalid_argument);
+}
+
+// The same scene translated by 1e4, 1e6 and 1e7 m: the same statuses, ids and ranges, and points
+// relative to the sensor (world-frame floats at 1e7 m would round by 0.5 m).
+TEST(Lidar, FarFromTheOriginScansAsAtTheOrigin) {
+  const WorldModel near = testing::FarTestScene();
+  const EmbreeScene at_origin(near);
+  LidarConfig config = Spinning16Lidar();
+  config.mount.mode = MountMode::kBodyFixed;
+  const Lidar lidar(config);
+  const Eigen::Vector3d p_IB(0.3, -0.2, -1.5);
+  const Eigen::Quaterniond q_IB = YawPitchRoll(20 * kDeg, 5 * kDeg, -3 * kDeg);
+  std::mt19937_64 rng(1);
+  const LidarScan a = lidar.Scan(at_origin, p_IB, q_IB, 0.0, rng);
+  ASSERT_GT(a.return_count, 20000u);
+  for (const Eigen::Vector3d& offset : testing::FarOffsets()) {
+    const EmbreeScene far(testing::Translated(near, offset));
+    const LidarScan b = lidar.Scan(far, p_IB + offset, q_IB, 0.0, rng);
+    ASSERT_EQ(b.return_count, a.return_count) << "offset " << offset.x();
+    double worst_range = 0.0, worst_point = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a.status[i], b.status[i]) << "offset " << offset.x() << " ray " << i;
+      ASSERT_EQ(a.object_id[i], b.object_id[i]) << "offset " << offset.x() << " ray " << i;
+      if (!HasReturn(a.status[i])) continue;
+      worst_range = std::max(worst_range, double(std::abs(a.range[i] - b.range[i])));
+      worst_point = std::max(worst_point, ((b.PointI(i) - offset) - a.PointI(i)).norm());
+      ASSERT_LT((b.points_L[i] - a.points_L[i]).norm(), 1e-5);
+    }
+    EXPECT_LE(worst_range, 1e-5) << "offset " << offset.x();
+    EXPECT_LE(worst_point, 1e-5) << "offset " << offset.x();
+  }
 }
 
 }  // namespace

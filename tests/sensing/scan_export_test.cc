@@ -46,12 +46,14 @@ std::string TempPath(const std::string& name) {
 
 // The returns as the file should hold them, in ray order.
 void ExpectSameReturns(const LidarScan& scan, const pcl::PointCloud<pcl::PointXYZL>& cloud,
-                       bool world_frame, float tol) {
+                       ScanFrame frame, float tol) {
   ASSERT_EQ(cloud.size(), scan.return_count);
   std::size_t k = 0;
   for (std::size_t i = 0; i < scan.size(); ++i) {
     if (!HasReturn(scan.status[i])) continue;
-    const Eigen::Vector3f& p = world_frame ? scan.points_I[i] : scan.points_S[i];
+    const Eigen::Vector3f p = frame == ScanFrame::kWorld    ? scan.PointI(i).cast<float>()
+                              : frame == ScanFrame::kLocal ? scan.points_L[i]
+                                                           : scan.points_S[i];
     ASSERT_NEAR(cloud[k].x, p.x(), tol) << "point " << k;
     ASSERT_NEAR(cloud[k].y, p.y(), tol);
     ASSERT_NEAR(cloud[k].z, p.z(), tol);
@@ -71,7 +73,7 @@ TEST(ScanExport, BinaryPcdReadsBackWithTheSamePoints) {
   EXPECT_EQ(WriteScanFile(scan, path), scan.return_count);
   pcl::PointCloud<pcl::PointXYZL> cloud;
   ASSERT_EQ(pcl::io::loadPCDFile(path, cloud), 0);
-  ExpectSameReturns(scan, cloud, true, 0.0f);  // binary: bit for bit
+  ExpectSameReturns(scan, cloud, ScanFrame::kWorld, 0.0f);  // binary: bit for bit
   EXPECT_NEAR(cloud.sensor_origin_.x(), scan.T_IS.translation().x(), 1e-6);
   EXPECT_NEAR(cloud.sensor_origin_.z(), scan.T_IS.translation().z(), 1e-6);
   std::remove(path.c_str());
@@ -80,7 +82,7 @@ TEST(ScanExport, BinaryPcdReadsBackWithTheSamePoints) {
 TEST(ScanExport, PlyReadsBackWithTheSamePointsInEitherFrame) {
   const LidarScan scan = TestScan();
   for (bool binary : {true, false}) {
-    for (ScanFrame frame : {ScanFrame::kWorld, ScanFrame::kSensor}) {
+    for (ScanFrame frame : {ScanFrame::kWorld, ScanFrame::kSensor, ScanFrame::kLocal}) {
       ScanExportOptions options;
       options.format = ScanFileFormat::kPly;
       options.frame = frame;
@@ -92,7 +94,7 @@ TEST(ScanExport, PlyReadsBackWithTheSamePointsInEitherFrame) {
       ASSERT_EQ(reader.read(path, cloud), 0);
       // ASCII PLY: PCL's writer prints 6 significant digits (5e-5 m at 11 m; the room's farthest
       // point is 13 m away): binary is exact.
-      ExpectSameReturns(scan, cloud, frame == ScanFrame::kWorld, binary ? 0.0f : 1e-4f);
+      ExpectSameReturns(scan, cloud, frame, binary ? 0.0f : 1e-4f);
       std::remove(path.c_str());
     }
   }
@@ -106,7 +108,35 @@ TEST(ScanExport, AsciiPcdReadsBack) {
   WriteScanFile(scan, path, options);
   pcl::PointCloud<pcl::PointXYZL> cloud;
   ASSERT_EQ(pcl::io::loadPCDFile(path, cloud), 0);
-  ExpectSameReturns(scan, cloud, true, 1e-5f);
+  ExpectSameReturns(scan, cloud, ScanFrame::kWorld, 1e-5f);
+  std::remove(path.c_str());
+}
+
+// 1e6 m from the origin a float rounds by 3 cm: the world frame is refused, the local frame
+// (relative to the sensor) holds the points exactly.
+TEST(ScanExport, AFarScanIsRefusedInTheWorldFrameAndWrittenInTheLocalFrame) {
+  WorldModel world;
+  Eigen::Isometry3d room = Eigen::Isometry3d::Identity();
+  room.translation() = Eigen::Vector3d(1e6, 2e5, -3);
+  world.objects.push_back(MakeBox("room", room, {20, 14, 8}));
+  const EmbreeScene scene(world);
+  std::mt19937_64 rng(1);
+  const LidarScan scan =
+      Lidar(Spinning16Lidar()).Scan(scene, {1e6 + 2.3, 2e5 + 1.1, -2.2}, Eigen::Quaterniond::Identity(), 0.0, rng);
+  ASSERT_GT(scan.return_count, 20000u);
+  const std::string path = TempPath("far.pcd");
+  ScanExportOptions options;
+  try {
+    WriteScanFile(scan, path, options);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("use the local frame"), std::string::npos) << e.what();
+  }
+  options.frame = ScanFrame::kLocal;
+  EXPECT_EQ(WriteScanFile(scan, path, options), scan.return_count);
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  ASSERT_EQ(pcl::io::loadPCDFile(path, cloud), 0);
+  ExpectSameReturns(scan, cloud, ScanFrame::kLocal, 0.0f);
   std::remove(path.c_str());
 }
 

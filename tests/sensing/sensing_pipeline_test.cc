@@ -90,7 +90,7 @@ class SensingPipeline {
     std::vector<Eigen::Vector3f> points, misses;
     for (int k = 0; k < 3; ++k) {
       lidar_.Scan(scene_, p, q, 0.1 * k, rng, &scan_);
-      scan_.CopyReturnPoints(true, &points);
+      scan_.CopyReturnPoints(false, &points);  // points_L, as InsertScan takes them
       misses.clear();
       for (std::size_t i = 0; i < scan_.size(); ++i) {
         if (scan_.status[i] == ReturnStatus::kMiss) misses.push_back(lidar_.directions_S()[i]);
@@ -123,11 +123,11 @@ class SensingPipeline {
           continue;
         }
         // Visible: a ray toward the closest point reaches it (on any of the coincident faces).
-        const RayHit hit = scene_.CastRay(p.cast<float>(), to.normalized().cast<float>());
+        const RayHit hit = scene_.CastRay(p, to.normalized().cast<float>());
         if (!hit.hit || hit.range < to.norm() - 0.05) continue;
       } else {
         // Visible: a ray toward the true closest point reaches that obstacle.
-        const RayHit hit = scene_.CastRay(p.cast<float>(), to.normalized().cast<float>());
+        const RayHit hit = scene_.CastRay(p, to.normalized().cast<float>());
         if (!hit.hit || hit.object_id != o.object_id || hit.range < to.norm() - 0.05) continue;
       }
       // Outside the lidar's vertical field of view (the level sensor's elevations): never seen.
@@ -381,7 +381,7 @@ TEST(SensingPipeline, CorridorPlanesMatchGroundTruth) {
     from[o.axis] = o.face - std::copysign(1.0, o.face);
     from.z() = 0.5 * (o.z0 + o.z1);
     dir[o.axis] = std::copysign(1.0, o.face);
-    const RayHit hit = pipeline.scene().CastRay(from.cast<float>(), dir.cast<float>());
+    const RayHit hit = pipeline.scene().CastRay(from, dir.cast<float>());
     ASSERT_TRUE(!hit.hit || hit.range > 1.5) << "worlds/corridor.yaml changed: no opening at " << from.transpose();
   }
   CompareOptions options;

@@ -13,8 +13,11 @@
 namespace hoverguard::testing {
 
 struct SyntheticScan {
-  std::vector<Eigen::Vector3f> points_I;
+  Eigen::Vector3d origin_I = Eigen::Vector3d::Zero();  // the sensor position
+  std::vector<Eigen::Vector3f> points_L;  // returns relative to origin_I, world axes (as
+                                          // LidarScan::points_L), from double geometry
   std::vector<Eigen::Vector3f> miss_directions_S;
+  Eigen::Vector3d PointI(std::size_t k) const { return origin_I + points_L[k].cast<double>(); }
 };
 
 inline double RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
@@ -38,6 +41,7 @@ inline SyntheticScan ScanBoxes(const Eigen::Isometry3d& T_IS, const std::vector<
                                double max_range = 100.0, double half_azimuth_deg = 180.0) {
   SyntheticScan scan;
   const Eigen::Vector3d o = T_IS.translation();
+  scan.origin_I = o;
   for (int b = 0; b < beams; ++b) {
     const double elevation = (-half_fov_deg + 2.0 * half_fov_deg * b / (beams - 1)) * M_PI / 180.0;
     for (int c = 0; c < columns; ++c) {
@@ -49,7 +53,7 @@ inline SyntheticScan ScanBoxes(const Eigen::Isometry3d& T_IS, const std::vector<
       double t = std::numeric_limits<double>::infinity();
       for (const Eigen::AlignedBox3d& box : boxes) t = std::min(t, RayBox(o, d_I, box));
       if (t <= max_range) {
-        scan.points_I.push_back((o + t * d_I).cast<float>());
+        scan.points_L.push_back((t * d_I).cast<float>());
       } else {
         scan.miss_directions_S.push_back(d_S.cast<float>());
       }
