@@ -25,3 +25,6 @@ target_include_directories(local_map_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS}
 # End to end against FCL's ground truth, on the bundled worlds.
 hoverguard_add_test(sensing_pipeline_test sensing_pipeline_test.cc hoverguard_sensing hoverguard_validation)
 target_compile_definitions(sensing_pipeline_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
+
+# LidarPerception (lidar, map, planes, tracker) far from the origin.
+hoverguard_add_test(lidar_perception_far_test lidar_perception_far_test.cc hoverguard_mission)
