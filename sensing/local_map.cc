@@ -308,11 +308,10 @@ LocalMapStats LocalMap::Impl::CarveInsertAndWindow(const Eigen::Isometry3d& T_IS
   octomap::OcTreeKey key;
   for_each_return([&](const Eigen::Vector3f& p_L) {
     const Eigen::Vector3d q = p_L.cast<double>();
-    if (!q.allFinite()) {
-      ++stats.rejected_non_finite;
+    if (!(q.squaredNorm() <= max_range2)) {  // beyond max_range, or not finite (NaN, inf)
+      if (!q.allFinite()) ++stats.rejected_non_finite;
       return;
     }
-    if (q.squaredNorm() > max_range2) return;
     const Eigen::Vector3d m = origin + q;  // in M, in double
     if (tree.coordToKeyChecked(m.x(), m.y(), m.z(), key)) {
       hit_keys.Insert(key);
