@@ -1,8 +1,9 @@
 # The world model and its loading: YAML world files, assimp meshes, primitives, generators.
-# yaml-cpp and assimp are private: consumers of hoverguard_world never see their headers.
+# yaml-cpp, assimp and libpng are private: consumers of hoverguard_world never see their headers.
 find_package(yaml-cpp REQUIRED)
 find_package(assimp REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(PNG REQUIRED)
 
 add_library(hoverguard_world
   world_model.cc
@@ -10,6 +11,11 @@ add_library(hoverguard_world
   frames.cc
   generators.cc
   mesh_import.cc
+  mesh_header_check.cc
+  file_status.cc
+  grid_image.cc
+  terrain.cc
+  world_limits.cc
   world_loader.cc
   load_error.cc
   yaml_reader.cc
@@ -17,4 +23,4 @@ add_library(hoverguard_world
 target_include_directories(hoverguard_world PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_world
   PUBLIC Eigen3::Eigen
-  PRIVATE hoverguard_control yaml-cpp assimp::assimp spdlog::spdlog)
+  PRIVATE hoverguard_control yaml-cpp assimp::assimp spdlog::spdlog PNG::PNG)

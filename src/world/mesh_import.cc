@@ -6,16 +6,22 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <system_error>
 
+#include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
+#include <assimp/Logger.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <spdlog/spdlog.h>
 
 #include "control/parameter_checks.h"
+#include "src/world/file_status.h"
+#include "src/world/mesh_header_check.h"
+#include "src/world/world_limits.h"
 
 namespace hoverguard {
 namespace {
@@ -39,6 +45,7 @@ struct Collector {
   std::vector<std::string> names;
   std::size_t triangles_read = 0;
   std::size_t points = 0, lines = 0;
+  Eigen::AlignedBox3d file_bounds;  // vertices of the triangle meshes, file units
 
   void Visit(const aiNode* node, const Eigen::Matrix4d& T_parent, int depth) {
     if (depth > 1000) Fail(config->file, "node hierarchy deeper than 1000");
@@ -70,6 +77,7 @@ struct Collector {
       for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
         const aiVector3D& p = mesh->mVertices[v];
         const Eigen::Vector4d p_file = T * Eigen::Vector4d(p.x, p.y, p.z, 1.0);
+        file_bounds.extend(p_file.head<3>());
         target->vertices_I.push_back(config->pose_IO * (R_IF_scaled * p_file.head<3>()));
       }
       for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
@@ -87,84 +95,90 @@ struct Collector {
   }
 };
 
-// assimp 5.2.5's PLY reader does not return on a malformed header (found by fuzzing: a header
-// cut short, a mangled `element` line, `end_header` glued to other text). A PLY file's header
-// is therefore checked line by line here first, against the grammar of the PLY format:
-//   ply / format (ascii|binary_little_endian|binary_big_endian) 1.0 / comment ... / obj_info ...
-//   element <name> <count> / property <type> <name> / property list <type> <type> <name>
-//   end_header
-// assimp picks its PLY reader by the extension, or for an unknown one by the "ply" signature,
-// so both trigger the check.
-void CheckPlyHeader(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::string head(1 << 20, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  std::string extension = std::filesystem::path(file).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (extension != ".ply" && head.compare(0, 3, "ply") != 0) return;
+// assimp's warnings and errors, caught per thread: a Logger installed once as assimp's
+// DefaultLogger (assimp's own DefaultLogger suppresses repeated lines and shares its buffers
+// between threads, so it cannot count them).
+thread_local std::vector<std::string>* t_assimp_messages = nullptr;
 
-  static const std::vector<std::string> kTypes = {
-      "char",  "uchar",  "short", "ushort", "int",    "uint",   "float",   "double",
-      "int8",  "uint8",  "int16", "uint16", "int32",  "uint32", "float32", "float64"};
-  auto is_type = [](const std::string& t) {
-    return std::find(kTypes.begin(), kTypes.end(), t) != kTypes.end();
-  };
-  auto is_count = [](const std::string& t) {
-    return !t.empty() && t.size() <= 12 && t.find_first_not_of("0123456789") == std::string::npos;
-  };
-  std::size_t pos = 0;
-  int line_number = 0;
-  bool has_element = false;
-  while (true) {
-    const std::size_t end = head.find('\n', pos);
-    if (end == std::string::npos) {
-      Fail(file, "PLY header without an end_header line in its first MiB");
-    }
-    std::string line = head.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream tokens(line);
-    std::vector<std::string> t;
-    for (std::string word; tokens >> word;) t.push_back(word);
-    std::string excerpt;  // printable, control characters as \xNN
-    for (char c : line.substr(0, 60)) {
-      const unsigned char u = static_cast<unsigned char>(c);
-      if (u >= 0x20 && u < 0x7f) {
-        excerpt += c;
+class CapturingLogger : public Assimp::Logger {
+ public:
+  CapturingLogger() : Assimp::Logger(Assimp::Logger::NORMAL) {}
+  bool attachStream(Assimp::LogStream*, unsigned int) override { return false; }
+  bool detachStream(Assimp::LogStream*, unsigned int) override { return false; }
+
+ protected:
+  void OnDebug(const char*) override {}
+  void OnVerboseDebug(const char*) override {}
+  void OnInfo(const char*) override {}
+  void OnWarn(const char* message) override { Capture(message); }
+  void OnError(const char* message) override { Capture(message); }
+
+ private:
+  static void Capture(const char* message) {
+    if (t_assimp_messages != nullptr) t_assimp_messages->emplace_back(message);
+  }
+};
+
+// Collects assimp's messages on this thread while it lives.
+class AssimpMessages {
+ public:
+  AssimpMessages() {
+    static std::once_flag once;
+    std::call_once(once, [] { Assimp::DefaultLogger::set(new CapturingLogger); });
+    t_assimp_messages = &messages_;
+  }
+  ~AssimpMessages() { t_assimp_messages = nullptr; }
+  AssimpMessages(const AssimpMessages&) = delete;
+  AssimpMessages& operator=(const AssimpMessages&) = delete;
+
+  // "<message>" or "<message> (x<n>)", distinct messages in order of first appearance.
+  std::vector<std::string> Summary() const {
+    std::vector<std::pair<std::string, std::size_t>> counted;
+    for (std::string m : messages_) {
+      while (!m.empty() && (m.back() == '\n' || m.back() == '\r' || m.back() == ' ')) m.pop_back();
+      auto it = std::find_if(counted.begin(), counted.end(), [&](const auto& e) { return e.first == m; });
+      if (it == counted.end()) {
+        counted.emplace_back(m, 1);
       } else {
-        char hex[8];
-        std::snprintf(hex, sizeof(hex), "\\x%02x", u);
-        excerpt += hex;
+        ++it->second;
       }
     }
-    const std::string where = "PLY header line " + std::to_string(line_number) + " '" + excerpt + "'";
-    for (char c : line) {
-      const unsigned char u = static_cast<unsigned char>(c);
-      if (u < 0x20 && c != '\t') Fail(file, where + ": a control character");
+    std::vector<std::string> out;
+    for (const auto& [m, n] : counted) out.push_back(n == 1 ? m : m + " (x" + std::to_string(n) + ")");
+    return out;
+  }
+
+ private:
+  std::vector<std::string> messages_;
+};
+
+// The placed vertices against world_limits.h, before degenerate triangles are dropped (a scale
+// of 1e-18 must read as such, not as "all triangles degenerate"). The whole file's extent is
+// checked, not each node's.
+void CheckPlacement(const MeshImportConfig& config, const Collector& collector) {
+  using Cause = MeshPlacementError::Cause;
+  const Eigen::AlignedBox3d& raw = collector.file_bounds;
+  const double raw_reach = std::max(raw.min().cwiseAbs().maxCoeff(), raw.max().cwiseAbs().maxCoeff());
+  const bool unit_scale = (config.scale.array() == 1.0).all();
+  const std::string scaled = "; file coordinates up to " + FormatValue(raw_reach) + ", scale [" +
+                             FormatValue(config.scale.x()) + ", " + FormatValue(config.scale.y()) +
+                             ", " + FormatValue(config.scale.z()) + "]";
+  Eigen::AlignedBox3d placed;
+  for (const TriangleMesh& mesh : collector.meshes) {
+    const LimitCheck check = CheckVertexLimits(mesh.vertices_I);
+    if (!check.ok()) {
+      Cause cause = Cause::kPose;
+      if (!(raw_reach * config.scale.maxCoeff() <= kMaxCoordinate)) {
+        cause = unit_scale || raw_reach > kMaxCoordinate ? Cause::kFileCoordinates : Cause::kScale;
+      }
+      throw MeshPlacementError(config.file + ": " + check.reason + scaled, cause);
     }
-    bool ok = false;
-    if (line_number == 1) {
-      ok = t.size() == 1 && t[0] == "ply";
-    } else if (t.empty()) {
-      ok = false;
-    } else if (t[0] == "format") {
-      ok = line_number == 2 && t.size() == 3 &&
-           (t[1] == "ascii" || t[1] == "binary_little_endian" || t[1] == "binary_big_endian");
-    } else if (t[0] == "comment" || t[0] == "obj_info") {
-      ok = true;
-    } else if (t[0] == "element") {
-      ok = t.size() == 3 && is_count(t[2]);
-      has_element = true;
-    } else if (t[0] == "property") {
-      ok = has_element && ((t.size() == 3 && is_type(t[1])) ||
-                           (t.size() == 5 && t[1] == "list" && is_type(t[2]) && is_type(t[3])));
-    } else if (t[0] == "end_header") {
-      if (t.size() != 1 || line_number < 3) Fail(file, where + ": malformed");
-      return;
-    }
-    if (!ok) Fail(file, where + ": malformed (refused before assimp, which may not return on it)");
+    placed.extend(mesh.Bounds());
+  }
+  const LimitCheck check = CheckExtentLimits(placed);
+  if (!check.ok()) {
+    throw MeshPlacementError(config.file + ": the mesh " + check.reason + scaled,
+                             unit_scale ? Cause::kFileCoordinates : Cause::kScale);
   }
 }
 
@@ -181,20 +195,37 @@ void MeshImportConfig::Validate(const std::string& path) const {
 MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& name) {
   config.Validate(name);
   const std::string& file = config.file;
+  const std::string unreadable = UnreadableFileReason(file);
+  if (!unreadable.empty()) Fail(file, unreadable);
   std::error_code error;
-  const std::filesystem::file_status status = std::filesystem::status(file, error);
-  if (!std::filesystem::exists(status)) Fail(file, "no such file");
-  if (!std::filesystem::is_regular_file(status)) Fail(file, "not a regular file");
-  if (!std::ifstream(file, std::ios::binary).good()) Fail(file, "cannot be read");
-  if (std::filesystem::file_size(file, error) == 0) Fail(file, "empty file");
-  CheckPlyHeader(file);
+  const std::uintmax_t file_size = std::filesystem::file_size(file, error);
+  if (error) Fail(file, "cannot be read: " + error.message());
+  if (file_size == 0) Fail(file, "empty file");
+  CheckMeshHeader(file, file_size);
 
+  AssimpMessages messages;
   Assimp::Importer importer;
   // First the raw import, validated (out-of-range indices and the like are refused here), then
   // a check for non-finite coordinates before aiProcess_JoinIdenticalVertices, which merges
   // NaN vertices with their neighbours and would hide them.
   const aiScene* scene = importer.ReadFile(file, aiProcess_ValidateDataStructure);
-  if (scene == nullptr) Fail(file, std::string("assimp cannot read it: ") + importer.GetErrorString());
+  if (scene == nullptr) {
+    std::string also;
+    const std::string error = importer.GetErrorString();
+    for (const std::string& m : messages.Summary()) {
+      if (m != error) also += (also.empty() ? "" : "; ") + m;
+    }
+    Fail(file, "assimp cannot read it: " + error + (also.empty() ? "" : " (assimp's log: " + also + ")"));
+  }
+  // An index out of range is clamped by some readers (OFF): the faces would not be the file's.
+  for (const std::string& m : messages.Summary()) {
+    std::string lower = m;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower.find("out of range") != std::string::npos) {
+      Fail(file, "vertex index out of range (assimp: '" + m +
+                     "'; assimp 5.2.5 clamps such indices, so the faces would not be the file's)");
+    }
+  }
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
     // A face with no index makes aiProcess_Triangulate abort on an assertion (assimp 5.2.5, a
@@ -228,6 +259,11 @@ MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& n
   collector.Visit(scene->mRootNode, Eigen::Matrix4d::Identity(), 0);
 
   MeshImportResult result;
+  result.file_bounds = collector.file_bounds;
+  result.warnings = messages.Summary();
+  for (const std::string& warning : result.warnings) {
+    spdlog::warn("{}: assimp: {}", file, warning);
+  }
   result.triangles_read = collector.triangles_read;
   result.ignored_points = collector.points;
   result.ignored_lines = collector.lines;
@@ -238,12 +274,9 @@ MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& n
     }
     Fail(file, "no faces");
   }
+  CheckPlacement(config, collector);
   for (std::size_t k = 0; k < collector.meshes.size(); ++k) {
     TriangleMesh& mesh = collector.meshes[k];
-    // Non-finite after the transform (coordinates near the float limit times the scale).
-    for (Eigen::Vector3d& v : mesh.vertices_I) {
-      if (!v.allFinite()) Fail(file, "vertex coordinates overflow after scaling");
-    }
     result.dropped_degenerate += mesh.DropDegenerateTriangles(config.min_triangle_area);
     if (mesh.triangles.empty()) continue;
     WorldObject object;

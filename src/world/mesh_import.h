@@ -15,11 +15,25 @@
 
 namespace hoverguard {
 
-// A mesh file that cannot be used: unreadable, not a mesh, no triangles, non-finite vertices.
+// A mesh file that cannot be used: unreadable (missing, a symbolic link loop or a dangling
+// link, not a regular file), not a mesh, a header claiming more elements than the file holds,
+// no triangles, non-finite vertices.
 // The message starts with the file's path.
 class MeshImportError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// A mesh whose vertices leave the limits of world_limits.h once scaled and placed; `cause` says
+// which input put them there.
+class MeshPlacementError : public MeshImportError {
+ public:
+  enum class Cause { kFileCoordinates, kScale, kPose };
+  MeshPlacementError(const std::string& message, Cause cause) : MeshImportError(message), cause_(cause) {}
+  Cause cause() const { return cause_; }
+
+ private:
+  Cause cause_;
 };
 
 struct MeshImportConfig {
@@ -42,12 +56,22 @@ struct MeshImportResult {
   std::size_t dropped_degenerate = 0;
   std::size_t ignored_points = 0;    // point and line primitives in the file (not obstacles)
   std::size_t ignored_lines = 0;
+  // The file's coordinates after its node transforms, before scale, frame and pose: which of
+  // the file and the world file's fields put a vertex out of range (world_limits.h).
+  Eigen::AlignedBox3d file_bounds;
+  // What assimp warned of or reported as an error while still returning a scene (a face
+  // dropped, an index clamped, a count that did not match): "<message>" or "<message> (x<n>)",
+  // in order of first appearance. Each is also logged (spdlog warn) with the file's path.
+  std::vector<std::string> warnings;
 };
 
-// Reads `config.file`. Objects are named `name` (one per file) or `name/<node name>`
+// Reads `config.file`. Its header is checked first (mesh_header_check.h): element counts that
+// the file's size cannot hold are refused before assimp allocates for them. Objects are named `name` (one per file) or `name/<node name>`
 // (`name/<k>` for unnamed nodes) with split_nodes. Degenerate triangles are dropped with a
 // spdlog warning naming the file and count. Throws MeshImportError for a file that cannot be
-// used, std::invalid_argument for a bad config.
+// used, MeshPlacementError for vertices out of the world's limits (non-finite, beyond
+// |coordinate| <= 1e8 m, a file spanning more than 1e5 m or less than 1 mm once scaled),
+// std::invalid_argument for a bad config.
 MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& name);
 
 }  // namespace hoverguard

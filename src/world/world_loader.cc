@@ -11,8 +11,11 @@
 #include "control/parameter_checks.h"
 #include "src/world/frames.h"
 #include "src/world/generators.h"
+#include "src/world/grid_image.h"
 #include "src/world/mesh_import.h"
 #include "src/world/primitives.h"
+#include "src/world/terrain.h"
+#include "src/world/world_limits.h"
 #include "src/world/yaml_reader.h"
 
 namespace hoverguard {
@@ -23,8 +26,9 @@ using namespace strict_yaml;  // Context, MapReader and the scalar readers (yaml
 
 constexpr std::uintmax_t kMaxWorldFileBytes = 16u << 20;
 
-const char* const kTypes[] = {"mesh",   "box",          "cylinder", "sphere",
-                              "ground", "forest", "random_boxes", "corridor", "room"};
+const char* const kTypes[] = {"mesh",     "box",          "cylinder", "sphere",
+                              "ground",   "heightmap",    "forest",   "random_boxes",
+                              "corridor", "room",         "fractal_terrain"};
 
 Eigen::Isometry3d ReadPose(MapReader& r) {
   const Eigen::Vector3d position = Vector<3>(r, "position", Eigen::Vector3d::Zero());
@@ -61,6 +65,63 @@ void ReadOpening(MapReader& r, WallOpening& opening) {
   opening.height = Number(r, "height", opening.height, Sign::kPositive);
 }
 
+// The placement keys heightmap and fractal_terrain share; cell_size is read by each.
+void ReadPlacement(MapReader& r, HeightfieldPlacement& placement) {
+  placement.origin = Vector<3>(r, "origin", placement.origin);
+  placement.anchor = Choice(r, "anchor", "center", {"center", "corner"}) == "center"
+                         ? GridAnchor::kCenter
+                         : GridAnchor::kCorner;
+  placement.yaw_deg = Number(r, "yaw", placement.yaw_deg);
+}
+
+void DescribeTerrain(const WorldObject& terrain, const HeightGrid& grid, double cell_size,
+                     WorldLoadReport::Entry& entry) {
+  entry.grid_rows = grid.rows;
+  entry.grid_columns = grid.columns;
+  entry.cell_size = cell_size;
+  const auto [lo, hi] = std::minmax_element(grid.heights.begin(), grid.heights.end());
+  entry.height_min = *lo;
+  entry.height_max = *hi;
+  entry.max_slope_deg = MaxSlopeDegrees(terrain.mesh);
+}
+
+// Which keys of an item of `objects` put its geometry where it is: a limit breach
+// (world_limits.h) is reported at one of them.
+struct EntryKeys {
+  YAML::Node node;
+  std::string field;          // "objects[3]"
+  std::string size_key;       // what sets its extent ("scale", "size", "cell_size", ...)
+  std::string position_key;   // what sets its position ("position", "center", "origin", ...)
+};
+
+EntryKeys KeysOf(const YAML::Node& node, const std::string& field, const std::string& type) {
+  EntryKeys keys{node, field, "size", "position"};
+  const YAML::Node& n = node;
+  if (type == "mesh") {
+    keys.size_key = n["scale"] ? "scale" : "path";
+  } else if (type == "cylinder") {
+    keys.size_key = n["radius"] && !n["length"] ? "radius" : "length";
+  } else if (type == "sphere") {
+    keys.size_key = "radius";
+  } else if (type == "ground") {
+    keys.position_key = n["center"] || !n["z"] ? "center" : "z";
+  } else if (type == "heightmap") {
+    keys.size_key = n["cell_size"] || !n["height_scale"] ? "cell_size" : "height_scale";
+    keys.position_key = "origin";
+  } else if (type == "fractal_terrain") {
+    keys.size_key = n["size"] || !n["relief"] ? "size" : "relief";
+    keys.position_key = "origin";
+  } else if (type == "forest" || type == "random_boxes") {
+    keys.size_key = keys.position_key = "area";
+  } else if (type == "corridor") {
+    keys.size_key = "legs";
+    keys.position_key = "start";
+  } else if (type == "room") {
+    keys.position_key = "center";
+  }
+  return keys;
+}
+
 // ---- one item of `objects` ----
 
 struct Loader {
@@ -69,6 +130,27 @@ struct Loader {
   std::uint64_t world_seed = 0;
   WorldModel* world = nullptr;
   WorldLoadReport* report = nullptr;
+  std::vector<EntryKeys> entry_keys;     // per report entry
+  std::vector<std::size_t> object_entry;  // per world object: its report entry
+
+  // "<field>.<key> = <value>: <reason>" at that key (or at the item, for a defaulted key).
+  [[noreturn]] void FailAt(const EntryKeys& keys, const std::string& key, const std::string& reason) const {
+    const std::string path = keys.field + "." + key;
+    const YAML::Node& item = keys.node;
+    const YAML::Node value = item[key];
+    if (value) ctx.FailValue(value, path, reason);
+    ctx.Fail(item.Mark(), path, path + " (default): " + reason);
+  }
+
+  void CheckLimits(const EntryKeys& keys, const std::vector<WorldObject>& objects) const {
+    for (const WorldObject& object : objects) {
+      const LimitCheck check = CheckObjectLimits(object.mesh);
+      if (check.ok()) continue;
+      const bool extent = check.breach == LimitBreach::kTooLarge || check.breach == LimitBreach::kTooSmall;
+      FailAt(keys, extent ? keys.size_key : keys.position_key,
+             ObjectKindName(object.kind) + std::string(" '") + object.name + "': " + check.reason);
+    }
+  }
 
   std::uint64_t GeneratorSeed(MapReader& r, std::size_t index) {
     const auto node = r.Take("seed");
@@ -81,7 +163,30 @@ struct Loader {
       entry.triangles += object.mesh.triangles.size();
       object.id = static_cast<int>(world->objects.size());
       world->objects.push_back(std::move(object));
+      object_entry.push_back(report->entries.size());
     }
+  }
+
+  // Resolves a file named by `key` (required) against the world file's folder.
+  std::string RequiredPath(MapReader& r, const YAML::Node& node, const std::string& key,
+                           const std::string& what, std::optional<YAML::Node>* key_node,
+                           std::string* as_written) {
+    const std::string field = r.Field(key);
+    *key_node = r.Take(key);
+    if (!*key_node) ctx.Fail(node.Mark(), field, field + ": missing (" + what + ")");
+    *as_written = String(ctx, **key_node, field);
+    if (as_written->empty()) ctx.FailValue(**key_node, field, "must not be empty");
+    const fs::path file(*as_written);
+    return (file.is_absolute() ? file : fs::path(base_dir) / file).lexically_normal().string();
+  }
+
+  // A file's error "<resolved>: <why>" at `key_node` as "<field> = <as written>: <why>".
+  [[noreturn]] void FailFile(const YAML::Node& key_node, const std::string& field,
+                             const std::string& as_written, const std::string& resolved,
+                             std::string reason) const {
+    if (reason.rfind(resolved + ": ", 0) == 0) reason = reason.substr(resolved.size() + 2);
+    const std::string where = as_written == resolved ? "" : resolved + ": ";
+    ctx.Fail(key_node.Mark(), field, field + " = " + as_written + ": " + where + reason);
   }
 
   void ReadObject(const YAML::Node& node, std::size_t index) {
@@ -102,16 +207,14 @@ struct Loader {
     entry.field = field;
     entry.type = type;
     entry.name = name;
+    const EntryKeys keys = KeysOf(node, field, type);
     std::vector<WorldObject> objects;
 
     if (type == "mesh") {
-      const auto path_node = r.Take("path");
-      if (!path_node) ctx.Fail(node.Mark(), field + ".path", field + ".path: missing (the mesh file)");
-      const std::string path = String(ctx, *path_node, field + ".path");
-      if (path.empty()) ctx.FailValue(*path_node, field + ".path", "must not be empty");
+      std::optional<YAML::Node> path_node;
+      std::string path;
       MeshImportConfig config;
-      const fs::path file(path);
-      config.file = (file.is_absolute() ? file : fs::path(base_dir) / file).lexically_normal().string();
+      config.file = RequiredPath(r, node, "path", "the mesh file", &path_node, &path);
       config.scale = NumberOrVector<3>(r, "scale", config.scale, Sign::kPositive);
       config.frame = *ParseMeshFrame(Choice(r, "frame", "ned", {"ned", "enu", "flu", "y_up"}));
       config.pose_IO = ReadPose(r);
@@ -123,13 +226,17 @@ struct Loader {
       MeshImportResult result;
       try {
         result = ImportMesh(config, name);
+      } catch (const MeshPlacementError& e) {
+        using Cause = MeshPlacementError::Cause;
+        if (e.cause() == Cause::kScale) FailAt(keys, "scale", e.what());
+        if (e.cause() == Cause::kPose) FailAt(keys, node["position"] || !node["rpy"] ? "position" : "rpy", e.what());
+        FailFile(*path_node, field + ".path", path, config.file, e.what());
       } catch (const MeshImportError& e) {
-        std::string reason = e.what();  // "<resolved file>: <why>"
-        if (reason.rfind(path + ": ", 0) == 0) reason = reason.substr(path.size() + 2);
-        ctx.Fail(path_node->Mark(), field + ".path", field + ".path = " + path + ": " + reason);
+        FailFile(*path_node, field + ".path", path, config.file, e.what());
       }
       entry.mesh_file = config.file;
       entry.dropped_degenerate = result.dropped_degenerate;
+      entry.warnings = result.warnings;
       report->dropped_degenerate_triangles += result.dropped_degenerate;
       objects = std::move(result.objects);
     } else if (type == "box") {
@@ -161,6 +268,53 @@ struct Loader {
       for (Eigen::Vector3d& v : ground.mesh.vertices_I) v.head<2>() += center;
       ground.pose_IO.translation().head<2>() += center;
       objects.push_back(std::move(ground));
+    } else if (type == "heightmap") {
+      std::optional<YAML::Node> path_node;
+      std::string path;
+      const std::string file = RequiredPath(r, node, "path", "the grid file, PNG or PGM", &path_node, &path);
+      HeightfieldPlacement placement;
+      placement.cell_size = Number(r, "cell_size", placement.cell_size, Sign::kPositive);
+      const double height_scale = Number(r, "height_scale", 1.0, Sign::kPositive);
+      const double height_offset = Number(r, "height_offset", 0.0);
+      ReadPlacement(r, placement);
+      placement.first_row_south = Choice(r, "first_row", "north", {"north", "south"}) == "south";
+      r.Finish();
+      ctx.Checked(node, [&] { placement.Validate(field); });
+      GridImage image;
+      try {
+        image = ReadGridImage(file);
+      } catch (const GridImageError& e) {
+        FailFile(*path_node, field + ".path", path, file, e.what());
+      }
+      const HeightGrid grid = HeightsFromImage(image, height_scale, height_offset);
+      objects.push_back(ctx.Checked(node, [&] {
+        return MakeHeightfield(name, grid, placement, field + ".path = " + path + ": " + file);
+      }));
+      entry.grid_file = file;
+      entry.grid_format = image.format;
+      DescribeTerrain(objects.back(), grid, placement.cell_size, entry);
+    } else if (type == "fractal_terrain") {
+      const std::uint64_t seed = GeneratorSeed(r, index);
+      FractalTerrainConfig config;
+      config.size = Vector<2>(r, "size", config.size, Sign::kPositive);
+      config.cell_size = Number(r, "cell_size", config.cell_size, Sign::kPositive);
+      config.relief = Number(r, "relief", config.relief, Sign::kNonNegative);
+      config.wavelength = Number(r, "wavelength", config.wavelength, Sign::kPositive);
+      config.octaves = static_cast<int>(Integer(r, "octaves", config.octaves, 1, 12));
+      config.persistence = Number(r, "persistence", config.persistence, Sign::kPositive);
+      HeightfieldPlacement placement;
+      ReadPlacement(r, placement);
+      placement.cell_size = config.cell_size;
+      r.Finish();
+      ctx.Checked(node, [&] {
+        config.Validate(field);
+        placement.Validate(field);
+      });
+      std::mt19937_64 rng(seed);
+      const HeightGrid grid = GenerateFractalTerrain(config, rng);
+      objects.push_back(ctx.Checked(node, [&] { return MakeHeightfield(name, grid, placement, field); }));
+      entry.seed = seed;
+      DescribeTerrain(objects.back(), grid, config.cell_size, entry);
     } else if (type == "forest") {
       const std::uint64_t seed = GeneratorSeed(r, index);
       PoissonForestConfig config;
@@ -275,8 +429,19 @@ struct Loader {
       ctx.Checked(node, [&] { config.Validate(field); });
       objects = GenerateRoom(config, name);
     }
+    if (type != "mesh") CheckLimits(keys, objects);  // a mesh file is checked as a whole by ImportMesh
     Add(std::move(objects), entry);
+    report->warnings += entry.warnings.size();
     report->entries.push_back(std::move(entry));
+    entry_keys.push_back(keys);
+  }
+
+  // The world as a whole (world_limits.h), blaming the item whose object breaks it.
+  void CheckWorld() const {
+    const LimitCheck check = CheckWorldLimits(*world);
+    if (check.ok()) return;
+    const EntryKeys& keys = entry_keys[object_entry[static_cast<std::size_t>(check.object)]];
+    FailAt(keys, check.breach == LimitBreach::kTooSmall ? keys.size_key : keys.position_key, check.reason);
   }
 };
 
@@ -313,6 +478,7 @@ WorldModel LoadWorldFromString(const std::string& yaml, const std::string& sourc
     loader.world = &world;
     loader.report = &out;
     for (std::size_t i = 0; i < objects.size(); ++i) loader.ReadObject(objects[i], i);
+    loader.CheckWorld();
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return world;
   } catch (const ReadError& e) {

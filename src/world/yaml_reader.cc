@@ -13,6 +13,8 @@
 #include <yaml-cpp/anchor.h>
 #include <yaml-cpp/eventhandler.h>
 
+#include "src/world/file_status.h"
+
 namespace hoverguard::strict_yaml {
 
 namespace fs = std::filesystem;
@@ -341,10 +343,9 @@ YAML::Node ParseDocument(Context& ctx, const std::string& yaml, const std::strin
 }
 
 std::string ReadFileText(const std::string& path, std::uintmax_t max_bytes, const std::string& kind) {
+  const std::string unreadable = UnreadableFileReason(path);
+  if (!unreadable.empty()) throw ReadError(path, 0, 0, "", unreadable);
   std::error_code error;
-  const fs::file_status status = fs::status(path, error);
-  if (!fs::exists(status)) throw ReadError(path, 0, 0, "", "no such file");
-  if (!fs::is_regular_file(status)) throw ReadError(path, 0, 0, "", "not a regular file");
   const std::uintmax_t bytes = fs::file_size(path, error);
   if (error) throw ReadError(path, 0, 0, "", "cannot be read: " + error.message());
   if (bytes > max_bytes) {

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "tests/world/test_geometry.h"
@@ -124,12 +126,13 @@ TEST(ImportMesh, UnusableFilesAreRefusedWithTheFileAndTheReason) {
   };
   for (const Case& c : {
            Case{"truncated.obj", "assimp cannot read it"},  // a face cut to two indices
-           Case{"garbage.stl", "assimp cannot read it"},
+           Case{"garbage.stl", "binary STL: the header claims 710977657 triangles"},
            Case{"not_a_mesh.stl", "assimp cannot read it"},
            Case{"empty.obj", "empty file"},
            Case{"no_faces.obj", "contains no faces"},
            Case{"points_lines.obj", "only points and lines (3 points, 2 lines), no triangles"},
-           Case{"truncated.ply", "only points and lines (1 points, 0 lines)"},
+           // Cut after 2 of its 3 vertices: assimp 5.2.5 would load a point from it.
+           Case{"truncated.ply", "PLY: the header claims 3 'vertex' elements of at least 6 bytes"},
            Case{"nan_vertex.obj", "non-finite vertex coordinate (nan, 0, 0)"},
            Case{"bad_index.obj", "vertex index out of range"},
            Case{"missing.obj", "no such file"},
@@ -148,6 +151,84 @@ TEST(ImportMesh, UnusableFilesAreRefusedWithTheFileAndTheReason) {
     EXPECT_EQ(message.rfind(kData + c.file + ": ", 0), 0u) << message;
     EXPECT_NE(message.find(c.reason), std::string::npos) << c.file << ": " << message;
   }
+}
+
+// A file assimp reads only in part: a warning naming the file and what assimp dropped, kept in
+// the result (and logged), never silence; a clamped index is refused.
+TEST(ImportMesh, PartialLoadsWarnAndClampedIndicesAreRefused) {
+  // Its second face has no index: assimp drops it and loads the other two.
+  const MeshImportResult r = ImportMesh(Config("off_empty_face.off"), "m");
+  EXPECT_EQ(r.objects[0].mesh.triangles.size(), 2u);
+  ASSERT_EQ(r.warnings.size(), 2u);
+  EXPECT_EQ(r.warnings[0], "OFF: Faces with zero indices aren't allowed");
+  EXPECT_EQ(r.warnings[1], "OFF: The number of faces in the header is incorrect");
+  // A whole file reads without warnings.
+  EXPECT_TRUE(ImportMesh(Config("off_ok.off"), "m").warnings.empty());
+  EXPECT_TRUE(ImportMesh(Config("two_parts.obj"), "m").warnings.empty());
+  // Face 1 refers to vertex 7 of 4: assimp would clamp it to vertex 3.
+  EXPECT_NE(ImportError("off_bad_index.off")
+                .find("vertex index out of range (assimp: 'OFF: Vertex index is out of range'"),
+            std::string::npos)
+      << ImportError("off_bad_index.off");
+  // Fewer vertices than the header says: refused, with what assimp logged.
+  EXPECT_NE(ImportError("off_missing_vertices.off")
+                .find("(assimp's log: OFF: The number of faces in the header is incorrect)"),
+            std::string::npos)
+      << ImportError("off_missing_vertices.off");
+}
+
+TEST(ImportMesh, SymbolicLinkLoopsAndDanglingLinksAreNamed) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("hoverguard_links_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::create_symlink(dir / "b.obj", dir / "a.obj");
+  fs::create_symlink(dir / "a.obj", dir / "b.obj");
+  fs::create_symlink(dir / "gone.obj", dir / "dangling.obj");
+  MeshImportConfig config;
+  auto error = [&](const std::string& name) {
+    config.file = (dir / name).string();
+    try {
+      ImportMesh(config, "m");
+    } catch (const MeshImportError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error("a.obj"),
+            (dir / "a.obj").string() + ": too many levels of symbolic links (a symbolic link loop)");
+  EXPECT_EQ(error("dangling.obj"), (dir / "dangling.obj").string() +
+                                       ": a symbolic link to a missing file (" +
+                                       (dir / "gone.obj").string() + ")");
+  fs::remove_all(dir);
+}
+
+// Vertices pushed out of the world's limits (world_limits.h) by the scale or the pose: refused
+// before any triangle is dropped, with the cause.
+TEST(ImportMesh, ScaleOrPoseBeyondTheLimitsIsRefusedWithItsCause) {
+  using Cause = MeshPlacementError::Cause;
+  auto cause = [](const MeshImportConfig& config, const std::string& reason) {
+    try {
+      ImportMesh(config, "m");
+    } catch (const MeshPlacementError& e) {
+      EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+      return e.cause();
+    }
+    ADD_FAILURE() << "not refused: " << reason;
+    return Cause::kFileCoordinates;
+  };
+  MeshImportConfig config = Config("two_parts.obj");  // spans 7 m
+  config.scale = Eigen::Vector3d::Constant(1e18);
+  EXPECT_EQ(cause(config, "lies beyond |coordinate| <= 1e+08 m"), Cause::kScale);
+  config.scale = Eigen::Vector3d::Constant(1e-18);  // would leave only degenerate triangles
+  EXPECT_EQ(cause(config, "less than the least object size 0.001 m"), Cause::kScale);
+  config.scale = Eigen::Vector3d::Constant(1e5);
+  EXPECT_EQ(cause(config, "more than a world's limit of 1e+05 m"), Cause::kScale);
+  config.scale = Eigen::Vector3d::Ones();
+  config.pose_IO.translation() = Eigen::Vector3d(0, 2e8, 0);
+  EXPECT_EQ(cause(config, "lies beyond"), Cause::kPose);
+  // Georeferenced placements within the limits load.
+  config.pose_IO.translation() = Eigen::Vector3d(5e6, 6e5, -300);
+  EXPECT_NO_THROW(ImportMesh(config, "m"));
 }
 
 TEST(ImportMesh, BadConfigIsRefusedWithItsPath) {

@@ -1,0 +1,21 @@
+#pragma once
+// A mesh file's header, checked before assimp 5.2.5 reads it: refuses what assimp would not
+// return on, and element counts the file's size cannot hold (assimp allocates by the header's
+// count first: a 309-byte OFF claiming 4e9 faces made it allocate 16 GB for a minute).
+//   PLY: the header's grammar, line by line, and each element's count times its least size
+//        (binary: its scalar properties and list counts; ASCII: one digit and a separator per
+//        property) against the bytes after end_header;
+//   OFF: the vertex and face counts times their least text size (two bytes per number) against
+//        the bytes after the counts;
+//   STL: a binary STL's triangle count against the file size, which must be 84 + 50 n bytes.
+// PLY and OFF are recognised by their extension or their signature, STL by its extension.
+
+#include <cstdint>
+#include <string>
+
+namespace hoverguard {
+
+// Throws MeshImportError (mesh_import.h), "<file>: <reason>", naming the count and the sizes.
+void CheckMeshHeader(const std::string& file, std::uintmax_t file_size);
+
+}  // namespace hoverguard

@@ -1,0 +1,80 @@
+#include "src/world/mesh_header_check.h"
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "src/world/mesh_import.h"
+
+namespace hoverguard {
+namespace {
+
+const std::string kData = std::string(HOVERGUARD_SOURCE_DIR) + "/tests/world/data/";
+
+std::string HeaderError(const std::string& file) {
+  try {
+    CheckMeshHeader(kData + file, std::filesystem::file_size(kData + file));
+  } catch (const MeshImportError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Each header claims more elements than its file can hold: refused by the header check alone
+// (CheckMeshHeader never runs assimp), naming the count and the sizes.
+TEST(CheckMeshHeader, CountsTheFileCannotHoldAreRefused) {
+  struct Case {
+    const char* file;
+    const char* reason;
+  };
+  for (const Case& c : {
+           // 309 bytes claiming 4e9 faces: assimp 5.2.5 allocated 16 GB for a minute.
+           Case{"off_huge_face_count.off",
+                "OFF: the header claims 4000000000 faces of at least 2 bytes each (8000000000 bytes), but "},
+           Case{"ply_ascii_huge_count.ply",
+                "PLY: the header claims 3000000000 'face' elements of at least 2 bytes each"},
+           Case{"ply_binary_huge_count.ply",
+                "PLY: the header claims 1000000 'vertex' elements of at least 12 bytes each (12000000 "
+                "bytes), but 49 bytes follow"},
+           Case{"stl_truncated_binary.stl",
+                "binary STL: the header claims 1000 triangles, which need 84 + 50 x 1000 = 50084 bytes, "
+                "but the file has 184"},
+           // 84 + 50 n wraps to the file's size in 32 bits: assimp would read it as binary.
+           Case{"stl_wrapping_count.stl", "claims 2147483650 triangles"},
+       }) {
+    const std::string message = HeaderError(c.file);
+    EXPECT_EQ(message.rfind(kData + c.file + ": ", 0), 0u) << message;
+    EXPECT_NE(message.find(c.reason), std::string::npos) << c.file << ": " << message;
+  }
+}
+
+TEST(CheckMeshHeader, ConsistentHeadersPass) {
+  for (const char* file : {"off_ok.off", "ply_binary_ok.ply", "stl_ok_binary.stl",
+                           "ply_face_without_indices.ply", "two_parts.obj"}) {
+    EXPECT_EQ(HeaderError(file), "(no error)") << file;
+  }
+  const std::string meshes = std::string(HOVERGUARD_SOURCE_DIR) + "/meshes/";
+  for (const char* file : {"wall_window.ply", "tree_trunk.stl"}) {
+    EXPECT_NO_THROW(CheckMeshHeader(meshes + file, std::filesystem::file_size(meshes + file))) << file;
+  }
+}
+
+// Through ImportMesh: the 309-byte OFF is refused before assimp runs. (Loosely timed: assimp
+// would spend tens of seconds allocating; the check reads 309 bytes.)
+TEST(CheckMeshHeader, ImportRefusesTheHugeOffBeforeAssimp) {
+  MeshImportConfig config;
+  config.file = kData + "off_huge_face_count.off";
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    ImportMesh(config, "m");
+    FAIL() << "imported";
+  } catch (const MeshImportError& e) {
+    EXPECT_NE(std::string(e.what()).find("refused before assimp"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+}
+
+}  // namespace
+}  // namespace hoverguard
