@@ -142,9 +142,9 @@ struct PngState {
   std::vector<unsigned char> raster;
 };
 
-void OnPngError(png_structp png, png_const_charp message) {
+[[noreturn]] void OnPngError(png_structp png, png_const_charp message) {
   static_cast<PngState*>(png_get_error_ptr(png))->error = message;
-  // Returning makes libpng longjmp to png_jmpbuf(png).
+  png_longjmp(png, 1);  // to ReadPng's setjmp (returning would print the message first)
 }
 
 void OnPngWarning(png_structp, png_const_charp) {}

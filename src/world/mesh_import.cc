@@ -171,7 +171,7 @@ void CheckPlacement(const MeshImportConfig& config, const Collector& collector) 
       if (!(raw_reach * config.scale.maxCoeff() <= kMaxCoordinate)) {
         cause = unit_scale || raw_reach > kMaxCoordinate ? Cause::kFileCoordinates : Cause::kScale;
       }
-      throw MeshPlacementError(config.file + ": " + check.reason + scaled, cause);
+      throw MeshPlacementError(config.file + ": the mesh " + check.reason + scaled, cause);
     }
     placed.extend(mesh.Bounds());
   }

@@ -33,12 +33,12 @@ LimitCheck CheckVertexLimits(const std::vector<Eigen::Vector3d>& vertices_I) {
   for (const Eigen::Vector3d& v : vertices_I) {
     if (!v.allFinite()) {
       check.breach = LimitBreach::kNonFinite;
-      check.reason = "a vertex at " + Point(v) + " m is not finite";
+      check.reason = "has a non-finite vertex " + Point(v);
       return check;
     }
     if (v.cwiseAbs().maxCoeff() > kMaxCoordinate) {
       check.breach = LimitBreach::kTooFar;
-      check.reason = "a vertex at " + Point(v) + " m lies beyond |coordinate| <= " +
+      check.reason = "has a vertex at " + Point(v) + " m, beyond |coordinate| <= " +
                      FormatValue(kMaxCoordinate) + " m";
       return check;
     }
@@ -51,11 +51,11 @@ LimitCheck CheckExtentLimits(const Eigen::AlignedBox3d& bounds) {
   const double side = LargestSide(bounds);
   if (side > kMaxWorldExtent) {
     check.breach = LimitBreach::kTooLarge;
-    check.reason = "it spans " + FormatValue(side) + " m, more than a world's limit of " +
+    check.reason = "spans " + FormatValue(side) + " m, more than a world's limit of " +
                    FormatValue(kMaxWorldExtent) + " m";
   } else if (side < kMinObjectExtent) {
     check.breach = LimitBreach::kTooSmall;
-    check.reason = "it spans " + FormatValue(side) + " m, less than the least object size " +
+    check.reason = "spans " + FormatValue(side) + " m, less than the least object size " +
                    FormatValue(kMinObjectExtent) + " m (it would vanish)";
   }
   return check;
@@ -72,29 +72,41 @@ LimitCheck CheckWorldLimits(const WorldModel& world) {
   const Eigen::AlignedBox3d bounds = world.Bounds();
   const double side = LargestSide(bounds);
   if (side > kMaxWorldExtent) {
-    // Blame the object farthest from the median of the objects' centres.
-    Eigen::Vector3d median;
-    for (int axis = 0; axis < 3; ++axis) {
-      std::vector<double> c;
-      for (const WorldObject& o : world.objects) c.push_back(o.mesh.Bounds().center()[axis]);
-      std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
-      median[axis] = c[c.size() / 2];
-    }
-    double farthest = -1;
+    // Blame the object whose removal shrinks the world most along its longest axis: the one
+    // lowest or highest on it, whichever stands farther from the next; a tie blames the later.
+    int axis = 0;
+    bounds.sizes().maxCoeff(&axis);
+    int low = -1, high = -1;
+    double low_value = 0, high_value = 0;
+    double second_low = std::numeric_limits<double>::infinity();
+    double second_high = -std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < world.objects.size(); ++k) {
       const Eigen::AlignedBox3d b = world.objects[k].mesh.Bounds();
-      const double d = std::max((b.min() - median).cwiseAbs().maxCoeff(),
-                                (b.max() - median).cwiseAbs().maxCoeff());
-      if (d > farthest) {
-        farthest = d;
-        check.object = static_cast<int>(k);
+      if (b.isEmpty()) continue;
+      if (low < 0 || b.min()[axis] <= low_value) {
+        if (low >= 0) second_low = low_value;
+        low = static_cast<int>(k);
+        low_value = b.min()[axis];
+      } else {
+        second_low = std::min(second_low, b.min()[axis]);
+      }
+      if (high < 0 || b.max()[axis] >= high_value) {
+        if (high >= 0) second_high = high_value;
+        high = static_cast<int>(k);
+        high_value = b.max()[axis];
+      } else {
+        second_high = std::max(second_high, b.max()[axis]);
       }
     }
+    const double gain_low = second_low - low_value;
+    const double gain_high = high_value - second_high;
+    check.object = gain_low > gain_high || (gain_low == gain_high && low > high) ? low : high;
+    const double beyond = check.object == low ? gain_low : gain_high;
+    static const char* kAxis[3] = {"x", "y", "z"};
     check.breach = LimitBreach::kTooFar;
     check.reason = "the world spans " + FormatValue(side) + " m, more than the limit of " +
                    FormatValue(kMaxWorldExtent) + " m: object '" + world.objects[check.object].name +
-                   "' reaches " + FormatValue(farthest) + " m from the median of the objects' centres " +
-                   Point(median) + " m";
+                   "' lies " + FormatValue(std::round(beyond)) + " m along " + kAxis[axis] + " beyond all the others";
     return check;
   }
   const double step = FloatStep(0.5 * side);

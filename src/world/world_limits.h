@@ -31,7 +31,7 @@ enum class LimitBreach { kNone, kNonFinite, kTooFar, kTooLarge, kTooSmall };
 struct LimitCheck {
   LimitBreach breach = LimitBreach::kNone;
   int object = -1;     // CheckWorldLimits: the index of the object blamed
-  std::string reason;  // e.g. "a vertex at (1e18, 0, 0) m lies beyond |coordinate| <= 1e8 m"
+  std::string reason;  // e.g. "has a vertex at (1e+18, 0, 0) m, beyond |coordinate| <= 1e+08 m"
   bool ok() const { return breach == LimitBreach::kNone; }
 };
 
@@ -42,9 +42,10 @@ LimitCheck CheckExtentLimits(const Eigen::AlignedBox3d& bounds);
 // One object by itself: both of the above.
 LimitCheck CheckObjectLimits(const TriangleMesh& mesh);
 
-// The world as a whole: its largest side within kMaxWorldExtent (blaming the object farthest from
-// the median of the objects' centres), and every object spanning at least kMinObjectFloatSteps
-// float steps at half the world's largest side (blaming the smallest).
+// The world as a whole: its largest side within kMaxWorldExtent (blaming the object whose removal
+// shrinks that side most: the lowest or the highest along it, the later in a tie), and every
+// object spanning at least kMinObjectFloatSteps float steps at half the world's largest side
+// (blaming the smallest).
 LimitCheck CheckWorldLimits(const WorldModel& world);
 
 }  // namespace hoverguard

@@ -148,7 +148,7 @@ struct Loader {
       if (check.ok()) continue;
       const bool extent = check.breach == LimitBreach::kTooLarge || check.breach == LimitBreach::kTooSmall;
       FailAt(keys, extent ? keys.size_key : keys.position_key,
-             ObjectKindName(object.kind) + std::string(" '") + object.name + "': " + check.reason);
+             ObjectKindName(object.kind) + std::string(" '") + object.name + "' " + check.reason);
     }
   }
 

@@ -218,14 +218,14 @@ TEST(ImportMesh, ScaleOrPoseBeyondTheLimitsIsRefusedWithItsCause) {
   };
   MeshImportConfig config = Config("two_parts.obj");  // spans 7 m
   config.scale = Eigen::Vector3d::Constant(1e18);
-  EXPECT_EQ(cause(config, "lies beyond |coordinate| <= 1e+08 m"), Cause::kScale);
+  EXPECT_EQ(cause(config, "the mesh has a vertex at (1e+18, 0, 0) m, beyond |coordinate| <= 1e+08 m"), Cause::kScale);
   config.scale = Eigen::Vector3d::Constant(1e-18);  // would leave only degenerate triangles
   EXPECT_EQ(cause(config, "less than the least object size 0.001 m"), Cause::kScale);
   config.scale = Eigen::Vector3d::Constant(1e5);
   EXPECT_EQ(cause(config, "more than a world's limit of 1e+05 m"), Cause::kScale);
   config.scale = Eigen::Vector3d::Ones();
   config.pose_IO.translation() = Eigen::Vector3d(0, 2e8, 0);
-  EXPECT_EQ(cause(config, "lies beyond"), Cause::kPose);
+  EXPECT_EQ(cause(config, "beyond |coordinate| <= 1e+08 m"), Cause::kPose);
   // Georeferenced placements within the limits load.
   config.pose_IO.translation() = Eigen::Vector3d(5e6, 6e5, -300);
   EXPECT_NO_THROW(ImportMesh(config, "m"));

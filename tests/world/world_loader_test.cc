@@ -1,13 +1,16 @@
 #include "src/world/world_loader.h"
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <map>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "src/world/generators.h"
+#include "src/world/terrain.h"
 #include "tests/world/test_geometry.h"
 
 namespace hoverguard {
@@ -252,6 +255,164 @@ TEST(LoadWorld, SeedsDeriveFromTheWorldSeedAndTheIndexUnlessGiven) {
   const WorldModel loaded = LoadWorldFromString(fixed, "f", ".");
   ASSERT_EQ(loaded.objects.size(), direct.size());
   EXPECT_EQ(loaded.objects.back().mesh.vertices_I, direct.back().mesh.vertices_I);
+}
+
+// ---- terrains ----
+
+TEST(LoadWorld, HeightmapFromAPgmWithCellSizeScaleOffsetAndOrigin) {
+  WorldLoadReport report;
+  // grid_3x4.pgm: 3 columns x 4 rows, values 0 .. 100 (row 0: 0 10 20).
+  const WorldModel world = LoadWorldFromString(
+      "objects:\n"
+      "  - {type: heightmap, name: hills, path: grid_3x4.pgm, cell_size: 2, height_scale: 0.1,\n"
+      "     height_offset: 1, origin: [10, 20, 3], anchor: corner}\n",
+      "terrain.yaml", kData, &report);
+  ASSERT_EQ(world.objects.size(), 1u);
+  const WorldObject& t = world.objects[0];
+  EXPECT_EQ(t.kind, ObjectKind::kHeightfield);
+  EXPECT_EQ(t.name, "hills");
+  EXPECT_EQ(t.mesh.triangles.size(), 2u * 3u * 2u);
+  // Row 0, column 2 (value 20): 2 columns east of the north-west corner, h = 1 + 0.1 * 20.
+  EXPECT_TRUE(t.mesh.vertices_I[2].isApprox(Eigen::Vector3d(10, 24, 3 - 3)));
+  // Row 3, column 0 (value 90): 3 rows south.
+  EXPECT_TRUE(t.mesh.vertices_I[9].isApprox(Eigen::Vector3d(4, 20, 3 - 10)));
+  EXPECT_TRUE(t.size.isApprox(Eigen::Vector3d(6, 4, 10)));
+  ASSERT_EQ(report.entries.size(), 1u);
+  const WorldLoadReport::Entry& e = report.entries[0];
+  EXPECT_EQ(e.type, "heightmap");
+  EXPECT_EQ(e.grid_file, kData + "grid_3x4.pgm");
+  EXPECT_EQ(e.grid_format, "PGM P2 8-bit");
+  EXPECT_EQ(e.grid_rows, 4);
+  EXPECT_EQ(e.grid_columns, 3);
+  EXPECT_EQ(e.cell_size, 2.0);
+  EXPECT_DOUBLE_EQ(e.height_min, 1.0);
+  EXPECT_DOUBLE_EQ(e.height_max, 11.0);
+  EXPECT_GT(e.max_slope_deg, 0.0);
+}
+
+TEST(LoadWorld, FractalTerrainIsSeededLikeTheOtherGenerators) {
+  const std::string body =
+      "objects:\n"
+      "  - {type: ground}\n"
+      "  - {type: fractal_terrain, size: [60, 40], cell_size: 2, relief: 15, wavelength: 30,\n"
+      "     octaves: 3, persistence: 0.4, origin: [30, 0, 0], yaw: 10}\n";
+  WorldLoadReport report;
+  const WorldModel a = LoadWorldFromString("seed: 3\n" + body, "a", ".", &report);
+  ASSERT_EQ(report.entries.size(), 2u);
+  EXPECT_EQ(report.entries[1].seed, DeriveSeed(3, 1));
+  EXPECT_EQ(report.entries[1].grid_rows, 31);
+  EXPECT_EQ(report.entries[1].grid_columns, 21);
+  EXPECT_DOUBLE_EQ(report.entries[1].height_max - report.entries[1].height_min, 15.0);
+  EXPECT_EQ(a.objects[1].kind, ObjectKind::kHeightfield);
+  EXPECT_EQ(AllVertices(a), AllVertices(LoadWorldFromString("seed: 3\n" + body, "b", ".")));
+  EXPECT_NE(AllVertices(a), AllVertices(LoadWorldFromString("seed: 4\n" + body, "c", ".")));
+  // The generator run directly with the derived seed gives the same heights.
+  FractalTerrainConfig config;
+  config.size = {60, 40};
+  config.cell_size = 2;
+  config.relief = 15;
+  config.wavelength = 30;
+  config.octaves = 3;
+  config.persistence = 0.4;
+  std::mt19937_64 rng(DeriveSeed(3, 1));
+  const HeightGrid grid = GenerateFractalTerrain(config, rng);
+  for (std::size_t k = 0; k < grid.heights.size(); ++k) {
+    ASSERT_NEAR(-a.objects[1].mesh.vertices_I[k].z(), grid.heights[k], 1e-12);
+  }
+}
+
+TEST(LoadWorld, BadTerrainsAreRefusedNamingFileFieldAndValue) {
+  const std::map<std::string, std::string> cases = {
+      {"objects:\n  - {type: heightmap}\n", "inline.yaml:2:5: objects[0].path: missing (the grid file, PNG or PGM)"},
+      {"objects:\n  - {type: heightmap, path: grid_3x4.pgm, cell_size: 0}\n",
+       "inline.yaml:2:54: objects[0].cell_size = 0: must be > 0"},
+      {"objects:\n  - {type: heightmap, path: grid_3x4.pgm, height_scale: .nan}\n",
+       "objects[0].height_scale = .nan: must be a finite number"},
+      {"objects:\n  - {type: heightmap, path: grid_3x4.pgm, anchor: middle}\n",
+       "objects[0].anchor = middle: must be one of center, corner"},
+      {"objects:\n  - {type: heightmap, path: grid_3x4.pgm, first_row: east}\n",
+       "objects[0].first_row = east: must be one of north, south"},
+      {"objects:\n  - {type: heightmap, path: grid_3x4.pgm, flip: true}\n", "objects[0].flip: unknown key"},
+      {"objects:\n  - {type: heightmap, path: grid_5x1.pgm}\n",
+       "inline.yaml:2:29: objects[0].path = grid_5x1.pgm: " + kData + "grid_5x1.pgm: a grid of 1 rows x 5 columns: a heightfield needs at least 2 x 2 samples"},
+      {"objects:\n  - {type: heightmap, path: two_parts.obj}\n",
+       "objects[0].path = two_parts.obj: " + kData + "two_parts.obj: neither a PNG nor a PGM (P5/P2) file"},
+      {"objects:\n  - {type: heightmap, path: nothing.png}\n",
+       "objects[0].path = nothing.png: " + kData + "nothing.png: no such file"},
+      {"objects:\n  - {type: fractal_terrain, octaves: 13}\n", "inline.yaml:2:38: objects[0].octaves = 13: must be in [1, 12]"},
+      {"objects:\n  - {type: fractal_terrain, persistence: 1.5}\n", "objects[0].persistence = 1.5"},
+      {"objects:\n  - {type: fractal_terrain, size: [200, 200], cell_size: 0.05}\n",
+       "objects[0].cell_size = 0.05: 16008001 samples, more than the limit of 4194304"},
+  };
+  for (const auto& [yaml, part] : cases) {
+    const std::string message = ParseError(yaml);
+    EXPECT_NE(message.find(part), std::string::npos) << yaml << message;
+  }
+}
+
+// ---- limits (world_limits.h): the field that put the geometry there, and its value ----
+
+TEST(LoadWorld, GeometryBeyondTheLimitsIsRefusedAtTheFieldThatPutItThere) {
+  const std::map<std::string, std::string> cases = {
+      // A scale of 1e18 made an obstacle vanish for the lidar; now it is refused.
+      {"objects:\n  - {type: mesh, path: two_parts.obj, scale: 1e18}\n",
+       "inline.yaml:2:46: objects[0].scale = 1e18: " + kData + "two_parts.obj: the mesh has a vertex at (1e+18, 0, 0) m, beyond |coordinate| <= 1e+08 m; file coordinates up to 6, scale [1e+18, 1e+18, 1e+18]"},
+      {"objects:\n  - {type: mesh, path: two_parts.obj, scale: 1e-18}\n",
+       "objects[0].scale = 1e-18: " + kData + "two_parts.obj: the mesh spans 6.0000000000000004e-18 m, less than the least object size 0.001 m (it would vanish)"},
+      {"objects:\n  - {type: mesh, path: two_parts.obj, position: [0, 3e8, 0]}\n",
+       "objects[0].position = a sequence: " + kData + "two_parts.obj: the mesh has a vertex at (0, 3e+08, 0) m, beyond"},
+      {"objects:\n  - {type: box, size: [1, 1, 1], position: [2e8, 0, 0]}\n",
+       "objects[0].position = a sequence: box 'box_0' has a vertex at (199999999.5, -0.5, -0.5) m, beyond |coordinate| <= 1e+08 m"},
+      {"objects:\n  - {type: sphere, radius: 1e6}\n",
+       "inline.yaml:2:28: objects[0].radius = 1e6: sphere 'sphere_0' spans 2e+06 m, more than a world's limit of 1e+05 m"},
+      {"objects:\n  - {type: ground, size: 1e6}\n", "objects[0].size = 1e6: ground 'ground_0' spans 1e+06 m"},
+      {"objects:\n  - {type: heightmap, path: grid_3x4.pgm, cell_size: 1e5}\n",
+       "objects[0].cell_size = 1e5: heightfield 'heightmap_0' spans 3e+05 m"},
+      {"objects:\n  - {type: box}\n  - {type: box, position: [0, 2e5, 0]}\n",
+       "inline.yaml:3:27: objects[1].position = a sequence: the world spans 200001 m, more than the limit of 1e+05 m: object 'box_1' lies 2e+05 m along y beyond all the others"},
+      {"objects:\n  - {type: box, size: [9e4, 1, 1]}\n  - {type: sphere, radius: 0.005, subdivisions: 0}\n",
+       "inline.yaml:3:28: objects[1].radius = 0.005: object 'sphere_1' spans 0.0085065080835204 m, less than 8 float steps of 0.00390625 m in a world 9e+04 m across"},
+  };
+  for (const auto& [yaml, part] : cases) {
+    const std::string message = ParseError(yaml);
+    EXPECT_NE(message.find(part), std::string::npos) << yaml << message;
+  }
+  // Georeferenced: 1e4 .. 1e7 m from the origin, a few hundred metres across, loads.
+  const WorldModel geo = LoadWorldFromString(
+      "objects:\n"
+      "  - {type: ground, z: 0, size: 400, center: [5e6, 6e5]}\n"
+      "  - {type: mesh, path: two_parts.obj, position: [5000010, 600020, -1]}\n"
+      "  - {type: heightmap, path: grid_3x4.pgm, origin: [5000100, 600000, 0]}\n",
+      "geo", kData);
+  EXPECT_EQ(geo.objects.size(), 3u);
+}
+
+TEST(LoadWorld, PartialMeshLoadsAreReportedPerEntry) {
+  WorldLoadReport report;
+  LoadWorldFromString("objects:\n  - {type: mesh, path: off_empty_face.off}\n  - {type: box}\n", "w",
+                      kData, &report);
+  EXPECT_EQ(report.warnings, 2u);
+  ASSERT_EQ(report.entries.size(), 2u);
+  EXPECT_EQ(report.entries[0].warnings,
+            (std::vector<std::string>{"OFF: Faces with zero indices aren't allowed",
+                                      "OFF: The number of faces in the header is incorrect"}));
+  EXPECT_TRUE(report.entries[1].warnings.empty());
+  // The 309-byte OFF claiming 4e9 faces: refused at its path, from the header.
+  EXPECT_NE(ParseError("objects:\n  - {type: mesh, path: off_huge_face_count.off}\n")
+                .find("objects[0].path = off_huge_face_count.off: " + kData +
+                      "off_huge_face_count.off: OFF: the header claims 4000000000 faces"),
+            std::string::npos);
+}
+
+TEST(LoadWorld, AWorldFileThatIsASymbolicLinkLoopSaysSo) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("hoverguard_world_links_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::create_symlink(dir / "b.yaml", dir / "a.yaml");
+  fs::create_symlink(dir / "a.yaml", dir / "b.yaml");
+  EXPECT_EQ(LoadError((dir / "a.yaml").string()),
+            (dir / "a.yaml").string() + ": too many levels of symbolic links (a symbolic link loop)");
+  fs::remove_all(dir);
 }
 
 // ---- the bundled worlds ----
