@@ -10,6 +10,7 @@ PACKAGES=(
   libcli11-dev libspdlog-dev nlohmann-json3-dev  # apps, reports
   libplplot-dev plplot-driver-cairo              # PNG figures
   libyaml-cpp-dev libassimp-dev                  # world files and meshes
+  libpng-dev                                     # terrain grid files (16-bit PNG)
   libembree-dev libtbb-dev                       # lidar raycasting
   liboctomap-dev libpcl-dev                      # local map, plane extraction
   libboost-dev                                   # lidar noise (Boost.Random, header-only)

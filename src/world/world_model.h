@@ -37,6 +37,9 @@ struct WorldObject {
   Eigen::Isometry3d pose_IO = Eigen::Isometry3d::Identity();  // object frame O in I
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box: full extents; cylinder: (r, r, length
                                                    // along O's z); sphere: (r, r, r); ground: (side, side, 0)
+  // heightfield: O is the grid frame (terrain.h): origin at the grid's anchor (its centre or its
+  // first sample) on the datum (height 0), x north and y east before the grid's yaw, z down;
+  // size = (extent along O's x, extent along O's y, highest minus lowest sample) [m].
 };
 
 struct WorldModel {
