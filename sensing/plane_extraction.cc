@@ -11,6 +11,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <pcl/common/centroid.h>
 #include <pcl/common/eigen.h>
 #include <pcl/point_cloud.h>
@@ -75,8 +76,8 @@ struct LocalPlane {
   double c_rel = 0.0;
   SurfaceKind kind = SurfaceKind::kPlanar;
   Eigen::Vector3d contact = Eigen::Vector3d::Zero();
-  Eigen::Vector3d box_min = Eigen::Vector3d::Zero(), box_max = Eigen::Vector3d::Zero();
-  std::vector<int> support;  // point indices (planar only: for the merge's refit)
+  std::vector<int> support;  // indices of the fitted points (planar: the merge refits on them)
+  std::vector<int> hull;     // planar: the support's convex hull in the plane (point indices)
   int support_points = 0;
   double rms = 0.0;
   int obstacle = -1;
@@ -89,13 +90,90 @@ double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-double BoxGap(const LocalPlane& a, const LocalPlane& b) {
-  const Eigen::Vector3d gap =
-      (a.box_min - b.box_max).cwiseMax(b.box_min - a.box_max).cwiseMax(0.0);
-  return gap.norm();
+// An orthonormal basis (u, v) of the plane with normal n; the hull and the support box do not
+// depend on which one.
+void PlaneBasis(const Eigen::Vector3d& n, Eigen::Vector3d* u, Eigen::Vector3d* v) {
+  int k = 0;
+  if (std::abs(n[1]) < std::abs(n[k])) k = 1;
+  if (std::abs(n[2]) < std::abs(n[k])) k = 2;
+  *u = n.cross(Eigen::Vector3d::Unit(k)).normalized();
+  *v = n.cross(*u);
+}
+
+double Cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+
+// The closest point to x of the convex polygon `poly` (counter-clockwise; 1 or 2 vertices: a
+// point or a segment), and whether x is inside it.
+Eigen::Vector2d ClosestOnPolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& x,
+                                 bool* inside) {
+  const int m = static_cast<int>(poly.size());
+  *inside = m >= 3;
+  for (int k = 0; k < m && *inside; ++k) *inside = Cross2(poly[k], poly[(k + 1) % m], x) >= 0.0;
+  if (*inside) return x;
+  Eigen::Vector2d best = poly[0];
+  for (int k = 0; k < m; ++k) {
+    const Eigen::Vector2d a = poly[k], e = poly[(k + 1) % m] - a;
+    const double len2 = e.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((x - a).dot(e) / len2, 0.0, 1.0) : 0.0;
+    const Eigen::Vector2d c = a + t * e;
+    if ((c - x).squaredNorm() < (best - x).squaredNorm()) best = c;
+  }
+  return best;
+}
+
+bool SegmentsCross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                   const Eigen::Vector2d& d) {
+  return Cross2(a, b, c) * Cross2(a, b, d) < 0.0 && Cross2(c, d, a) * Cross2(c, d, b) < 0.0;
+}
+
+// The distance between two convex polygons (0 when they overlap).
+double PolygonGap(const std::vector<Eigen::Vector2d>& A, const std::vector<Eigen::Vector2d>& B) {
+  double gap = std::numeric_limits<double>::infinity();
+  bool inside = false;
+  for (const Eigen::Vector2d& a : A) {
+    gap = std::min(gap, (ClosestOnPolygon(B, a, &inside) - a).norm());
+    if (inside) return 0.0;
+  }
+  for (const Eigen::Vector2d& b : B) {
+    gap = std::min(gap, (ClosestOnPolygon(A, b, &inside) - b).norm());
+    if (inside) return 0.0;
+  }
+  const int na = static_cast<int>(A.size()), nb = static_cast<int>(B.size());
+  for (int i = 0; na > 1 && i < na; ++i) {
+    for (int j = 0; nb > 1 && j < nb; ++j) {
+      if (SegmentsCross(A[i], A[(i + 1) % na], B[j], B[(j + 1) % nb])) return 0.0;
+    }
+  }
+  return gap;
 }
 
 }  // namespace
+
+double SupportBox::Distance(const Eigen::Vector3d& x_I) const {
+  const Eigen::Vector3d y = axes_I.transpose() * (x_I - centre_I);
+  return (y.cwiseAbs() - half).cwiseMax(0.0).norm();
+}
+
+bool SupportBox::SegmentHits(const Eigen::Vector3d& a_I, const Eigen::Vector3d& b_I, double margin) const {
+  // The slab test in the box's frame.
+  const Eigen::Vector3d a = axes_I.transpose() * (a_I - centre_I), d = axes_I.transpose() * (b_I - a_I);
+  const Eigen::Vector3d h = half.array() + margin;
+  double t0 = 0.0, t1 = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-12) {
+      if (std::abs(a[k]) > h[k]) return false;
+      continue;
+    }
+    double lo = (-h[k] - a[k]) / d[k], hi = (h[k] - a[k]) / d[k];
+    if (lo > hi) std::swap(lo, hi);
+    t0 = std::max(t0, lo);
+    t1 = std::min(t1, hi);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
 
 const char* SurfaceKindName(SurfaceKind kind) {
   switch (kind) {
@@ -109,6 +187,7 @@ void PlaneExtractionParams::Validate(const std::string& path) const {
   RequirePositive(path + ".d_star", d_star);
   RequireNonNegative(path + ".range_margin", range_margin);
   RequireNonNegative(path + ".foot_tolerance", foot_tolerance);
+  RequireInRange(path + ".foot_view_cone_deg", foot_view_cone_deg, 1e-6, 45.0);
   if (clustering != ClusteringMethod::kVoxelGrid && clustering != ClusteringMethod::kPclEuclidean) {
     throw std::invalid_argument(path + ".clustering = " + std::to_string(static_cast<int>(clustering)) +
                                 ": must be kVoxelGrid or kPclEuclidean");
@@ -175,6 +254,10 @@ struct PlaneExtractor::Impl {
   double axis_radius = 0.0;
   std::vector<float> range;
   std::vector<int> label;  // obstacle per point, -1 for noise
+  // The band of elevations the cropped points span (sines): where the sensor has looked.
+  double sin_elevation_lo = 0.0, sin_elevation_hi = 0.0;
+  std::vector<Eigen::Vector2d> hull_a, hull_b;  // scratch polygons
+  std::vector<std::pair<Eigen::Vector2d, int>> hull_points;
 
   // Cells: keyed by (cell, obstacle label) so that each holds the points of one obstacle.
   std::unordered_map<uint64_t, int> cell_map;
@@ -192,6 +275,8 @@ struct PlaneExtractor::Impl {
   void Crop(const std::vector<Vec>& points_I, const Eigen::Vector3d& p_I, double radius) {
     cloud->clear();
     range.clear();
+    sin_elevation_lo = std::numeric_limits<double>::infinity();
+    sin_elevation_hi = -sin_elevation_lo;
     const double r2 = radius * radius;
     for (const Vec& q : points_I) {
       const Eigen::Vector3d rel = q.template cast<double>() - p_I;
@@ -200,6 +285,11 @@ struct PlaneExtractor::Impl {
       cloud->push_back(pcl::PointXYZ(static_cast<float>(rel.x()), static_cast<float>(rel.y()),
                                      static_cast<float>(rel.z())));
       range.push_back(static_cast<float>(std::sqrt(d2)));
+      if (d2 > 0.0) {
+        const double se = -rel.z() / std::sqrt(d2);  // NED: up is -z
+        sin_elevation_lo = std::min(sin_elevation_lo, se);
+        sin_elevation_hi = std::max(sin_elevation_hi, se);
+      }
     }
   }
 
@@ -500,14 +590,6 @@ struct PlaneExtractor::Impl {
     }
     double r0 = r_q0;
     for (int i : ball) r0 = std::min<double>(r0, range[i]);
-    Eigen::Vector3d box_min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector3d box_max = -box_min;
-    for (int i : ball) {
-      box_min = box_min.cwiseMin(Point(i));
-      box_max = box_max.cwiseMax(Point(i));
-    }
-    plane.box_min = box_min;
-    plane.box_max = box_max;
     plane.support_points = static_cast<int>(ball.size());
     if (static_cast<int>(ball.size()) < P.min_fit_points) return Tangent(ball, r0, nullptr, &plane);
     // PCA of the radius neighbourhood. (A cap of the points nearest in range would be centred
@@ -529,8 +611,6 @@ struct PlaneExtractor::Impl {
       // over the visible surface it stays a narrow vertical strip, where a wall widens.
       if (Grow(pca.mean, std::sqrt(pca.values[1]), &plane) >= P.min_grown_extent) return plane;
       plane.support.clear();
-      plane.box_min = box_min;
-      plane.box_max = box_max;
       plane.support_points = static_cast<int>(ball.size());
       plane.rms = std::sqrt(pca.values[0]);
     }
@@ -572,14 +652,6 @@ struct PlaneExtractor::Impl {
       plane->rms = std::sqrt(pca.values[0]);
       plane->support = sel;
       plane->support_points = static_cast<int>(sel.size());
-      Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-      Eigen::Vector3d hi = -lo;
-      for (int i : sel) {
-        lo = lo.cwiseMin(Point(i));
-        hi = hi.cwiseMax(Point(i));
-      }
-      plane->box_min = lo;
-      plane->box_max = hi;
     }
     return extent;
   }
@@ -798,7 +870,8 @@ struct PlaneExtractor::Impl {
     plane->n = -x / d;
     plane->c_rel = -d;
     plane->contact = x;
-    plane->support.clear();
+    plane->support = pts;
+    plane->support_points = static_cast<int>(pts.size());
     return true;
   }
 
@@ -850,8 +923,131 @@ struct PlaneExtractor::Impl {
     plane->n = n;
     plane->c_rel = -d;
     plane->contact = -n * d;
-    plane->support.clear();
+    plane->support = ball;
+    plane->support_points = static_cast<int>(ball.size());
     return *plane;
+  }
+
+  // The convex hull (Andrew's monotone chain) of a planar plane's support projected into its
+  // plane: the support's shape in the plane's own frame (step 8), whatever its orientation.
+  void ComputeHull(LocalPlane* plane) {
+    Eigen::Vector3d u, v;
+    PlaneBasis(plane->n, &u, &v);
+    std::vector<std::pair<Eigen::Vector2d, int>>& pts = hull_points;
+    pts.clear();
+    for (int i : plane->support) {
+      const Eigen::Vector3d x = Point(i);
+      pts.push_back({Eigen::Vector2d(x.dot(u), x.dot(v)), i});
+    }
+    std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) {
+      return a.first.x() != b.first.x() ? a.first.x() < b.first.x() : a.first.y() < b.first.y();
+    });
+    pts.erase(std::unique(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+              pts.end());
+    plane->hull.clear();
+    const int m = static_cast<int>(pts.size());
+    if (m < 3) {
+      for (const auto& q : pts) plane->hull.push_back(q.second);
+      return;
+    }
+    std::vector<int> chain(2 * m);
+    int k = 0;
+    for (int i = 0; i < m; ++i) {  // lower hull
+      while (k >= 2 && Cross2(pts[chain[k - 2]].first, pts[chain[k - 1]].first, pts[i].first) <= 0.0) --k;
+      chain[k++] = i;
+    }
+    for (int i = m - 2, lower = k + 1; i >= 0; --i) {  // upper hull
+      while (k >= lower && Cross2(pts[chain[k - 2]].first, pts[chain[k - 1]].first, pts[i].first) <= 0.0) --k;
+      chain[k++] = i;
+    }
+    for (int j = 0; j + 1 < k; ++j) plane->hull.push_back(pts[chain[j]].second);
+  }
+
+  // The plane's hull vertices in its basis (u, v).
+  void ProjectHull(const LocalPlane& plane, const Eigen::Vector3d& u, const Eigen::Vector3d& v,
+                   std::vector<Eigen::Vector2d>* out) const {
+    out->clear();
+    for (int i : plane.hull) {
+      const Eigen::Vector3d x = Point(i);
+      out->emplace_back(x.dot(u), x.dot(v));
+    }
+  }
+
+  // The gap between two planar supports, measured in a's plane.
+  double SupportGap(const LocalPlane& a, const LocalPlane& b) {
+    Eigen::Vector3d u, v;
+    PlaneBasis(a.n, &u, &v);
+    ProjectHull(a, u, v, &hull_a);
+    ProjectHull(b, u, v, &hull_b);
+    if (hull_a.empty() || hull_b.empty()) return std::numeric_limits<double>::infinity();
+    return PolygonGap(hull_a, hull_b);
+  }
+
+  // Step 8: whether the sensor looked at the plane's foot f (relative to the vehicle) and saw
+  // nothing there. Over the points within foot_view_cone_deg of the direction of f: one on the
+  // plane (within explain_offset) or in front of it (an occluder) says no; one behind it says
+  // the rays went through the plane there, yes. With no point in the cone: yes when f's elevation
+  // lies within the band of elevations the points span (the sensor looked and got no return:
+  // sky), no otherwise (the sensor never looked: the ground under a low vehicle, whose lidar sees
+  // +-15 deg).
+  bool FootSeenEmpty(const LocalPlane& plane, const Eigen::Vector3d& f) const {
+    const double r_f = f.norm();
+    if (!(r_f > 1e-9)) return false;
+    const Eigen::Vector3d fhat = f / r_f;
+    const double cos_cone = std::cos(params.foot_view_cone_deg * kDegToRad);
+    bool behind = false;
+    const int n = static_cast<int>(cloud->size());
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d x = Point(i);
+      if (x.dot(fhat) < cos_cone * range[i]) continue;
+      const double off = plane.n.dot(x) - plane.c_rel;  // > 0 toward the vehicle
+      if (off >= -params.explain_offset) return false;
+      behind = true;
+    }
+    if (behind) return true;
+    const double se = -fhat.z();
+    return se >= sin_elevation_lo && se <= sin_elevation_hi;
+  }
+
+  // The support box of a plane: its fitted points' extent along n and along the principal axes
+  // of their spread in the plane (never the world's axes).
+  void SupportBoxOf(const LocalPlane& plane, const Eigen::Vector3d& p_I, SupportBox* box) const {
+    const Eigen::Vector3d n = plane.n;
+    Eigen::Vector3d u, v;
+    PlaneBasis(n, &u, &v);
+    const std::vector<int>& pts = plane.support;
+    if (pts.empty()) {
+      box->centre_I = plane.contact + p_I;
+      box->axes_I << n, u, v;
+      box->half.setZero();
+      return;
+    }
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (int i : pts) {
+      const Eigen::Vector3d x = Point(i);
+      mean += Eigen::Vector2d(x.dot(u), x.dot(v));
+    }
+    mean /= static_cast<double>(pts.size());
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (int i : pts) {
+      const Eigen::Vector3d x = Point(i);
+      const Eigen::Vector2d w = Eigen::Vector2d(x.dot(u), x.dot(v)) - mean;
+      cov += w * w.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+    const Eigen::Vector2d e = eig.eigenvectors().col(1);
+    const Eigen::Vector3d a1 = (e.x() * u + e.y() * v).normalized(), a2 = n.cross(a1);
+    Eigen::Matrix3d axes;
+    axes << n, a1, a2;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (int i : pts) {
+      const Eigen::Vector3d y = axes.transpose() * Point(i);
+      lo = lo.cwiseMin(y);
+      hi = hi.cwiseMax(y);
+    }
+    box->axes_I = axes;
+    box->centre_I = axes * (0.5 * (lo + hi)) + p_I;
+    box->half = 0.5 * (hi - lo);
   }
 
   // True when a new plane repeats an accepted plane of its obstacle: normals within
@@ -930,7 +1126,7 @@ struct PlaneExtractor::Impl {
         if (B.kind != SurfaceKind::kPlanar) continue;
         if (AngleBetween(A.n, B.n) > max_angle) continue;
         if (std::abs(A.c_rel - B.c_rel) > params.merge_offset) continue;
-        if (BoxGap(A, B) > params.merge_max_gap) continue;
+        if (SupportGap(A, B) > params.merge_max_gap) continue;
         uf.Unite(a, b);
       }
     }
@@ -940,8 +1136,6 @@ struct PlaneExtractor::Impl {
       LocalPlane& R = (*planes)[root];
       LocalPlane& A = (*planes)[a];
       R.support.insert(R.support.end(), A.support.begin(), A.support.end());
-      R.box_min = R.box_min.cwiseMin(A.box_min);
-      R.box_max = R.box_max.cwiseMax(A.box_max);
       R.patches += A.patches;
       A.alive = false;
     }
@@ -957,6 +1151,7 @@ struct PlaneExtractor::Impl {
       R.contact = nn * R.c_rel;
       R.rms = std::sqrt(pca.values[0]);
       R.support_points = static_cast<int>(R.support.size());
+      ComputeHull(&R);
     }
   }
 };
@@ -999,23 +1194,31 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
   stats.fit_ms = Ms(t0);
 
   t0 = Clock::now();
+  for (LocalPlane& pl : planes) {
+    if (pl.kind == SurfaceKind::kPlanar) impl.ComputeHull(&pl);
+  }
   impl.Merge(&planes);
   impl.DropCurvedOnPlanar(&planes);
   const double d_report = P.d_star + P.range_margin;
   for (LocalPlane& pl : planes) {
     if (!pl.alive || !pl.n.allFinite()) continue;
-    // 8. A planar patch whose plane's foot (the vehicle's projection) falls outside its support
-    // box — a wall seen past its end, round a corner — gives the tangent plane at the box's
-    // closest point instead: the box holds the patch, so the patch lies behind that plane
-    // (projection onto a convex set), and the wall's infinite plane, which there cuts through
-    // free space next to the vehicle, is not used.
-    if (pl.kind == SurfaceKind::kPlanar) {
+    // 8. A planar patch whose foot (the vehicle's projection onto its plane) lies outside its
+    // support's convex hull in the plane (plus foot_tolerance), where the sensor looked and saw
+    // nothing (a wall seen past its end, round a corner), gives the tangent plane at the hull's
+    // closest point q instead: the hull holds the patch, so the patch lies behind that plane
+    // (projection onto a convex set), and q lies on the fitted plane, so the new plane is never
+    // nearer than it. Where the sensor did not look (the ground under a low vehicle), the fitted
+    // plane is kept: the surface is taken to go on.
+    if (pl.kind == SurfaceKind::kPlanar && !pl.hull.empty()) {
+      Eigen::Vector3d u, v;
+      PlaneBasis(pl.n, &u, &v);
+      impl.ProjectHull(pl, u, v, &impl.hull_a);
       const Eigen::Vector3d foot = -pl.Distance() * pl.n;  // relative to the vehicle at 0
-      const Eigen::Vector3d slack = Eigen::Vector3d::Constant(P.foot_tolerance);
-      const bool inside = (foot.array() >= (pl.box_min - slack).array()).all() &&
-                          (foot.array() <= (pl.box_max + slack).array()).all();
-      const Eigen::Vector3d q = Eigen::Vector3d::Zero().cwiseMax(pl.box_min).cwiseMin(pl.box_max);
-      if (!inside && q.norm() > 1e-6) {
+      bool inside = false;
+      const Eigen::Vector2d f2(foot.dot(u), foot.dot(v));
+      const Eigen::Vector2d q2 = ClosestOnPolygon(impl.hull_a, f2, &inside);
+      const Eigen::Vector3d q = foot + (q2 - f2).x() * u + (q2 - f2).y() * v;
+      if ((q2 - f2).norm() > P.foot_tolerance && q.norm() > 1e-6 && impl.FootSeenEmpty(pl, foot)) {
         pl.n = -q.normalized();
         pl.c_rel = pl.n.dot(q);
         pl.contact = q;
@@ -1029,8 +1232,7 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
     out.kind = pl.kind;
     out.contact_I = pl.contact + p_I;
     out.distance = pl.Distance();
-    out.support_min_I = pl.box_min + p_I;
-    out.support_max_I = pl.box_max + p_I;
+    impl.SupportBoxOf(pl, p_I, &out.support);
     out.support_points = pl.support_points;
     out.rms = pl.rms;
     out.obstacle = pl.obstacle;

@@ -107,7 +107,10 @@ enum class ClusteringMethod {
 struct PlaneExtractionParams {
   double d_star = 10.0;       // [m] > 0: chi's threshold (eq. (13)); farther planes do nothing
   double range_margin = 1.0;  // [m] >= 0: planes are reported while d <= d_star + range_margin
-  double foot_tolerance = 0.1;  // [m] >= 0: step 8's widening of a planar support box
+  double foot_tolerance = 0.1;  // [m] >= 0: step 8: the foot may lie this far outside the
+                                // support's convex hull in the plane
+  double foot_view_cone_deg = 3.0;  // [deg] in (0, 45]: step 8: the cone around the direction of
+                                    // the foot in which points say whether the sensor saw it
   ClusteringMethod clustering = ClusteringMethod::kVoxelGrid;
   double cluster_cell = 0.4;  // [m] > 0: grid edge; bridges lidar ring gaps (0.35 m at 10 m for 2 deg)
   int min_cluster_points = 3;  // >= 1: smaller components are noise
@@ -163,13 +166,23 @@ enum class SurfaceKind {
 };
 const char* SurfaceKindName(SurfaceKind kind);  // "planar", "curved"
 
+// The box of a plane's fitted points in the plane's own frame: axes_I's columns are the normal and
+// the principal directions of the points' spread in the plane; half the extents along them.
+struct SupportBox {
+  Eigen::Vector3d centre_I = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d axes_I = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();  // [m] >= 0
+  double Distance(const Eigen::Vector3d& x_I) const;  // [m] from x_I to the box (0 inside)
+  // True when the segment from a_I to b_I passes within `margin` of the box.
+  bool SegmentHits(const Eigen::Vector3d& a_I, const Eigen::Vector3d& b_I, double margin) const;
+};
+
 struct ExtractedPlane {
   Plane plane;                 // id = 0: ids are the tracker's (sensing/plane_tracker.h)
   SurfaceKind kind = SurfaceKind::kPlanar;
   Eigen::Vector3d contact_I = Eigen::Vector3d::Zero();  // estimated closest surface point
   double distance = 0.0;       // [m] plane.Distance(p_I) at the extraction
-  Eigen::Vector3d support_min_I = Eigen::Vector3d::Zero();  // bounding box of the fitted points
-  Eigen::Vector3d support_max_I = Eigen::Vector3d::Zero();
+  SupportBox support;          // the fitted points' box in the plane's frame
   int support_points = 0;      // points in the fit (summed over merged patches)
   double rms = 0.0;            // [m] RMS distance of the support to the plane (planar only)
   int obstacle = -1;           // index of the obstacle (component) of its contact

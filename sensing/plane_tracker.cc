@@ -14,10 +14,6 @@ double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-double DistanceToBox(const Eigen::Vector3d& q, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  return (lo - q).cwiseMax(q - hi).cwiseMax(0.0).norm();
-}
-
 // True when the segment from p to q passes through the support box of a measurement (other
 // than `self`) nearer than q: q's surface is hidden, wholly or in part, behind that obstacle.
 bool Shadowed(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
@@ -26,28 +22,13 @@ bool Shadowed(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
   constexpr double kBehind = 0.3;   // [m] the occluder must be this much nearer
   const Eigen::Vector3d d = q - p;
   const double len = d.norm();
-  if (len < 1e-9) return false;
+  if (len <= kBehind) return false;
+  const Eigen::Vector3d end = p + d * ((len - kBehind) / len);
   for (int j = 0; j < static_cast<int>(measurements.size()); ++j) {
     if (j == self) continue;
     const ExtractedPlane& m = measurements[j];
     if (m.kind != SurfaceKind::kCurved) continue;  // a wall behind the vehicle's target is the target's background
-    const Eigen::Vector3d lo = m.support_min_I - Eigen::Vector3d::Constant(kMargin);
-    const Eigen::Vector3d hi = m.support_max_I + Eigen::Vector3d::Constant(kMargin);
-    double t0 = 0.0, t1 = (len - kBehind) / len;
-    if (t1 <= 0.0) continue;
-    bool hit = true;
-    for (int k = 0; k < 3 && hit; ++k) {
-      if (std::abs(d[k]) < 1e-12) {
-        if (p[k] < lo[k] || p[k] > hi[k]) hit = false;
-        continue;
-      }
-      double a = (lo[k] - p[k]) / d[k], b = (hi[k] - p[k]) / d[k];
-      if (a > b) std::swap(a, b);
-      t0 = std::max(t0, a);
-      t1 = std::min(t1, b);
-      if (t0 > t1) hit = false;
-    }
-    if (hit) return true;
+    if (m.support.SegmentHits(p, end, kMargin)) return true;
   }
   return false;
 }
@@ -93,7 +74,7 @@ PlaneTrackerOutput PlaneTracker::Update(const PlaneTrackerState& state,
       if (angle > gate_angle) continue;
       const double offset = std::abs(track.plane.Distance(meas.contact_I));
       if (offset > params_.gate_offset) continue;
-      const double distance = DistanceToBox(meas.contact_I, track.support_min_I, track.support_max_I);
+      const double distance = track.support.Distance(meas.contact_I);
       if (distance > params_.gate_distance) continue;
       pairs.push_back({angle / gate_angle + offset / params_.gate_offset +
                            distance / params_.gate_distance,
@@ -132,8 +113,7 @@ PlaneTrackerOutput PlaneTracker::Update(const PlaneTrackerState& state,
       track.plane.c = p_I.dot(n) - meas.distance;  // keeps the measured d at p_I
       track.kind = meas.kind;  // a thick trunk far away may read planar, then curved
       track.contact_I = meas.contact_I;
-      track.support_min_I = meas.support_min_I;
-      track.support_max_I = meas.support_max_I;
+      track.support = meas.support;
       ++track.hits;
       track.missed = 0;
       ++out.matched;
@@ -153,8 +133,7 @@ PlaneTrackerOutput PlaneTracker::Update(const PlaneTrackerState& state,
     track.plane.id = out.state.next_id++;
     track.kind = meas.kind;
     track.contact_I = meas.contact_I;
-    track.support_min_I = meas.support_min_I;
-    track.support_max_I = meas.support_max_I;
+    track.support = meas.support;
     track.hits = 1;
     out.new_ids.push_back(track.plane.id);
     out.state.tracks.push_back(track);

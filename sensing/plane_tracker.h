@@ -6,8 +6,9 @@
 // Association, per update: every (track, measurement) pair within all three gates
 //   - angle between the normals            <= gate_angle_deg
 //   - offset of the measured contact from the track's plane |<q, n_track> - c_track| <= gate_offset
-//   - distance from the measured contact to the track's support box (the bounding box of the
-//     points last fitted: a wall's foot slides along the wall, inside it) <= gate_distance
+//   - distance from the measured contact to the track's support box (the box of the points last
+//     fitted, in the plane's own frame: a wall's foot slides along the wall, inside it)
+//     <= gate_distance
 // is scored by the sum of the three ratios to their gates; pairs are taken best first (greedy),
 // each track and measurement once. Kinds need not agree (a thick trunk far away may read
 // planar in one scan and curved in the next). A matched track
@@ -47,8 +48,7 @@ struct PlaneTrack {
   Plane plane;                    // id = the track's id (>= 1)
   SurfaceKind kind = SurfaceKind::kPlanar;
   Eigen::Vector3d contact_I = Eigen::Vector3d::Zero();
-  Eigen::Vector3d support_min_I = Eigen::Vector3d::Zero();
-  Eigen::Vector3d support_max_I = Eigen::Vector3d::Zero();
+  SupportBox support;             // of the points last fitted (plane_extraction.h)
   int hits = 0;    // updates matched
   int missed = 0;  // consecutive updates unmatched
   int occluded = 0;  // consecutive updates coasting behind a nearer obstacle (curved tracks)

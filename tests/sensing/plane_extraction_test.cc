@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -530,6 +533,263 @@ TEST(PlaneExtraction, EmptyAndDegenerateInputGiveNoPlaneOrAFinitePlane) {
   EXPECT_LT(AngleDeg(line.planes[0].plane.n_I, -Vector3d::UnitX()), 3.0);
   EXPECT_NEAR(line.planes[0].distance, 3.05, 0.1);
   EXPECT_THROW(extractor.Extract(wire, Vector3d(NAN, 0, 0)), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenes of convex solids (oriented boxes, spheres) for terrain and building features, at every
+// yaw (15 deg steps), compared with the analytic truth of each solid: its closest point q to the
+// vehicle, the distance |p - q| and the normal (p - q)/|p - q| (the tangent plane at the closest
+// point of a convex solid, the safe plane of plane_extraction.h).
+
+struct Sphere : Shape {
+  Vector3d center = Vector3d::Zero();
+  double radius = 1.0;
+  double Ray(const Vector3d& o, const Vector3d& d) const override {
+    const Vector3d w = o - center;
+    const double b = w.dot(d), c = w.squaredNorm() - radius * radius, disc = b * b - c;
+    if (disc < 0.0) return kInf;
+    for (double t : {-b - std::sqrt(disc), -b + std::sqrt(disc)}) {
+      if (t > 0.0) return t;
+    }
+    return kInf;
+  }
+  Vector3d Closest(const Vector3d& p) const {
+    const Vector3d w = p - center;
+    return w.norm() <= radius ? p : Vector3d(center + radius * w.normalized());
+  }
+};
+
+struct Solid {
+  std::unique_ptr<Box> box;
+  std::unique_ptr<Sphere> sphere;
+  const Shape* shape() const { return box ? static_cast<const Shape*>(box.get()) : sphere.get(); }
+  Vector3d Closest(const Vector3d& p) const { return box ? box->Closest(p) : sphere->Closest(p); }
+};
+
+struct SolidScene {
+  std::vector<Solid> solids;
+  // True for a closest point on the rim of an opening (a window's or a door's reveal edge):
+  // represented, by design, by the wall's plane across the opening (plane_extraction.h), so only
+  // checked to be covered: some plane no farther than it (plus the allowance).
+  std::function<bool(const Vector3d&)> on_rim;
+  void AddBox(const Eigen::Isometry3d& T_IB, const Vector3d& half) {
+    Solid s;
+    s.box = std::make_unique<Box>();
+    s.box->T_IB = T_IB;
+    s.box->half = half;
+    solids.push_back(std::move(s));
+  }
+  void AddSphere(const Vector3d& c, double r) {
+    Solid s;
+    s.sphere = std::make_unique<Sphere>();
+    s.sphere->center = c;
+    s.sphere->radius = r;
+    solids.push_back(std::move(s));
+  }
+  std::vector<const Shape*> Shapes() const {
+    std::vector<const Shape*> out;
+    for (const Solid& s : solids) out.push_back(s.shape());
+    return out;
+  }
+  double Ray(const Vector3d& o, const Vector3d& d) const {
+    double t = kInf;
+    for (const Solid& s : solids) t = std::min(t, s.shape()->Ray(o, d));
+    return t;
+  }
+  double Clearance(const Vector3d& x) const {
+    double d = kInf;
+    for (const Solid& s : solids) d = std::min(d, (s.Closest(x) - x).norm());
+    return d;
+  }
+};
+
+// A box whose frame is T (a rotation about z by yaw, then `local`), half extents `half`.
+Eigen::Isometry3d Yawed(double yaw, const Eigen::Isometry3d& local) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.rotate(Eigen::AngleAxisd(yaw, Vector3d::UnitZ()));
+  return T * local;
+}
+Eigen::Isometry3d At(const Vector3d& t, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translate(t);
+  T.rotate(R);
+  return T;
+}
+
+// Errors over the solids of many poses, within d_eval of the vehicle.
+struct SceneErrors {
+  double d_eval = 5.0;
+  std::vector<double> normal_deg, distance_ratio;
+  int compared = 0, missing = 0, hidden = 0, rims = 0, rims_uncovered = 0;
+  int planes = 0, too_near = 0;  // reported planes; those nearer than their solid by > allowance
+  double worst_too_near = 0.0;   // [m] the largest (d_true - allowance) - d_plane
+};
+
+double Allowance(double d) { return std::max(0.1, 0.02 * d); }
+
+// Compares the planes of one pose with the scene's solids:
+//  - every solid within d_eval whose closest point q is a closest point of the whole scene (from
+//    0.1 m above it toward p nothing is nearer) and visible from p (a ray toward it reaches it):
+//    the plane whose contact is nearest to q (within 0.5 m), its normal against (p - q)/|p - q|
+//    and its distance against |p - q|; none: missing. Rims (on_rim) are only checked for cover.
+//  - every reported plane within d_eval + allowance: its distance is never less than the true
+//    distance of the solid nearest to its contact by more than the allowance (no plane in free
+//    space nearer than the obstacle it was fitted on: the 3850 m/s incident).
+void CompareScene(const SolidScene& scene, const Vector3d& p, const PlaneExtractionResult& result,
+                  SceneErrors* e, const char* name, bool dump) {
+  bool bad = false;
+  for (const Solid& s : scene.solids) {
+    const Vector3d q = s.Closest(p);
+    const double d = (p - q).norm();
+    if (d > e->d_eval || d < 0.3) continue;
+    const Vector3d n = (p - q) / d;
+    if (scene.Clearance(q + 0.1 * n) < 0.1 - 1e-6) continue;  // buried in another solid
+    if (scene.Ray(p, -n) < d - 0.05) {
+      ++e->hidden;
+      continue;
+    }
+    if (scene.on_rim && scene.on_rim(q)) {
+      ++e->rims;
+      bool covered = false;
+      for (const ExtractedPlane& pl : result.planes) {
+        covered = covered || (pl.distance <= d + Allowance(d) && pl.plane.Distance(q) <= Allowance(d));
+      }
+      if (!covered) ++e->rims_uncovered;
+      continue;
+    }
+    ++e->compared;
+    const ExtractedPlane* best = nullptr;
+    for (const ExtractedPlane& pl : result.planes) {
+      const double gap = (pl.contact_I - q).norm();
+      if (gap < 0.5 && (best == nullptr || gap < (best->contact_I - q).norm())) best = &pl;
+    }
+    if (best == nullptr) {
+      ++e->missing;
+      bad = true;
+      if (dump) std::printf("  [%s] MISSING q (%.2f %.2f %.2f) n (%.3f %.3f %.3f) d %.2f\n", name, q.x(), q.y(),
+                            q.z(), n.x(), n.y(), n.z(), d);
+      continue;
+    }
+    e->normal_deg.push_back(AngleDeg(best->plane.n_I, n));
+    e->distance_ratio.push_back(std::abs(best->distance - d) / Allowance(d));
+    if (e->normal_deg.back() > 5.0 || e->distance_ratio.back() > 1.0) {
+      bad = true;
+      if (dump) std::printf("  [%s] BAD q (%.2f %.2f %.2f) n (%.3f %.3f %.3f) d %.2f: err %.1f deg, d %.3f\n", name,
+                            q.x(), q.y(), q.z(), n.x(), n.y(), n.z(), d, e->normal_deg.back(), best->distance);
+    }
+  }
+  for (const ExtractedPlane& pl : result.planes) {
+    if (pl.distance > e->d_eval + Allowance(e->d_eval)) continue;
+    ++e->planes;
+    double d_true = kInf, gap = kInf;
+    for (const Solid& s : scene.solids) {
+      const double g = (s.Closest(pl.contact_I) - pl.contact_I).norm();
+      if (g < gap) {
+        gap = g;
+        d_true = (s.Closest(p) - p).norm();
+      }
+    }
+    const double short_by = d_true - Allowance(d_true) - pl.distance;
+    if (short_by > 0.0) {
+      ++e->too_near;
+      e->worst_too_near = std::max(e->worst_too_near, short_by);
+      bad = true;
+      if (dump) std::printf("  [%s] TOO NEAR %s n (%.4f %.4f %.4f) d %.3f, truth %.3f\n", name, SurfaceKindName(pl.kind),
+                            pl.plane.n_I.x(), pl.plane.n_I.y(), pl.plane.n_I.z(), pl.distance, d_true);
+    }
+  }
+  if (bad && dump) {
+    std::printf("  [%s] at p (%.2f %.2f %.2f):\n", name, p.x(), p.y(), p.z());
+    for (const ExtractedPlane& pl : result.planes) {
+      std::printf("    %s n (%.3f %.3f %.3f) d %.3f contact (%.2f %.2f %.2f) support %d patches %d\n",
+                  SurfaceKindName(pl.kind), pl.plane.n_I.x(), pl.plane.n_I.y(), pl.plane.n_I.z(), pl.distance,
+                  pl.contact_I.x(), pl.contact_I.y(), pl.contact_I.z(), pl.support_points, pl.patches);
+    }
+  }
+}
+
+void ReportScene(const char* name, const SceneErrors& e) {
+  std::printf("[%s] within %.1f m: %d compared (%d without a plane, %d hidden), rims %d (%d uncovered); normal "
+              "p50 %.2f p95 %.2f max %.2f deg; distance error/allowed p95 %.2f; planes %d, %d too near "
+              "(worst by %.3f m beyond the allowance)\n",
+              name, e.d_eval, e.compared, e.missing, e.hidden, e.rims, e.rims_uncovered,
+              Percentile(e.normal_deg, 0.5), Percentile(e.normal_deg, 0.95), Percentile(e.normal_deg, 1.0),
+              Percentile(e.distance_ratio, 0.95), e.planes, e.too_near, e.worst_too_near);
+}
+
+// The targets within d_eval: p95 normal <= 5 deg, p95 distance error <= the allowance,
+// >= 95% of the compared solids with a plane, no plane nearer than its solid beyond the allowance.
+void ExpectScene(const SceneErrors& e) {
+  ASSERT_GT(e.compared, 0);
+  EXPECT_LE(Percentile(e.normal_deg, 0.95), 5.0);
+  EXPECT_LE(Percentile(e.distance_ratio, 0.95), 1.0);
+  EXPECT_LE(e.missing, e.compared / 20);
+  EXPECT_LE(e.rims_uncovered, e.rims / 20);
+  EXPECT_EQ(e.too_near, 0);
+}
+
+// Runs `poses` samples per yaw (0, 15, ..., 345 deg) of a scene built by make(yaw) with the
+// vehicle at pose(yaw, rng); both d_eval = 2.5 m (the missions' d*) and 5 m are evaluated.
+template <typename Make, typename Pose>
+std::pair<SceneErrors, SceneErrors> RunScene(const char* name, Make make, Pose pose, int poses_per_yaw,
+                                            std::uint64_t seed, const PlaneExtractionParams& params = {},
+                                            const Lidar& lidar = {}) {
+  std::mt19937_64 rng(seed);
+  PlaneExtractor extractor(params);
+  SceneErrors near, far;
+  near.d_eval = 2.5;
+  far.d_eval = 5.0;
+  const bool dump = std::getenv("HOVERGUARD_PLANE_DUMP") != nullptr;
+  for (int k = 0; k < 24; ++k) {
+    const double yaw = 15.0 * k * kDeg;
+    const SolidScene scene = make(yaw);
+    for (int j = 0; j < poses_per_yaw; ++j) {
+      Vector3d p;
+      do {
+        p = pose(yaw, rng);
+      } while (scene.Clearance(p) < 0.5);
+      const auto result = extractor.Extract(VoxelCentres(Scan(RandomPose(p, rng), scene.Shapes(), rng, lidar)), p);
+      CompareScene(scene, p, result, &near, name, false);
+      CompareScene(scene, p, result, &far, name, dump);
+    }
+  }
+  ReportScene(name, near);
+  ReportScene(name, far);
+  return {std::move(near), std::move(far)};
+}
+
+Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitZ()).toRotationMatrix(); }
+Eigen::Matrix3d Ry(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitY()).toRotationMatrix(); }
+Eigen::Matrix3d Rx(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitX()).toRotationMatrix(); }
+
+// Ground rising toward +x (local) at `slope`: a 100 m x 100 m x 2 m slab through the origin,
+// its top face the plane z = -x tan(slope) (NED: up is -z).
+SolidScene TiltedGround(double yaw, double slope) {
+  SolidScene s;
+  const Eigen::Matrix3d R = Ry(slope);  // rotates the slab's top (-z face) toward +x
+  s.AddBox(Yawed(yaw, At(R * Vector3d(0, 0, 1.0), R)), Vector3d(50, 50, 1.0));
+  return s;
+}
+
+// The vehicle at a perpendicular height of 1-4.5 m over the slope, within 4 m of the origin.
+Vector3d OverSlope(double yaw, double slope, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> along(-4, 4), height(1.0, 4.5);
+  const Eigen::Matrix3d R = Rz(yaw) * Ry(slope);
+  return R * Vector3d(along(rng), along(rng), -height(rng));
+}
+
+TEST(PlaneExtractionScenes, TiltedGroundAtEveryYawGivesTheSlopesPlane) {
+  for (const double slope_deg : {10.0, 30.0, 35.0, 40.0}) {
+    const double slope = slope_deg * kDeg;
+    char name[64];
+    std::snprintf(name, sizeof name, "ground tilted %.0f deg", slope_deg);
+    SCOPED_TRACE(name);
+    const auto [near, far] = RunScene(
+        name, [&](double yaw) { return TiltedGround(yaw, slope); },
+        [&](double yaw, std::mt19937_64& rng) { return OverSlope(yaw, slope, rng); }, 4, 31);
+    ExpectScene(near);
+    ExpectScene(far);
+  }
 }
 
 TEST(PlaneExtraction, BadParametersAreRefusedWithFieldAndValue) {

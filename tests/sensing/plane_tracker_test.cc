@@ -34,8 +34,8 @@ ExtractedPlane Measured(const Vector3d& n, const Vector3d& contact, const Vector
   m.kind = kind;
   m.contact_I = contact;
   m.distance = m.plane.Distance(p);
-  m.support_min_I = contact - Vector3d::Constant(0.3);
-  m.support_max_I = contact + Vector3d::Constant(0.3);
+  m.support.centre_I = contact;
+  m.support.half = Vector3d::Constant(0.3);
   return m;
 }
 
