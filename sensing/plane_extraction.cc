@@ -1009,6 +1009,73 @@ struct PlaneExtractor::Impl {
     return se >= sin_elevation_lo && se <= sin_elevation_hi;
   }
 
+  // Step 8, a foot the sensor never looked at: the support's quadric height over its plane,
+  // h(s, t) = a + b s + c t + (K11 s^2 + 2 K12 s t + K22 t^2) / 2, is extended to its point
+  // closest to the vehicle (a hillside or a dome seen only at the lidar's lowest beams curves
+  // away from the fitted plane, which extended would come nearer than the surface), and the plane
+  // becomes the quadric's tangent plane there. On a flat patch the quadric is the plane. Skipped
+  // when the support is narrower than edge_min_face_width in either direction (its curvature
+  // across is not known) or the closest point does not converge within that reach.
+  void ExtrapolateCurved(LocalPlane* plane) {
+    const std::vector<int>& pts = plane->support;
+    if (static_cast<int>(pts.size()) < 4 * params.min_planar_points) return;
+    Eigen::Vector3d u, v;
+    PlaneBasis(plane->n, &u, &v);
+    const Eigen::Vector3d n = plane->n, o = plane->c_rel * n;  // o: the foot, on the plane
+    // The support's spread in the plane, to refuse a strip.
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (int i : pts) mean += Eigen::Vector2d((Point(i) - o).dot(u), (Point(i) - o).dot(v));
+    mean /= static_cast<double>(pts.size());
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    Eigen::Matrix<double, 6, 6> AtA = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> Atb = Eigen::Matrix<double, 6, 1>::Zero();
+    double reach = 0.0;
+    for (int i : pts) {
+      const Eigen::Vector3d x = Point(i) - o;
+      const Eigen::Vector2d w(x.dot(u) - mean.x(), x.dot(v) - mean.y());
+      cov += w * w.transpose();
+      reach = std::max(reach, w.norm());
+      Eigen::Matrix<double, 6, 1> row;
+      row << 1.0, w.x(), w.y(), 0.5 * w.x() * w.x(), w.x() * w.y(), 0.5 * w.y() * w.y();
+      AtA.selfadjointView<Eigen::Lower>().rankUpdate(row);
+      Atb += row * x.dot(n);
+    }
+    cov /= static_cast<double>(pts.size());
+    const double narrow = 2.0 * std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvalues()[0]));
+    if (!(narrow >= params.edge_min_face_width)) return;
+    AtA = AtA.selfadjointView<Eigen::Lower>();
+    AtA.diagonal().array() += 1e-9;
+    const Eigen::Matrix<double, 6, 1> k = AtA.ldlt().solve(Atb);
+    const auto surface = [&](const Eigen::Vector2d& w, Eigen::Vector3d* x, Eigen::Vector3d* normal) {
+      const double h = k[0] + k[1] * w.x() + k[2] * w.y() + 0.5 * k[3] * w.x() * w.x() + k[4] * w.x() * w.y() +
+                       0.5 * k[5] * w.y() * w.y();
+      const double hs = k[1] + k[3] * w.x() + k[4] * w.y(), ht = k[2] + k[4] * w.x() + k[5] * w.y();
+      *x = o + (mean.x() + w.x()) * u + (mean.y() + w.y()) * v + h * n;
+      *normal = (n - hs * u - ht * v).normalized();
+    };
+    // The closest point to the vehicle (the origin): project it onto the tangent plane at the
+    // current point, repeatedly, starting at the foot.
+    Eigen::Vector2d w = -mean;
+    Eigen::Vector3d x, normal;
+    bool converged = false;
+    for (int it = 0; it < 20 && !converged; ++it) {
+      surface(w, &x, &normal);
+      const Eigen::Vector3d foot = normal.dot(x) * normal;  // the origin's foot on the tangent plane
+      const Eigen::Vector2d next((foot - o).dot(u) - mean.x(), (foot - o).dot(v) - mean.y());
+      converged = (next - w).norm() < 1e-4;
+      w = next;
+      if (!(w.norm() <= 3.0 * reach)) return;
+    }
+    if (!converged) return;
+    surface(w, &x, &normal);
+    if (normal.dot(x) > 0.0) normal = -normal;  // toward the vehicle
+    const double d = -normal.dot(x);
+    if (!(d > 0.0)) return;
+    plane->n = normal;
+    plane->c_rel = -d;
+    plane->contact = x;
+  }
+
   // The support box of a plane: its fitted points' extent along n and along the principal axes
   // of their spread in the plane (never the world's axes).
   void SupportBoxOf(const LocalPlane& plane, const Eigen::Vector3d& p_I, SupportBox* box) const {
@@ -1218,10 +1285,14 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
       const Eigen::Vector2d f2(foot.dot(u), foot.dot(v));
       const Eigen::Vector2d q2 = ClosestOnPolygon(impl.hull_a, f2, &inside);
       const Eigen::Vector3d q = foot + (q2 - f2).x() * u + (q2 - f2).y() * v;
-      if ((q2 - f2).norm() > P.foot_tolerance && q.norm() > 1e-6 && impl.FootSeenEmpty(pl, foot)) {
-        pl.n = -q.normalized();
-        pl.c_rel = pl.n.dot(q);
-        pl.contact = q;
+      if ((q2 - f2).norm() > P.foot_tolerance && q.norm() > 1e-6) {
+        if (impl.FootSeenEmpty(pl, foot)) {
+          pl.n = -q.normalized();
+          pl.c_rel = pl.n.dot(q);
+          pl.contact = q;
+        } else {
+          impl.ExtrapolateCurved(&pl);
+        }
       }
     }
     if (!(pl.Distance() <= d_report)) continue;
