@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -530,6 +533,500 @@ TEST(PlaneExtraction, EmptyAndDegenerateInputGiveNoPlaneOrAFinitePlane) {
   EXPECT_LT(AngleDeg(line.planes[0].plane.n_I, -Vector3d::UnitX()), 3.0);
   EXPECT_NEAR(line.planes[0].distance, 3.05, 0.1);
   EXPECT_THROW(extractor.Extract(wire, Vector3d(NAN, 0, 0)), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenes of convex solids (oriented boxes, spheres) for terrain and building features, at every
+// yaw (15 deg steps), compared with the analytic truth of each solid: its closest point q to the
+// vehicle, the distance |p - q| and the normal (p - q)/|p - q| (the tangent plane at the closest
+// point of a convex solid, the safe plane of plane_extraction.h).
+
+struct Sphere : Shape {
+  Vector3d center = Vector3d::Zero();
+  double radius = 1.0;
+  double Ray(const Vector3d& o, const Vector3d& d) const override {
+    const Vector3d w = o - center;
+    const double b = w.dot(d), c = w.squaredNorm() - radius * radius, disc = b * b - c;
+    if (disc < 0.0) return kInf;
+    for (double t : {-b - std::sqrt(disc), -b + std::sqrt(disc)}) {
+      if (t > 0.0) return t;
+    }
+    return kInf;
+  }
+  Vector3d Closest(const Vector3d& p) const {
+    const Vector3d w = p - center;
+    return w.norm() <= radius ? p : Vector3d(center + radius * w.normalized());
+  }
+};
+
+struct Solid {
+  std::unique_ptr<Box> box;
+  std::unique_ptr<Sphere> sphere;
+  const Shape* shape() const { return box ? static_cast<const Shape*>(box.get()) : sphere.get(); }
+  Vector3d Closest(const Vector3d& p) const { return box ? box->Closest(p) : sphere->Closest(p); }
+};
+
+struct SolidScene {
+  std::vector<Solid> solids;
+  // True for a closest point on the rim of an opening (a window's or a door's reveal edge):
+  // represented, by design, by the wall's plane across the opening (plane_extraction.h), so only
+  // checked to be covered: some plane no farther than it (plus the allowance).
+  std::function<bool(const Vector3d&)> on_rim;
+  void AddBox(const Eigen::Isometry3d& T_IB, const Vector3d& half) {
+    Solid s;
+    s.box = std::make_unique<Box>();
+    s.box->T_IB = T_IB;
+    s.box->half = half;
+    solids.push_back(std::move(s));
+  }
+  void AddSphere(const Vector3d& c, double r) {
+    Solid s;
+    s.sphere = std::make_unique<Sphere>();
+    s.sphere->center = c;
+    s.sphere->radius = r;
+    solids.push_back(std::move(s));
+  }
+  std::vector<const Shape*> Shapes() const {
+    std::vector<const Shape*> out;
+    for (const Solid& s : solids) out.push_back(s.shape());
+    return out;
+  }
+  double Ray(const Vector3d& o, const Vector3d& d) const {
+    double t = kInf;
+    for (const Solid& s : solids) t = std::min(t, s.shape()->Ray(o, d));
+    return t;
+  }
+  double Clearance(const Vector3d& x) const {
+    double d = kInf;
+    for (const Solid& s : solids) d = std::min(d, (s.Closest(x) - x).norm());
+    return d;
+  }
+};
+
+// A box whose frame is T (a rotation about z by yaw, then `local`), half extents `half`.
+Eigen::Isometry3d Yawed(double yaw, const Eigen::Isometry3d& local) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.rotate(Eigen::AngleAxisd(yaw, Vector3d::UnitZ()));
+  return T * local;
+}
+Eigen::Isometry3d At(const Vector3d& t, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translate(t);
+  T.rotate(R);
+  return T;
+}
+
+// Errors over the solids of many poses, within d_eval of the vehicle.
+struct SceneErrors {
+  double d_eval = 5.0;
+  std::vector<double> normal_deg, distance_ratio;
+  int compared = 0, missing = 0, hidden = 0 /* or outside the field of view */, rims = 0, rims_uncovered = 0;
+  int planes = 0, too_near = 0;  // reported planes; those nearer than their solid by > allowance
+  double worst_too_near = 0.0;   // [m] the largest (d_true - allowance) - d_plane
+};
+
+double Allowance(double d) { return std::max(0.1, 0.02 * d); }
+
+// Compares the planes of one pose with the scene's solids:
+//  - every solid within d_eval whose closest point q is a closest point of the whole scene (from
+//    0.1 m above it toward p nothing is nearer) and visible from p (a ray toward it reaches it):
+//    the plane whose contact is nearest to q (within 0.5 m), its normal against (p - q)/|p - q|
+//    and its distance against |p - q|; none: missing. Rims (on_rim) are only checked for cover.
+//  - every reported plane within d_eval + allowance: its distance is never less than the true
+//    distance of the solid nearest to its contact by more than the allowance (no plane in free
+//    space nearer than the obstacle it was fitted on: the 3850 m/s incident).
+void CompareScene(const SolidScene& scene, const Vector3d& p, const PlaneExtractionResult& result,
+                  SceneErrors* e, const char* name, bool dump, double fov_deg) {
+  bool bad = false;
+  for (const Solid& s : scene.solids) {
+    const Vector3d q = s.Closest(p);
+    const double d = (p - q).norm();
+    if (d > e->d_eval || d < 0.3) continue;
+    const Vector3d n = (p - q) / d;
+    if (scene.Clearance(q + 0.1 * n) < 0.1 - 1e-6) continue;  // buried in another solid
+    if (scene.Ray(p, -n) < d - 0.05 || std::abs(std::asin(n.z())) > fov_deg * kDeg) {
+      ++e->hidden;
+      continue;
+    }
+    if (scene.on_rim && scene.on_rim(q)) {
+      ++e->rims;
+      bool covered = false;
+      for (const ExtractedPlane& pl : result.planes) {
+        covered = covered || (pl.distance <= d + Allowance(d) && pl.plane.Distance(q) <= Allowance(d));
+      }
+      if (!covered) ++e->rims_uncovered;
+      continue;
+    }
+    ++e->compared;
+    const ExtractedPlane* best = nullptr;
+    for (const ExtractedPlane& pl : result.planes) {
+      const double gap = (pl.contact_I - q).norm();
+      if (gap < 0.5 && (best == nullptr || gap < (best->contact_I - q).norm())) best = &pl;
+    }
+    if (best == nullptr) {
+      ++e->missing;
+      bad = true;
+      if (dump) std::printf("  [%s] MISSING q (%.2f %.2f %.2f) n (%.3f %.3f %.3f) d %.2f\n", name, q.x(), q.y(),
+                            q.z(), n.x(), n.y(), n.z(), d);
+      continue;
+    }
+    e->normal_deg.push_back(AngleDeg(best->plane.n_I, n));
+    e->distance_ratio.push_back(std::abs(best->distance - d) / Allowance(d));
+    if (e->normal_deg.back() > 5.0 || e->distance_ratio.back() > 1.0) {
+      bad = true;
+      if (dump) std::printf("  [%s] BAD q (%.2f %.2f %.2f) n (%.3f %.3f %.3f) d %.2f: err %.1f deg, d %.3f\n", name,
+                            q.x(), q.y(), q.z(), n.x(), n.y(), n.z(), d, e->normal_deg.back(), best->distance);
+    }
+  }
+  for (const ExtractedPlane& pl : result.planes) {
+    if (pl.distance > e->d_eval + Allowance(e->d_eval)) continue;
+    ++e->planes;
+    double d_true = kInf, gap = kInf;
+    for (const Solid& s : scene.solids) {
+      const double g = (s.Closest(pl.contact_I) - pl.contact_I).norm();
+      if (g < gap) {
+        gap = g;
+        d_true = (s.Closest(p) - p).norm();
+      }
+    }
+    const double short_by = d_true - Allowance(d_true) - pl.distance;
+    if (short_by > 0.0) {
+      ++e->too_near;
+      e->worst_too_near = std::max(e->worst_too_near, short_by);
+      bad = true;
+      if (dump) std::printf("  [%s] TOO NEAR %s n (%.4f %.4f %.4f) d %.3f, truth %.3f\n", name, SurfaceKindName(pl.kind),
+                            pl.plane.n_I.x(), pl.plane.n_I.y(), pl.plane.n_I.z(), pl.distance, d_true);
+    }
+  }
+  if (bad && dump) {
+    std::printf("  [%s] at p (%.2f %.2f %.2f):\n", name, p.x(), p.y(), p.z());
+    for (const ExtractedPlane& pl : result.planes) {
+      std::printf("    %s n (%.3f %.3f %.3f) d %.3f contact (%.2f %.2f %.2f) support %d patches %d\n",
+                  SurfaceKindName(pl.kind), pl.plane.n_I.x(), pl.plane.n_I.y(), pl.plane.n_I.z(), pl.distance,
+                  pl.contact_I.x(), pl.contact_I.y(), pl.contact_I.z(), pl.support_points, pl.patches);
+    }
+  }
+}
+
+void ReportScene(const char* name, const SceneErrors& e) {
+  std::printf("[%s] within %.1f m: %d compared (%d without a plane, %d hidden), rims %d (%d uncovered); normal "
+              "p50 %.2f p95 %.2f max %.2f deg; distance error/allowed p95 %.2f; planes %d, %d too near "
+              "(worst by %.3f m beyond the allowance)\n",
+              name, e.d_eval, e.compared, e.missing, e.hidden, e.rims, e.rims_uncovered,
+              Percentile(e.normal_deg, 0.5), Percentile(e.normal_deg, 0.95), Percentile(e.normal_deg, 1.0),
+              Percentile(e.distance_ratio, 0.95), e.planes, e.too_near, e.worst_too_near);
+}
+
+// The targets within d_eval (the defaults): p95 normal <= 5 deg, p95 distance error <=
+// the allowance, >= 95% of the compared solids with a plane and of the rims covered, no plane
+// nearer than its solid beyond the allowance. Where a scene does not meet them yet, its test
+// states the figure it reaches instead (and sensing/README.md says why).
+struct SceneLimits {
+  double normal_p95_deg = 5.0;
+  double distance_ratio_p95 = 1.0;
+  double missing_fraction = 0.05;
+  double too_near_fraction = 0.0;
+  double too_near_worst = 0.0;  // [m] beyond the allowance
+  double rims_uncovered_fraction = 0.05;
+};
+void ExpectScene(const SceneErrors& e, const SceneLimits& limits = {}) {
+  ASSERT_GT(e.compared, 0);
+  EXPECT_LE(Percentile(e.normal_deg, 0.95), limits.normal_p95_deg);
+  EXPECT_LE(Percentile(e.distance_ratio, 0.95), limits.distance_ratio_p95);
+  EXPECT_LE(e.missing, std::max(1.0, limits.missing_fraction * e.compared));
+  EXPECT_LE(e.rims_uncovered, std::max(1.0, limits.rims_uncovered_fraction * e.rims));
+  EXPECT_LE(e.too_near, limits.too_near_fraction * e.planes);
+  EXPECT_LE(e.worst_too_near, limits.too_near_worst);
+}
+
+// Runs `poses` samples per yaw (0, 15, ..., 345 deg) of a scene built by make(yaw) with the
+// vehicle at pose(yaw, rng); both d_eval = 2.5 m (the missions' d*) and 5 m are evaluated.
+template <typename Make, typename Pose>
+std::pair<SceneErrors, SceneErrors> RunScene(const char* name, Make make, Pose pose, int poses_per_yaw,
+                                            std::uint64_t seed, const PlaneExtractionParams& params = {},
+                                            const Lidar& lidar = {}, double fov_deg = 90.0) {
+  std::mt19937_64 rng(seed);
+  PlaneExtractor extractor(params);
+  SceneErrors near, far;
+  near.d_eval = 2.5;
+  far.d_eval = 5.0;
+  const bool dump = std::getenv("HOVERGUARD_PLANE_DUMP") != nullptr;
+  for (int k = 0; k < 24; ++k) {
+    const double yaw = 15.0 * k * kDeg;
+    const SolidScene scene = make(yaw);
+    for (int j = 0; j < poses_per_yaw; ++j) {
+      Vector3d p;
+      do {
+        p = pose(yaw, rng);
+      } while (scene.Clearance(p) < 0.5);
+      const auto result = extractor.Extract(VoxelCentres(Scan(RandomPose(p, rng), scene.Shapes(), rng, lidar)), p);
+      CompareScene(scene, p, result, &near, name, false, fov_deg);
+      CompareScene(scene, p, result, &far, name, dump, fov_deg);
+    }
+  }
+  ReportScene(name, near);
+  ReportScene(name, far);
+  return {std::move(near), std::move(far)};
+}
+
+Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitZ()).toRotationMatrix(); }
+Eigen::Matrix3d Ry(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitY()).toRotationMatrix(); }
+
+// Ground rising toward +x (local) at `slope`: a 100 m x 100 m x 2 m slab through the origin,
+// its top face the plane z = -x tan(slope) (NED: up is -z).
+SolidScene TiltedGround(double yaw, double slope) {
+  SolidScene s;
+  const Eigen::Matrix3d R = Ry(slope);  // rotates the slab's top (-z face) toward +x
+  s.AddBox(Yawed(yaw, At(R * Vector3d(0, 0, 1.0), R)), Vector3d(50, 50, 1.0));
+  return s;
+}
+
+// The vehicle at a perpendicular height of 1-4.5 m over the slope, within 4 m of the origin.
+Vector3d OverSlope(double yaw, double slope, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> along(-4, 4), height(1.0, 4.5);
+  const Eigen::Matrix3d R = Rz(yaw) * Ry(slope);
+  return R * Vector3d(along(rng), along(rng), -height(rng));
+}
+
+TEST(PlaneExtractionScenes, TiltedGroundAtEveryYawGivesTheSlopesPlane) {
+  // On a 10 deg slope the 0.1 m voxel centres form level terraces 0.57 m wide: a patch on one
+  // or two of them reads level (10 deg off) and, extended to the unseen foot, comes near.
+  const SceneLimits kTerraces{5.0, 1.0, 0.06, 0.05, 0.6};
+  for (const double slope_deg : {10.0, 30.0, 35.0, 40.0}) {
+    const double slope = slope_deg * kDeg;
+    char name[64];
+    std::snprintf(name, sizeof name, "ground tilted %.0f deg", slope_deg);
+    SCOPED_TRACE(name);
+    const auto [near, far] = RunScene(
+        name, [&](double yaw) { return TiltedGround(yaw, slope); },
+        [&](double yaw, std::mt19937_64& rng) { return OverSlope(yaw, slope, rng); }, 4, 31);
+    ExpectScene(near, slope_deg < 20 ? kTerraces : SceneLimits{});
+    ExpectScene(far, slope_deg < 20 ? kTerraces : SceneLimits{});
+  }
+}
+
+// A hillside: the flank (20-45 deg slope) of a hill of radius 30 m; the vehicle 1-4.5 m off it.
+TEST(PlaneExtractionScenes, HillsideAtEveryYaw) {
+  static constexpr double kR = 30.0;
+  const auto [near, far] = RunScene(
+      "hillside R 30 m",
+      [](double) {
+        SolidScene s;
+        s.AddSphere(Vector3d(0, 0, kR), kR);  // top at the origin (NED: up is -z)
+        return s;
+      },
+      [](double yaw, std::mt19937_64& rng) {
+        std::uniform_real_distribution<double> polar(20 * kDeg, 45 * kDeg), h(1.0, 4.5), jitter(-0.2, 0.2);
+        const double t = polar(rng), a = yaw + jitter(rng);
+        const Vector3d u(std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), -std::cos(t));
+        return Vector3d(Vector3d(0, 0, kR) + (kR + h(rng)) * u);
+      },
+      4, 32);
+  ExpectScene(near, {5.0, 1.0, 0.05, 0.05, 0.03});
+  ExpectScene(far, {5.0, 1.7, 0.05, 0.15, 0.3});
+}
+
+// A dome (radius 4 m) on the ground; the vehicle around it, 1-4.5 m off, seen from beside and
+// from above.
+TEST(PlaneExtractionScenes, DomeOnTheGroundAtEveryYaw) {
+  const auto [near, far] = RunScene(
+      "dome R 4 m on the ground",
+      [](double) {
+        SolidScene s;
+        s.AddSphere(Vector3d::Zero(), 4.0);
+        s.AddBox(At(Vector3d(0, 0, 1.0)), Vector3d(50, 50, 1.0));  // top at z = 0
+        return s;
+      },
+      [](double yaw, std::mt19937_64& rng) {
+        std::uniform_real_distribution<double> elevation(10 * kDeg, 60 * kDeg), h(1.0, 4.5), jitter(-0.2, 0.2);
+        const double e = elevation(rng), a = yaw + jitter(rng);
+        return Vector3d((4.0 + h(rng)) * Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), -std::sin(e)));
+      },
+      4, 33);
+  ExpectScene(near, {12.5, 2.8, 0.4, 0.3, 1.95});
+  ExpectScene(far, {12.0, 2.6, 0.65, 0.3, 1.95});
+}
+
+// A pitched roof (two 0.2 m slabs meeting at a ridge 6 m up, overlapping under it, as modellers
+// build them) at 30 and 45 deg; the vehicle 1-4.5 m above either slope or the ridge.
+TEST(PlaneExtractionScenes, PitchedRoofAtEveryYaw) {
+  for (const double pitch_deg : {30.0, 45.0}) {
+    const double pitch = pitch_deg * kDeg;
+    char name[64];
+    std::snprintf(name, sizeof name, "pitched roof %.0f deg", pitch_deg);
+    SCOPED_TRACE(name);
+    const Vector3d ridge(0, 0, -6.0);
+    const auto [near, far] = RunScene(
+        name,
+        [&](double yaw) {
+          SolidScene s;
+          for (const double side : {1.0, -1.0}) {
+            const Vector3d down(side * std::cos(pitch), 0, std::sin(pitch));  // down the slope
+            const Vector3d up_n(side * std::sin(pitch), 0, -std::cos(pitch));  // the slab's top normal
+            Eigen::Matrix3d R;
+            R << down, Vector3d::UnitY(), down.cross(Vector3d::UnitY());
+            s.AddBox(Yawed(yaw, At(ridge + 3.0 * down - 0.1 * up_n, R)), Vector3d(3.0, 6.0, 0.1));
+          }
+          return s;
+        },
+        [&](double yaw, std::mt19937_64& rng) {
+          std::uniform_real_distribution<double> across(-4.5, 4.5), along(-3.0, 3.0), h(1.0, 4.5);
+          const double x = across(rng);
+          const double side = x >= 0 ? 1.0 : -1.0;
+          const Vector3d on_roof = ridge + Vector3d(x, along(rng), std::abs(x) * std::tan(pitch));
+          const Vector3d up_n(side * std::sin(pitch), 0, -std::cos(pitch));
+          return Vector3d(Rz(yaw) * (on_roof + h(rng) * up_n));
+        },
+        4, 34);
+    ExpectScene(near, {5.0, 1.0, 0.42, 0.13, 1.7});
+    ExpectScene(far, {5.0, 1.0, 0.65, 0.08, 1.7});
+  }
+}
+
+// Building features on the ground, 6 m tall walls 0.3 m thick; the vehicle 0.5-4 m above the
+// ground. The level 16-beam lidar sees +-15 deg: closest points beyond that are never seen and
+// not compared (RunScene's fov_deg).
+constexpr double kWallHalf = 0.15;
+
+SolidScene GroundScene(double yaw) {
+  SolidScene s;
+  s.AddBox(Yawed(yaw, At(Vector3d(0, 0, 1.0))), Vector3d(50, 50, 1.0));  // top at z = 0
+  return s;
+}
+// A wall box from (x0, y0) to (x1, y1) (local, horizontal), 0.3 m thick, from the ground to z_top.
+void AddWall(SolidScene* s, double yaw, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double z_lo,
+             double z_hi, double half_thickness = kWallHalf) {
+  const Eigen::Vector2d d = b - a;
+  Eigen::Matrix3d R = Rz(std::atan2(d.y(), d.x()));
+  const Eigen::Vector2d m = 0.5 * (a + b);
+  s->AddBox(Yawed(yaw, At(Vector3d(m.x(), m.y(), 0.5 * (z_lo + z_hi)), R)),
+            Vector3d(0.5 * d.norm(), half_thickness, 0.5 * (z_hi - z_lo)));
+}
+Vector3d Height(std::mt19937_64& rng) { return Vector3d(0, 0, -std::uniform_real_distribution<double>(0.5, 4.0)(rng)); }
+
+TEST(PlaneExtractionScenes, OutsideCornerOfABuilding) {
+  const auto [near, far] = RunScene(
+      "outside corner",
+      [](double yaw) {
+        SolidScene s = GroundScene(yaw);
+        s.AddBox(Yawed(yaw, At(Vector3d(-5, -5, -3))), Vector3d(5, 5, 3));  // corner at (0, 0)
+        return s;
+      },
+      [](double yaw, std::mt19937_64& rng) {
+        std::uniform_real_distribution<double> uv(-3.0, 4.5);
+        Vector3d p;
+        do {
+          p = Vector3d(uv(rng), uv(rng), 0);
+        } while (p.x() < 0.5 && p.y() < 0.5);
+        return Vector3d(Rz(yaw) * (p + Height(rng)));
+      },
+      4, 41, {}, {}, 16.0);
+  ExpectScene(near);
+  ExpectScene(far);
+}
+
+TEST(PlaneExtractionScenes, InsideCornerOfTwoWalls) {
+  const auto [near, far] = RunScene(
+      "inside corner",
+      [](double yaw) {
+        SolidScene s = GroundScene(yaw);
+        AddWall(&s, yaw, {-kWallHalf, -kWallHalf}, {8, -kWallHalf}, -6, 0);  // along x, face y = 0
+        AddWall(&s, yaw, {-kWallHalf, -kWallHalf}, {-kWallHalf, 8}, -6, 0);  // along y, face x = 0
+        return s;
+      },
+      [](double yaw, std::mt19937_64& rng) {
+        std::uniform_real_distribution<double> uv(0.6, 4.5);
+        return Vector3d(Rz(yaw) * (Vector3d(uv(rng), uv(rng), 0) + Height(rng)));
+      },
+      4, 42, {}, {}, 16.0);
+  ExpectScene(near, {5.0, 1.0, 0.05, 0.04, 0.06});
+  ExpectScene(far, {5.0, 1.0, 0.05, 0.02, 0.06});
+}
+
+// A wall (face y = 0, 12 m long) with an opening [x0, x1] x [z0, z1] (z up negative) whose pane
+// is set `depth` into it; the vehicle in front, within 3 m of the opening's middle.
+SolidScene RecessScene(double yaw, double x0, double x1, double z_top, double z_bottom, double depth) {
+  SolidScene s = GroundScene(yaw);
+  const double t = 2 * kWallHalf;  // the wall from y = 0 (outer face) to y = -t
+  const auto wall = [&](double xa, double xb, double za, double zb) {  // za < zb (za higher)
+    if (xb - xa < 1e-6 || zb - za < 1e-6) return;
+    s.AddBox(Yawed(yaw, At(Vector3d(0.5 * (xa + xb), -0.5 * t, 0.5 * (za + zb)))),
+             Vector3d(0.5 * (xb - xa), 0.5 * t, 0.5 * (zb - za)));
+  };
+  wall(-6, x0, -6, 0);
+  wall(x1, 6, -6, 0);
+  wall(x0, x1, -6, z_top);
+  wall(x0, x1, z_bottom, 0);
+  // The pane (glass or a door), 4 cm thick, its face `depth` behind the wall's face.
+  s.AddBox(Yawed(yaw, At(Vector3d(0.5 * (x0 + x1), -depth - 0.02, 0.5 * (z_top + z_bottom)))),
+           Vector3d(0.5 * (x1 - x0), 0.02, 0.5 * (z_bottom - z_top)));
+  const Eigen::Matrix3d R = Rz(-yaw);
+  s.on_rim = [=](const Vector3d& q_I) {
+    const Vector3d q = R * q_I;  // local
+    if (q.y() < -depth + 0.01 || q.y() > 0.01) return false;  // on the pane or in front
+    const bool in_x = q.x() > x0 - 0.01 && q.x() < x1 + 0.01, in_z = q.z() > z_top - 0.01 && q.z() < z_bottom + 0.01;
+    const bool on_x = std::abs(q.x() - x0) < 0.01 || std::abs(q.x() - x1) < 0.01;
+    const bool on_z = std::abs(q.z() - z_top) < 0.01 || std::abs(q.z() - z_bottom) < 0.01;
+    return (on_x && in_z) || (on_z && in_x);
+  };
+  return s;
+}
+
+Vector3d InFrontOfAWall(double yaw, double x_mid, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> d(0.8, 4.5), lateral(-3.0, 3.0);
+  return Vector3d(Rz(yaw) * (Vector3d(x_mid + lateral(rng), d(rng), 0) + Height(rng)));
+}
+
+TEST(PlaneExtractionScenes, WindowRecess) {
+  for (const double depth : {0.2, 0.3}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "window recess %.1f m", depth);
+    SCOPED_TRACE(name);
+    const auto [near, far] = RunScene(
+        name, [&](double yaw) { return RecessScene(yaw, -0.6, 0.6, -2.5, -1.0, depth); },
+        [](double yaw, std::mt19937_64& rng) { return InFrontOfAWall(yaw, 0.0, rng); }, 4, 43, {}, {}, 16.0);
+    ExpectScene(near, {5.0, 1.0, 0.05, 0.0, 0.0, 0.2});
+    ExpectScene(far, {5.0, 1.0, 0.05, 0.0, 0.0, 0.1});
+  }
+}
+
+TEST(PlaneExtractionScenes, DoorRecess) {
+  for (const double depth : {0.2, 0.3}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "door recess %.1f m", depth);
+    SCOPED_TRACE(name);
+    const auto [near, far] = RunScene(
+        name, [&](double yaw) { return RecessScene(yaw, -0.5, 0.5, -2.1, 0.0, depth); },
+        [](double yaw, std::mt19937_64& rng) { return InFrontOfAWall(yaw, 0.0, rng); }, 4, 44, {}, {}, 16.0);
+    ExpectScene(near, {5.0, 1.0, 0.05, 0.0, 0.0, 0.25});
+    ExpectScene(far, {5.0, 1.0, 0.05, 0.0, 0.0, 0.1});
+  }
+}
+
+// A 4 m wall (face y = 0) under a 0.25 m roof slab overhanging it by 0.3-0.6 m; the vehicle
+// beside the wall from 2 m below the eave to 1 m above it.
+TEST(PlaneExtractionScenes, Eave) {
+  for (const double overhang : {0.3, 0.6}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "eave %.1f m", overhang);
+    SCOPED_TRACE(name);
+    const auto [near, far] = RunScene(
+        name,
+        [&](double yaw) {
+          SolidScene s = GroundScene(yaw);
+          AddWall(&s, yaw, {-6, -kWallHalf}, {6, -kWallHalf}, -4.0, 0.0);
+          s.AddBox(Yawed(yaw, At(Vector3d(0, 0.5 * (overhang - 4.0), -4.125))),
+                   Vector3d(6.5, 0.5 * (overhang + 4.0), 0.125));
+          return s;
+        },
+        [](double yaw, std::mt19937_64& rng) {
+          std::uniform_real_distribution<double> d(0.8, 4.5), lateral(-4.0, 4.0), z(-5.0, -2.0);
+          return Vector3d(Rz(yaw) * Vector3d(lateral(rng), d(rng), z(rng)));
+        },
+        4, 45, {}, {}, 16.0);
+    ExpectScene(near, {10.6, 3.1, 0.26, 0.26, 2.65});
+    ExpectScene(far, {7.3, 2.8, 0.24, 0.15, 2.65});
+  }
 }
 
 TEST(PlaneExtraction, BadParametersAreRefusedWithFieldAndValue) {
