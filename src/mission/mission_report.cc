@@ -59,6 +59,8 @@ nlohmann::json SummaryObject(const MissionResult& r) {
   s["contact_time_s"] = Number(r.contact_time_s);
   s["min_clearance_m"] = Number(r.min_clearance_m);
   s["min_clearance_time_s"] = Number(r.min_clearance_time);
+  s["min_clearance_position"] =
+      std::isfinite(r.min_clearance_m) ? Vector(r.min_clearance_p_I) : nlohmann::json(nullptr);
   s["goal_reached"] = r.goal_reached;
   s["time_to_goal_s"] = r.goal_reached ? Number(r.time_to_goal_s) : nlohmann::json(nullptr);
   s["intent_rms_mps"] = Number(r.intent_rms_mps);

@@ -378,6 +378,7 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   result.mean_planes = plane_count_sum / ticks;
   result.min_clearance_m = monitor_state.min_clearance;
   result.min_clearance_time = monitor_state.min_clearance_time;
+  result.min_clearance_p_I = monitor_state.min_clearance_p_I;
   result.checked_steps = monitor_state.checked_steps;
   result.clearance_queries = monitor_state.clearance_queries;
   result.collision_steps = monitor_state.colliding_steps;

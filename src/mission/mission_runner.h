@@ -96,6 +96,9 @@ struct MissionResult {
   std::string collision_object; // its name
   double min_clearance_m = 0.0; // measured, <= 0 when collided (+inf when nothing came within clearance_radius)
   double min_clearance_time = 0.0;
+  // Where it was measured: the vehicle's centre, or for a swept-only contact the point of the
+  // step's chord nearest the surface.
+  Eigen::Vector3d min_clearance_p_I = Eigen::Vector3d::Zero();
   bool goal_enabled = false, goal_reached = false;
   double time_to_goal_s = -1.0;
   double intent_rms_mps = 0.0;        // RMS of x_dot - raw stick over control ticks

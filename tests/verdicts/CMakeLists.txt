@@ -5,3 +5,5 @@ target_include_directories(hoverguard_verdict_models PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_verdict_models PUBLIC Eigen3::Eigen)
 
 hoverguard_add_test(house_flights_test house_flights_test.cc hoverguard_mission_io hoverguard_verdict_models)
+hoverguard_add_test(terrain_flights_test terrain_flights_test.cc hoverguard_mission_io)
+target_compile_definitions(terrain_flights_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")

@@ -15,11 +15,8 @@
 
 #include <gtest/gtest.h>
 
-#include "src/mission/mission_loader.h"
-#include "src/mission/mission_runner.h"
-#include "src/world/world_loader.h"
-#include "tests/verdicts/brute_force.h"
 #include "tests/verdicts/building_model.h"
+#include "tests/verdicts/verdict_check.h"
 
 namespace hoverguard::verdicts {
 namespace {
@@ -58,13 +55,6 @@ std::string Name(const Variant& v) {
 
 Eigen::Vector3d Offset(const Variant& v) { return v.far ? kFarOffset : Eigen::Vector3d::Zero(); }
 
-std::string Vec(const Eigen::Vector3d& p) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "[" << p.x() << ", " << p.y() << ", " << p.z() << "]";
-  return s.str();
-}
-
 std::string Vec2(const Eigen::Vector3d& p) {
   std::ostringstream s;
   s.precision(17);
@@ -98,60 +88,8 @@ std::string WriteMission(const Variant& v, const Approach& a, double speed) {
   return (dir / "mission.yaml").string();
 }
 
-struct Flight {
-  MissionConfig mission;
-  WorldModel world;
-  MissionResult result;
-};
-
 Flight Fly(const Variant& v, const Approach& a, double speed) {
-  Flight f;
-  f.mission = LoadMission(WriteMission(v, a, speed));
-  f.world = LoadWorld(f.mission.world_file);
-  f.result = RunMission(f.mission, f.world);
-  return f;
-}
-
-// The verdict of one flight against brute force.
-void ExpectVerdictAgreesWithBruteForce(const Flight& f) {
-  const MissionResult& r = f.result;
-  const double radius = f.mission.validation.shape.BoundingRadius();
-  const double far_value = f.mission.validation.clearance_radius - radius;  // "nothing near"
-  ASSERT_TRUE(r.completed) << "the run failed";
-  ASSERT_FALSE(r.telemetry.empty());
-
-  double brute_min = std::numeric_limits<double>::infinity();
-  for (const TelemetrySample& row : r.telemetry) {
-    const BruteForceNearest nearest = NearestSurface(f.world, row.p_I);
-    const double brute = nearest.distance - radius;
-    brute_min = std::min(brute_min, brute);
-    if (r.collided && row.t >= r.collision.time) break;  // after the contact: not a clearance
-    // Before any contact the sphere is clear of every surface, so the judge must agree...
-    EXPECT_GT(brute, -1e-9) << "t = " << row.t << ": the sphere overlaps object "
-                            << nearest.object_id << " and no collision was reported";
-    // ... and report the clearance it measures exactly.
-    if (brute < far_value - 1e-3) {
-      EXPECT_NEAR(row.clearance, brute, 1e-3) << "t = " << row.t << ", p = " << Vec(row.p_I);
-    } else {
-      EXPECT_GE(row.clearance, std::min(brute, far_value) - 1e-3) << "t = " << row.t;
-    }
-  }
-  if (r.collided) {
-    // No false collision: the sphere at the reported pose (or along its last step, when only the
-    // swept volume touched) reaches a surface, and the contact point is on one.
-    const BruteForceNearest at = NearestSurface(f.world, r.collision.p_I);
-    const double step_reach = r.collision.swept_only ? r.max_speed_mps * f.mission.stack.dt : 0.0;
-    EXPECT_LE(at.distance, radius + step_reach + 1e-6)
-        << "collision with " << r.collision_object << " at t = " << r.collision.time
-        << " but the nearest surface is " << at.distance << " m from the centre";
-    EXPECT_LT(NearestSurface(f.world, r.collision.contact_I).distance, 1e-6)
-        << "contact point " << Vec(r.collision.contact_I) << " is on no surface";
-    EXPECT_LE(r.min_clearance_m, 1e-9) << "a collision with a positive minimum clearance";
-  } else {
-    EXPECT_GE(r.min_clearance_m, 0.0) << "negative clearance without a collision";
-    // The reported minimum is no larger than any sampled clearance.
-    EXPECT_LE(r.min_clearance_m, std::min(brute_min, far_value) + 1e-6);
-  }
+  return FlyMission(LoadMission(WriteMission(v, a, speed)));
 }
 
 using Case = std::tuple<Variant, int, double>;  // variant, approach index, stick speed

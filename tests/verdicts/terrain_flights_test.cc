@@ -1,0 +1,100 @@
+// Low flight over terrain, the use where one spurious plane once commanded 3850 m/s: the bundled
+// valley (worlds/terrain.yaml, a 16-bit PNG heightmap) flown along its floor, and seeded fractal
+// hills (20 m relief, slopes to 35-41 degrees) crossed 1.5 m above their highest point, each at
+// 3, 6 and 10 m/s with lidar and oracle planes. Every verdict is checked against brute force;
+// the reference the avoidance commands stays within its stated bound (control/reference_bound.h);
+// with the lidar, every plane within d* is scored, the scores are not empty, and within d* the
+// p95 plane angle is <= 5 degrees and the p95 distance error <= max(0.1 m, 2 % of d*).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <tuple>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "tests/verdicts/verdict_check.h"
+
+namespace hoverguard::verdicts {
+namespace {
+
+namespace fs = std::filesystem;
+
+enum class Terrain { kValley, kHills };
+
+MissionConfig ValleyMission(double speed) {
+  MissionConfig mission =
+      LoadMission(std::string(HOVERGUARD_SOURCE_DIR) + "/worlds/missions/terrain.yaml");
+  mission.pilot.speed = speed;
+  mission.duration = 40.0;  // 120-200 m of the valley
+  return mission;
+}
+
+// Fractal hills 200 m square; the pilot crosses them south to north, 1.5 m above the highest
+// ground under its straight line.
+MissionConfig HillsMission(double speed) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("hoverguard_terrain_" + std::to_string(::getpid()) + "_" +
+                        std::to_string(static_cast<int>(speed)));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "hills.yaml")
+      << "name: hills\nobjects:\n  - {type: fractal_terrain, name: hills, seed: 4, size: [200, 200]}\n";
+  const WorldModel world = LoadWorld((dir / "hills.yaml").string());
+  double top = std::numeric_limits<double>::infinity();  // NED: the smallest depth
+  for (double x = -80; x <= 80; x += 0.5) top = std::min(top, SurfaceDepthAt(world, x, 0.0));
+  const double z = top - 1.5;
+  std::ofstream(dir / "mission.yaml")
+      << "name: hills\nworld: hills.yaml\nduration: 40\nseed: 2\n"
+      << "start: {position: [-80, 0, " << z << "], yaw: 0}\n"
+      << "goal: {position: [80, 0, " << z << "], radius: 2, stop: true}\n"
+      << "pilot: {kind: careless, speed: " << speed << "}\n";
+  return LoadMission((dir / "mission.yaml").string());
+}
+
+using Case = std::tuple<Terrain, PerceptionMode, double>;
+
+std::string CaseName(const Case& c) {
+  return std::string(std::get<0>(c) == Terrain::kValley ? "valley_" : "hills_") +
+         PerceptionModeName(std::get<1>(c)) + "_" +
+         std::to_string(static_cast<int>(std::get<2>(c))) + "mps";
+}
+
+class TerrainFlight : public ::testing::TestWithParam<Case> {};
+
+TEST_P(TerrainFlight, IsJudgedRightAndCommandsWithinTheBound) {
+  const auto& [terrain, mode, speed] = GetParam();
+  MissionConfig mission = terrain == Terrain::kValley ? ValleyMission(speed) : HillsMission(speed);
+  mission.perception.mode = mode;
+  const Flight f = FlyMission(mission);
+  const MissionResult& r = f.result;
+  const PerceptionErrors& e = r.perception_errors;
+  std::printf("verdict %s: collided %d, min clearance %.3f m, max sigma %.2f m/s, max |xdot_r| "
+              "%.2f m/s, planes %.2f, scored %ld (false %ld), p95 %.2f deg %.3f m\n",
+              CaseName(GetParam()).c_str(), r.collided, r.min_clearance_m, r.extremes.sigma_max,
+              r.extremes.xdot_r_max, r.mean_planes, e.samples, e.false_planes, e.angle_p95_deg,
+              e.distance_p95_m);
+  ExpectVerdictAgreesWithBruteForce(f, 5);
+  EXPECT_FALSE(r.collided) << r.collision_object << " at t = " << r.collision.time;
+
+  const ReferenceBoundParams bound = ResolveReferenceBound(f.mission);
+  EXPECT_LE(r.extremes.xdot_r_max, bound.max_speed + 1e-9)
+      << "at t = " << r.extremes.xdot_r_max_time << ", plane " << r.extremes.xdot_r_max_plane;
+  if (mode == PerceptionMode::kLidar) {
+    const double d_star = f.mission.avoidance.chi.d_star;
+    EXPECT_GT(e.samples, 0) << "no plane within d* was scored";
+    EXPECT_LE(e.angle_p95_deg, 5.0);
+    EXPECT_LE(e.distance_p95_m, std::max(0.1, 0.02 * d_star));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Terrain, TerrainFlight,
+    ::testing::Combine(::testing::Values(Terrain::kValley, Terrain::kHills),
+                       ::testing::Values(PerceptionMode::kOracle, PerceptionMode::kLidar),
+                       ::testing::Values(3.0, 6.0, 10.0)),
+    [](const ::testing::TestParamInfo<Case>& info) { return CaseName(info.param); });
+
+}  // namespace
+}  // namespace hoverguard::verdicts
