@@ -33,6 +33,9 @@ constexpr double kBroadphasePad = 1e-6;  // [m]
 // A closed, consistently wound component encloses a solid only if |volume| exceeds this times
 // its bounding box's diagonal cubed (a double-sided sheet is closed and consistent, volume 0).
 constexpr double kMinRelativeVolume = 1e-9;
+// [m] how deep below a sheet (kGroundPlane, kHeightfield) its solid reaches: its broadphase
+// box's depth. Anything at all below the terrain is inside.
+constexpr double kSheetDepth = 1e6;
 
 std::string FormatVector(const Eigen::Vector3d& v) {
   return "(" + FormatValue(v.x()) + ", " + FormatValue(v.y()) + ", " + FormatValue(v.z()) + ")";
@@ -680,8 +683,8 @@ void GroundTruth::Impl::AddObject(const WorldObject& object, std::size_t index) 
 
     Eigen::AlignedBox3d box = comp.bounds;
     if (data.sheet) {
-      // The sheet's solid: below it (NED: +z), as deep as the sheet is wide.
-      box.max().z() += std::max(box.sizes().x(), box.sizes().y());
+      // The sheet's solid: below it (NED: +z), kSheetDepth deep.
+      box.max().z() += kSheetDepth;
     }
     const Eigen::Vector3d extent = box.sizes() + Eigen::Vector3d::Constant(2 * kBroadphasePad);
     fcl::Transform3d X_I_box = fcl::Transform3d::Identity();

@@ -14,8 +14,8 @@
 //   swept volume is a capsule around the centre's chord (SweptCollide);
 // - "inside" only where it is certain, and then the shape collides even with no triangle near:
 //   * kGroundPlane and kHeightfield objects are the solid below their sheet: inside iff the
-//     sheet covers (x, y) and p is below (NED: larger z than) every layer of it there, whatever
-//     its winding;
+//     sheet covers (x, y) and p is below (NED: larger z than) every layer of it there (down to
+//     1000 km), whatever its winding;
 //   * other objects, per connected component (triangles sharing an edge, after welding vertices
 //     closer than kWeldTolerance): inside iff the component is closed (every edge shared by
 //     exactly two faces), consistently wound (each such edge traversed once each way) and of
@@ -34,7 +34,7 @@
 // How (FCL stays behind this header): one fcl::BVHModel<OBBRSS> per component, from the same
 // world-frame triangles the lidar sees (degenerate triangles dropped; never AABB BVHs, which FCL
 // copies on every query); a broadphase, fcl::DynamicAABBTreeCollisionManager over one box per
-// component (a sheet's box reaches below it, as deep as the sheet is wide); closest points by a
+// component (a sheet's box reaches 1000 km below it); closest points by a
 // walk of each candidate's OBBRSS tree, nearer child first, pruning nodes farther than the best
 // triangle so far (or than the search radius). Not fcl::distance(): its sphere-triangle leaf
 // returns without writing the distance when the sphere touches the triangle. Not

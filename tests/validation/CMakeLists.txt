@@ -1,5 +1,6 @@
 # Tests of src/validation/: the ground truth against closed forms and brute force.
 hoverguard_add_test(point_triangle_test point_triangle_test.cc hoverguard_validation hoverguard_world)
 hoverguard_add_test(vehicle_shape_test vehicle_shape_test.cc hoverguard_validation)
-hoverguard_add_test(skip_rule_test skip_rule_test.cc hoverguard_validation hoverguard_world)
+hoverguard_add_test(skip_rule_test skip_rule_test.cc hoverguard_validation hoverguard_vehicle hoverguard_world)
 hoverguard_add_test(ground_truth_test ground_truth_test.cc hoverguard_validation hoverguard_world)
+hoverguard_add_test(triangle_soup_test triangle_soup_test.cc hoverguard_validation hoverguard_world)
