@@ -5,10 +5,32 @@
 #include <memory>
 #include <string>
 
+#include "src/validation/ground_truth.h"
 #include "src/world/world_loader.h"
 
 namespace hoverguard {
 namespace {
+
+// The judge's topology per object (ground_truth.h): which objects it may call a point inside.
+void PrintTopology(const WorldModel& world) {
+  const GroundTruth truth(world);
+  std::map<InsideTest, int> by_test;
+  for (const ObjectTopology& t : truth.Topology()) ++by_test[t.inside_test];
+  std::printf("inside test (vertices welded within %g m): %d closed, %d partial, %d none, %d below-sheet\n",
+              GroundTruth::kWeldTolerance, by_test[InsideTest::kEveryComponent],
+              by_test[InsideTest::kSomeComponents], by_test[InsideTest::kNone], by_test[InsideTest::kBelowSheet]);
+  std::printf("  %5s %-24s %-11s %9s %10s %6s %7s %7s %11s %s\n", "id", "name", "kind", "triangles",
+              "components", "closed", "wound", "flipped", "trusted", "inside");
+  for (const ObjectTopology& t : truth.Topology()) {
+    int wound = 0;
+    for (const ComponentTopology& c : t.components) wound += c.consistently_wound;
+    const std::string& name = world.objects[static_cast<std::size_t>(t.object_id)].name;
+    std::printf("  %5d %-24s %-11s %9d %10zu %6d %7d %7d %11d %s\n", t.object_id,
+                name.size() > 24 ? (name.substr(0, 21) + "...").c_str() : name.c_str(), ObjectKindName(t.kind),
+                t.triangles, t.components.size(), t.ClosedComponents(), wound, t.FlippedComponents(),
+                t.TrustedComponents(), InsideTestName(t.inside_test));
+  }
+}
 
 std::string Triple(const Eigen::Vector3d& v) {
   char text[96];
@@ -58,6 +80,12 @@ int RunWorld(const std::string& file) {
       std::printf(", %s, %zu degenerate dropped", e.mesh_file.c_str(), e.dropped_degenerate);
     }
     std::printf("\n");
+  }
+  try {
+    PrintTopology(world);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: %s: %s\n", file.c_str(), e.what());
+    return 2;
   }
   return 0;
 }

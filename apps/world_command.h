@@ -1,5 +1,7 @@
 #pragma once
-// `hoverguard world FILE`: loads a world file and prints what it holds.
+// `hoverguard world FILE`: loads a world file and prints what it holds, and per object what the
+// judge found at load (ground_truth.h): components, closed, consistently wound, flipped, trusted
+// for the inside test, and which inside test it gets (closed, partial, none, below-sheet).
 
 #include <CLI/CLI.hpp>
 

@@ -1,5 +1,6 @@
-// `hoverguard world FILE` as a user meets it: the summary of each bundled world, and exit code 2
-// with the loader's message on bad input.
+// `hoverguard world FILE` as a user meets it: the summary of each bundled world, the judge's
+// per-object topology (closed, flipped, open parts), and exit code 2 with the loader's message
+// on bad input.
 #include <array>
 #include <cstdio>
 #include <string>
@@ -41,6 +42,23 @@ TEST(WorldCommand, EveryBundledWorldLoads) {
   ExpectContains(forest, "  ground         1 objects         2 triangles\n");
   ExpectContains(forest, "objects[1]   forest       trees");
   ExpectContains(forest, ", seed ");
+}
+
+TEST(WorldCommand, ReportsPerObjectWhichPartsTheJudgeMayCallInside) {
+  // tests/apps/data/soup.obj: a closed cube, an open quad, a cube wound inside out.
+  const CommandResult r = RunCli("world " + kRoot + "/tests/apps/data/soup_world.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ExpectContains(r, "inside test (vertices welded within 1e-06 m): 2 closed, 0 partial, 1 none, 0 below-sheet\n");
+  ExpectContains(r, "      0 soup/cube                mesh               12          1      1       1       0           1 closed\n");
+  ExpectContains(r, "      1 soup/sheet               mesh                2          1      0       1       0           0 none\n");
+  ExpectContains(r, "      2 soup/inverted            mesh               12          1      1       1       1           1 closed\n");
+  // One warning line for the world, naming the open object.
+  ExpectContains(r, "1 of 3 objects have open, non-manifold or inconsistently wound parts ('soup/sheet')");
+  // The forest's ground is a sheet, its trunks closed cylinders.
+  const CommandResult forest = RunCli("world " + kRoot + "/worlds/forest.yaml");
+  ExpectContains(forest, "155 closed, 0 partial, 0 none, 1 below-sheet\n");
+  ExpectContains(forest, " ground      ");
+  EXPECT_EQ(forest.output.find("[warning]"), std::string::npos) << forest.output;
 }
 
 TEST(WorldCommand, DroppedDegenerateTrianglesAreCountedAndWarned) {
