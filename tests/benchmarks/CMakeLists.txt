@@ -5,7 +5,7 @@ add_executable(flight_stack_benchmark flight_stack_benchmark.cc)
 target_link_libraries(flight_stack_benchmark PRIVATE hoverguard_paper benchmark::benchmark)
 add_test(NAME flight_stack_benchmark_runs
          COMMAND flight_stack_benchmark --benchmark_min_time=0.001)
-#   ./build/tests/benchmarks/ground_truth_benchmark          (FCL clearance and collisions)
+#   ./build/tests/benchmarks/ground_truth_benchmark          (judge: clearance and collisions)
 add_executable(ground_truth_benchmark ground_truth_benchmark.cc)
 target_link_libraries(ground_truth_benchmark PRIVATE hoverguard_validation hoverguard_world benchmark::benchmark)
 add_test(NAME ground_truth_benchmark_runs

@@ -3,6 +3,10 @@
 //           ground, the vehicle anywhere 1-10 m above the ground between them.
 //   Sphere mesh: a geodesic sphere of radius 5 m, subdivisions 6 (81,920 triangles) and
 //           7 (327,680), the vehicle 0.05-3 m from its surface.
+//   Building: what an IFC export loaded with `split: file` gives: ONE object of 3,000 wall and
+//           slab boxes (36,000 triangles) overlapping at their ends, every face with its own
+//           vertices jittered by 1e-7 m; 3,000 components for the judge. The vehicle anywhere
+//           inside the 10-storey block (rooms, walls, slabs).
 // Clearance with radius 3 m (d* plus a margin) and 10 m; sphere (r 0.35 m) and capsule
 // (Capsule(0.25, 0.2, kZ), random attitudes) collide; the swept capsule of a 20 m/s, 10 ms step.
 // The query poses are 1024 independent random ones (every query starts from cold caches: the
@@ -98,7 +102,71 @@ const Scene& SphereMesh(int subdivisions) {
   return subdivisions == 6 ? six : seven;
 }
 
+// Flat-shaded, jittered box faces, appended to one mesh.
+void AddSoupBox(TriangleMesh& mesh, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::mt19937_64& rng) {
+  for (int k = 0; k < 3; ++k) {
+    const int u = (k + 1) % 3, v = (k + 2) % 3;
+    for (int side = 0; side < 2; ++side) {
+      int ids[4];
+      const double cu[4] = {lo[u], hi[u], hi[u], lo[u]}, cv[4] = {lo[v], lo[v], hi[v], hi[v]};
+      for (int c = 0; c < 4; ++c) {
+        Eigen::Vector3d x;
+        x[k] = side ? hi[k] : lo[k];
+        x[u] = cu[c];
+        x[v] = cv[c];
+        for (int a = 0; a < 3; ++a) x[a] += Uniform(rng, -1e-7, 1e-7);
+        ids[c] = static_cast<int>(mesh.vertices_I.size());
+        mesh.vertices_I.push_back(x);
+      }
+      if (side) {
+        mesh.triangles.emplace_back(ids[0], ids[1], ids[2]);
+        mesh.triangles.emplace_back(ids[0], ids[2], ids[3]);
+      } else {
+        mesh.triangles.emplace_back(ids[0], ids[2], ids[1]);
+        mesh.triangles.emplace_back(ids[0], ids[3], ids[2]);
+      }
+    }
+  }
+}
+
+const Scene& Building() {
+  static const Scene scene = [] {
+    Scene s;
+    std::mt19937_64 rng(7);
+    WorldObject building;
+    building.name = "building";
+    // 10 storeys of 3 m; per storey a 10 x 10 grid of 6 m rooms: 1 slab and 2 walls per room
+    // (300 boxes per storey), walls reaching 0.15 m into the slabs.
+    for (int f = 0; f < 10; ++f) {
+      const double z = -3.0 * f;
+      for (int i = 0; i < 10; ++i) {
+        for (int j = 0; j < 10; ++j) {
+          const double x = 6.0 * i, y = 6.0 * j;
+          AddSoupBox(building.mesh, {x - 0.1, y - 0.1, z - 0.3}, {x + 6.1, y + 6.1, z}, rng);
+          AddSoupBox(building.mesh, {x - 0.1, y - 0.1, z - 3.15}, {x + 0.1, y + 6.1, z - 0.15}, rng);
+          AddSoupBox(building.mesh, {x - 0.1, y - 0.1, z - 3.15}, {x + 6.1, y + 0.1, z - 0.15}, rng);
+        }
+      }
+    }
+    s.world.objects.push_back(building);
+    s.truth = std::make_unique<GroundTruth>(s.world);
+    for (int i = 0; i < kQueries; ++i) {
+      s.points.emplace_back(Uniform(rng, 0, 60), Uniform(rng, 0, 60), Uniform(rng, -30, 0));
+    }
+    AddPoses(s, rng);
+    // Along a corridor of rooms 1.5 m above a slab, weaving across the walls' line.
+    for (int k = 0; k < 40000; ++k) {
+      const double along = 0.02 * k;
+      s.path.emplace_back(std::fmod(along, 60.0), 3.0 + 1.5 * std::sin(0.3 * along), -1.8 - 3.0 * ((k / 3000) % 10));
+    }
+    return s;
+  }();
+  return scene;
+}
+
+// Arg: 0 = forest, 1 = building, 6 or 7 = sphere mesh of that many subdivisions.
 const Scene& SceneFor(const benchmark::State& state) {
+  if (state.range(0) == 1) return Building();
   return state.range(0) == 0 ? Forest() : SphereMesh(static_cast<int>(state.range(0)));
 }
 
@@ -107,7 +175,6 @@ void SetLabel(benchmark::State& state, const Scene& scene) {
                  std::to_string(scene.truth->TriangleCount()) + " triangles");
 }
 
-// Arg: 0 = forest, 6 or 7 = sphere mesh of that many subdivisions.
 void BM_Clearance(benchmark::State& state, double radius) {
   const Scene& scene = SceneFor(state);
   std::size_t i = 0;
@@ -122,8 +189,8 @@ void BM_Clearance(benchmark::State& state, double radius) {
   state.counters["reported"] = benchmark::Counter(reported, benchmark::Counter::kAvgIterations);
   SetLabel(state, scene);
 }
-BENCHMARK_CAPTURE(BM_Clearance, radius_3m, 3.0)->Arg(0)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Clearance, radius_10m, 10.0)->Arg(0)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Clearance, radius_3m, 3.0)->Arg(0)->Arg(1)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Clearance, radius_10m, 10.0)->Arg(0)->Arg(1)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
 
 void BM_ClearanceAlongPath(benchmark::State& state) {
   const Scene& scene = SceneFor(state);
@@ -134,7 +201,7 @@ void BM_ClearanceAlongPath(benchmark::State& state) {
   }
   SetLabel(state, scene);
 }
-BENCHMARK(BM_ClearanceAlongPath)->Arg(0)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ClearanceAlongPath)->Arg(0)->Arg(1)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
 
 void BM_CollideAlongPath(benchmark::State& state, VehicleShape shape) {
   const Scene& scene = SceneFor(state);
@@ -148,9 +215,9 @@ void BM_CollideAlongPath(benchmark::State& state, VehicleShape shape) {
   SetLabel(state, scene);
 }
 BENCHMARK_CAPTURE(BM_CollideAlongPath, sphere, VehicleShape::Sphere(0.35))
-    ->Arg(0)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
+    ->Arg(0)->Arg(1)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_CollideAlongPath, capsule, VehicleShape::Capsule(0.25, 0.2, BodyAxis::kZ))
-    ->Arg(0)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
+    ->Arg(0)->Arg(1)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
 
 void BM_SweptCollideAlongPath(benchmark::State& state) {
   const Scene& scene = SceneFor(state);
@@ -163,7 +230,7 @@ void BM_SweptCollideAlongPath(benchmark::State& state) {
   }
   SetLabel(state, scene);
 }
-BENCHMARK(BM_SweptCollideAlongPath)->Arg(0)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SweptCollideAlongPath)->Arg(0)->Arg(1)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
 
 void BM_Collide(benchmark::State& state, VehicleShape shape) {
   const Scene& scene = SceneFor(state);
@@ -179,9 +246,9 @@ void BM_Collide(benchmark::State& state, VehicleShape shape) {
   SetLabel(state, scene);
 }
 BENCHMARK_CAPTURE(BM_Collide, sphere, VehicleShape::Sphere(0.35))
-    ->Arg(0)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
+    ->Arg(0)->Arg(1)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Collide, capsule, VehicleShape::Capsule(0.25, 0.2, BodyAxis::kZ))
-    ->Arg(0)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
+    ->Arg(0)->Arg(1)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
 
 void BM_SweptCollide(benchmark::State& state) {
   const Scene& scene = SceneFor(state);
@@ -197,9 +264,9 @@ void BM_SweptCollide(benchmark::State& state) {
   state.counters["hit_rate"] = benchmark::Counter(hits, benchmark::Counter::kAvgIterations);
   SetLabel(state, scene);
 }
-BENCHMARK(BM_SweptCollide)->Arg(0)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SweptCollide)->Arg(0)->Arg(1)->Arg(6)->Arg(7)->Unit(benchmark::kMicrosecond);
 
-// Building the ground truth (BVHs, pseudonormals, broadphase) once per world.
+// Building the ground truth (topology, BVHs, pseudonormals, broadphase) once per world.
 void BM_Build(benchmark::State& state) {
   const Scene& scene = SceneFor(state);
   for (auto _ : state) {
@@ -208,7 +275,7 @@ void BM_Build(benchmark::State& state) {
   }
   SetLabel(state, scene);
 }
-BENCHMARK(BM_Build)->Arg(0)->Arg(6)->Arg(7)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Build)->Arg(0)->Arg(1)->Arg(6)->Arg(7)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hoverguard
