@@ -117,8 +117,13 @@ bool CollisionMonitor::CheckStep(CollisionMonitorState* state, const StepMotion&
     const double clearance = contact.shape_inside ? -bounding_radius_ - deviation
                                                   : contact.distance - bounding_radius_ - deviation;
     Record(state, clearance, step.t - (1.0 - s) * step.dt, contact.core_point_I, contact.object_id);
+  } else if (!(state->min_clearance <= 0.0)) {
+    // An end-pose contact: the query at p1 (Measure) recorded its clearance, <= 0, unless
+    // clearance_radius is below the shape's radius and it saw nothing: measure the shape itself.
+    int object = -1;
+    const double own = truth_.ShapeClearance(config_.shape, step.p1_I, step.q1_IB, config_.clearance_radius, &object);
+    if (object >= 0) Record(state, own, step.t, step.p1_I, object);
   }
-  // An end-pose contact: the query at p1 (Measure) already recorded a clearance <= 0.
   return Finish(state, step.dt, true);
 }
 

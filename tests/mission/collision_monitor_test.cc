@@ -116,6 +116,37 @@ TEST(CollisionMonitorTest, DetectsTheFirstTouchingStepOfAStraightApproach) {
   EXPECT_LT(state.checked_steps, state.steps / 2);
 }
 
+TEST(CollisionMonitorTest, AContactAlwaysLeavesANonPositiveMinimumClearance) {
+  const WorldModel world = Wall(1.0);
+  const GroundTruth truth(world);
+  // clearance_radius below the vehicle's radius: the queries see nothing, the contact does.
+  ValidationConfig config = Config();
+  config.clearance_radius = 0.1;
+  const CollisionMonitor monitor = Monitor(truth, config);
+  CollisionMonitorState state;
+  monitor.Measure(&state, 0.0, Vector3d(-1.0, 0, 0), kLevel);
+  CollisionEvent event;
+  Vector3d p(-1.0, 0, 0);
+  bool hit = false;
+  for (int k = 1; k <= 1000 && !hit; ++k) {
+    const Vector3d p1 = p + Vector3d(0.002, 0, 0);
+    hit = monitor.CheckStep(&state, Step(k * 1e-3, 1e-3, p, p1), &event);
+    p = p1;
+  }
+  ASSERT_TRUE(hit);
+  EXPECT_LE(state.min_clearance, 0.0);
+  EXPECT_GT(state.min_clearance, -0.002 - 1e-9);
+  // Starting deep inside the (closed, proven) wall: the centre is the contact, the clearance is
+  // minus the depth minus the radius.
+  CollisionMonitorState inside;
+  const CollisionMonitor standard = Monitor(truth, Config());
+  standard.Measure(&inside, 0.0, Vector3d(0.5, 0, 0), kLevel);
+  EXPECT_NEAR(inside.min_clearance, -0.85, 1e-12);
+  ASSERT_TRUE(standard.CheckStep(&inside, Step(1e-3, 1e-3, Vector3d(0.5, 0, 0), Vector3d(0.501, 0, 0)), &event));
+  EXPECT_TRUE(event.inside);
+  EXPECT_NEAR((event.contact_I - Vector3d(0.501, 0, 0)).norm(), 0.0, 1e-12);
+}
+
 TEST(CollisionMonitorTest, SweptCheckCatchesAThinWallCrossedWithinOneStepAndMeasuresThere) {
   const WorldModel world = Wall(0.02);
   const GroundTruth truth(world);
