@@ -7,8 +7,9 @@
 // near-duplicate vertices, T-junctions), because contact is decided by surface proximity, never
 // by winding:
 // - distance: the exact distance from the point (or segment) to the object's triangles, the
-//   minimum of point_triangle.h's exact leaf tests over a BVH walk (up to rounding: 1e-15 of the
-//   coordinates' magnitude, about 1e-9 m at 1e7 m from the origin);
+//   minimum of point_triangle.h's exact leaf tests over a BVH walk, up to rounding: within
+//   2e-14 m of brute force near the origin and 2e-10 m (about one spacing of doubles) at 1e6 m
+//   (triangle_soup_test), so about 2e-9 m at 1e7 m;
 // - collision: a sphere touches an object exactly when a triangle is within its radius
 //   (touching counts), a capsule when a triangle is within its radius of its segment; a step's
 //   swept volume is a capsule around the centre's chord (SweptCollide);
@@ -38,8 +39,8 @@
 // walk of each candidate's OBBRSS tree, nearer child first, pruning nodes farther than the best
 // triangle so far (or than the search radius). Not fcl::distance(): its sphere-triangle leaf
 // returns without writing the distance when the sphere touches the triangle. Not
-// fcl::collide() for capsules either: libccd's GJK tolerance is absolute and fails far from the
-// origin.
+// fcl::collide() for capsules either: the same walk with segment-triangle leaves decides it
+// exactly, gives the closest points the collision monitor measures at, and is twice as fast.
 
 #include <memory>
 #include <vector>

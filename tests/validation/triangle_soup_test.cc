@@ -8,8 +8,8 @@
 //   tjunction  a box with a sheet standing edge-on on its top face (a T-junction);
 //   terrain a heightfield wound downward (its normals point into the ground).
 // Checked at points in the gaps between parts, near corners and edges, inside parts and far
-// away: the distance to within 1e-9 m at the origin and 1e-8 m at 1e6 m (double precision
-// there: the spacing of doubles is 1.2e-10 m, the BVH and brute force round differently); no
+// away: the distance to within 1e-12 m at the origin and 1e-9 m at 1e6 m (double precision
+// there: the spacing of doubles is 1.2e-10 m; measured 1.4e-14 and 1.6e-10 m); no
 // "inside" except in the boxes proven closed (or below the terrain); sphere and capsule
 // collisions exactly when brute force puts a triangle within the radius (or the centre inside).
 
@@ -348,7 +348,7 @@ TEST_P(TriangleSoup, TopologyIsProvenOnlyForClosedConsistentlyWoundParts) {
 
 TEST_P(TriangleSoup, ClearanceMatchesBruteForceAndInsideOnlyInProvenParts) {
   const Vector3d offset = Vector3d::Constant(GetParam());
-  const double tol = GetParam() == 0.0 ? 1e-9 : 1e-8;
+  const double tol = GetParam() == 0.0 ? 1e-12 : 1e-9;  // measured: 1.4e-14, 1.6e-10
   std::mt19937_64 rng(11);
   for (const Model& m : Models(offset)) {
     SCOPED_TRACE(m.name);
