@@ -21,8 +21,7 @@ PlaneExtractionParams WithThreshold(PlaneExtractionParams params, double d_star)
 void ToWorld(const Eigen::Vector3d& o_I, ExtractedPlane* plane) {
   plane->plane.c += plane->plane.n_I.dot(o_I);
   plane->contact_I += o_I;
-  plane->support_min_I += o_I;
-  plane->support_max_I += o_I;
+  plane->support.centre_I += o_I;  // its axes and half extents do not move
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // Low flight over terrain, the use where one spurious plane once commanded 3850 m/s: the bundled
-// valley (worlds/terrain.yaml, a 16-bit PNG heightmap) flown along its floor, and seeded fractal
+// valley (worlds/terrain.yaml, a 16-bit PNG heightmap) flown along its floor 2 m up, and seeded fractal
 // hills (20 m relief, slopes to 35-41 degrees) crossed 1.5 m above their highest point, each at
 // 3, 6 and 10 m/s with lidar and oracle planes. Every verdict is checked against brute force;
 // the reference the avoidance commands stays within its stated bound (control/reference_bound.h);
@@ -28,6 +28,11 @@ MissionConfig ValleyMission(double speed) {
       LoadMission(std::string(HOVERGUARD_SOURCE_DIR) + "/worlds/missions/terrain.yaml");
   mission.pilot.speed = speed;
   mission.duration = 40.0;  // 120-200 m of the valley
+  // 2 m above the floor (the file flies 4.5 m up, where the 16-beam lidar's lowest beam meets
+  // the ground beyond the map's range): the floor is within d* = 2.5 m and in view.
+  mission.start.p_I.z() = -(0.75 + 2.0);
+  mission.goal.p_I.z() = -(6.75 + 2.0);
+  mission.pilot.goal_I = mission.goal.p_I;
   return mission;
 }
 
