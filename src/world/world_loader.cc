@@ -138,8 +138,14 @@ struct Loader {
     const std::string path = keys.field + "." + key;
     const YAML::Node& item = keys.node;
     const YAML::Node value = item[key];
-    if (value) ctx.FailValue(value, path, reason);
-    ctx.Fail(item.Mark(), path, path + " (default): " + reason);
+    if (!value) ctx.Fail(item.Mark(), path, path + " (default): " + reason);
+    std::string text = Describe(value);  // a short list of numbers as written: "[0, 2e8, 0]"
+    if (value.IsSequence() && value.size() <= 8) {
+      text = "[";
+      for (std::size_t k = 0; k < value.size(); ++k) text += (k ? ", " : "") + Describe(value[k]);
+      text += "]";
+    }
+    ctx.Fail(value.Mark(), path, path + " = " + text + ": " + reason);
   }
 
   void CheckLimits(const EntryKeys& keys, const std::vector<WorldObject>& objects) const {
