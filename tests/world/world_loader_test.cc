@@ -486,6 +486,29 @@ TEST(BundledWorlds, RoomDoorLeadsInAndTheFurnitureIsWhereTheFileSays) {
   EXPECT_NEAR(RayWorld({1.5, 0, -1}, {0, -1, 0}, world), 1.35, 1e-9);  // the cabinet
 }
 
+TEST(BundledWorlds, HillsAreASeededFractalTerrainOfModerateSlopes) {
+  WorldLoadReport report;
+  const WorldModel world = LoadBundled("hills.yaml", report);
+  ASSERT_EQ(world.objects.size(), 1u);
+  EXPECT_EQ(world.objects[0].kind, ObjectKind::kHeightfield);
+  ASSERT_EQ(report.entries.size(), 1u);
+  const WorldLoadReport::Entry& e = report.entries[0];
+  EXPECT_EQ(e.type, "fractal_terrain");
+  EXPECT_EQ(e.seed, DeriveSeed(7, 0));
+  EXPECT_EQ(e.grid_rows, 201);
+  EXPECT_EQ(e.grid_columns, 201);
+  EXPECT_DOUBLE_EQ(e.height_max - e.height_min, 30.0);
+  EXPECT_GT(e.max_slope_deg, 20.0);
+  EXPECT_LT(e.max_slope_deg, 35.0);
+  const Eigen::AlignedBox3d b = world.Bounds();
+  EXPECT_NEAR(b.min().x(), -20.0, 1e-9);
+  EXPECT_NEAR(b.max().y(), 150.0, 1e-9);
+  EXPECT_NEAR(b.min().z(), -30.0, 1e-9);
+  EXPECT_NEAR(b.max().z(), 0.0, 1e-9);
+  // A vertical ray finds the surface everywhere over the grid.
+  EXPECT_FALSE(std::isinf(RayWorld({0, 0, -100}, {0, 0, 1}, world)));
+}
+
 TEST(BundledWorlds, TownUsesEveryMeshAndGenerator) {
   WorldLoadReport report;
   const WorldModel world = LoadBundled("town.yaml", report);
