@@ -360,16 +360,16 @@ TEST(LoadWorld, GeometryBeyondTheLimitsIsRefusedAtTheFieldThatPutItThere) {
       {"objects:\n  - {type: mesh, path: two_parts.obj, scale: 1e-18}\n",
        "objects[0].scale = 1e-18: " + kData + "two_parts.obj: the mesh spans 6.0000000000000004e-18 m, less than the least object size 0.001 m (it would vanish)"},
       {"objects:\n  - {type: mesh, path: two_parts.obj, position: [0, 3e8, 0]}\n",
-       "objects[0].position = a sequence: " + kData + "two_parts.obj: the mesh has a vertex at (0, 3e+08, 0) m, beyond"},
+       "objects[0].position = [0, 3e8, 0]: " + kData + "two_parts.obj: the mesh has a vertex at (0, 3e+08, 0) m, beyond"},
       {"objects:\n  - {type: box, size: [1, 1, 1], position: [2e8, 0, 0]}\n",
-       "objects[0].position = a sequence: box 'box_0' has a vertex at (199999999.5, -0.5, -0.5) m, beyond |coordinate| <= 1e+08 m"},
+       "objects[0].position = [2e8, 0, 0]: box 'box_0' has a vertex at (199999999.5, -0.5, -0.5) m, beyond |coordinate| <= 1e+08 m"},
       {"objects:\n  - {type: sphere, radius: 1e6}\n",
        "inline.yaml:2:28: objects[0].radius = 1e6: sphere 'sphere_0' spans 2e+06 m, more than a world's limit of 1e+05 m"},
       {"objects:\n  - {type: ground, size: 1e6}\n", "objects[0].size = 1e6: ground 'ground_0' spans 1e+06 m"},
       {"objects:\n  - {type: heightmap, path: grid_3x4.pgm, cell_size: 1e5}\n",
        "objects[0].cell_size = 1e5: heightfield 'heightmap_0' spans 3e+05 m"},
       {"objects:\n  - {type: box}\n  - {type: box, position: [0, 2e5, 0]}\n",
-       "inline.yaml:3:27: objects[1].position = a sequence: the world spans 200001 m, more than the limit of 1e+05 m: object 'box_1' lies 2e+05 m along y beyond all the others"},
+       "inline.yaml:3:27: objects[1].position = [0, 2e5, 0]: the world spans 200001 m, more than the limit of 1e+05 m: object 'box_1' lies 2e+05 m along y beyond all the others"},
       {"objects:\n  - {type: box, size: [9e4, 1, 1]}\n  - {type: sphere, radius: 0.005, subdivisions: 0}\n",
        "inline.yaml:3:28: objects[1].radius = 0.005: object 'sphere_1' spans 0.0085065080835204 m, less than 8 float steps of 0.00390625 m in a world 9e+04 m across"},
   };
@@ -484,6 +484,29 @@ TEST(BundledWorlds, RoomDoorLeadsInAndTheFurnitureIsWhereTheFileSays) {
   EXPECT_NEAR(RayWorld({-10, 0, -1}, {1, 0, 0}, world), 12.5, 1e-5);  // through the door
   EXPECT_NEAR(RayWorld({0, 0, -1}, {0, 0, -1}, world), 0.95, 0.01);  // the lamp, faceted
   EXPECT_NEAR(RayWorld({1.5, 0, -1}, {0, -1, 0}, world), 1.35, 1e-9);  // the cabinet
+}
+
+TEST(BundledWorlds, HillsAreASeededFractalTerrainOfModerateSlopes) {
+  WorldLoadReport report;
+  const WorldModel world = LoadBundled("hills.yaml", report);
+  ASSERT_EQ(world.objects.size(), 1u);
+  EXPECT_EQ(world.objects[0].kind, ObjectKind::kHeightfield);
+  ASSERT_EQ(report.entries.size(), 1u);
+  const WorldLoadReport::Entry& e = report.entries[0];
+  EXPECT_EQ(e.type, "fractal_terrain");
+  EXPECT_EQ(e.seed, DeriveSeed(7, 0));
+  EXPECT_EQ(e.grid_rows, 201);
+  EXPECT_EQ(e.grid_columns, 201);
+  EXPECT_DOUBLE_EQ(e.height_max - e.height_min, 30.0);
+  EXPECT_GT(e.max_slope_deg, 20.0);
+  EXPECT_LT(e.max_slope_deg, 35.0);
+  const Eigen::AlignedBox3d b = world.Bounds();
+  EXPECT_NEAR(b.min().x(), -20.0, 1e-9);
+  EXPECT_NEAR(b.max().y(), 150.0, 1e-9);
+  EXPECT_NEAR(b.min().z(), -30.0, 1e-9);
+  EXPECT_NEAR(b.max().z(), 0.0, 1e-9);
+  // A vertical ray finds the surface everywhere over the grid.
+  EXPECT_FALSE(std::isinf(RayWorld({0, 0, -100}, {0, 0, 1}, world)));
 }
 
 TEST(BundledWorlds, TownUsesEveryMeshAndGenerator) {
