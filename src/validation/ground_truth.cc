@@ -147,13 +147,15 @@ struct Component {
 };
 
 // A sheet z(x, y) (kGroundPlane, kHeightfield): its triangles binned by their projection on
-// the xy plane, for the "below the sheet" test.
+// the xy plane (about one triangle per cell, at most 2048 cells a side; compressed rows), for
+// the "below the sheet" test.
 struct SheetIndex {
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();
   double cell = 1.0;
   int nx = 0, ny = 0;
   std::vector<std::array<Eigen::Vector3d, 3>> triangles;  // relative to (origin, 0)
-  std::vector<std::vector<int>> cells;
+  std::vector<int> cell_start;  // cell c holds cell_items[cell_start[c] .. cell_start[c + 1])
+  std::vector<int> cell_items;
 
   void Build(const std::vector<std::array<Eigen::Vector3d, 3>>& world_triangles, const Eigen::AlignedBox3d& bounds) {
     origin = bounds.min().head<2>();
@@ -162,7 +164,7 @@ struct SheetIndex {
     cell = std::max({std::sqrt(std::max(size.x() * size.y(), 0.0) / n), size.maxCoeff() / 2048.0, 1e-3});
     nx = std::max(1, static_cast<int>(std::ceil(size.x() / cell)));
     ny = std::max(1, static_cast<int>(std::ceil(size.y() / cell)));
-    cells.assign(static_cast<std::size_t>(nx) * ny, {});
+    std::vector<std::array<int, 4>> spans;  // per kept triangle: cells i0, j0, i1, j1
     for (const auto& t : world_triangles) {
       std::array<Eigen::Vector3d, 3> local;
       for (int k = 0; k < 3; ++k) local[k] = t[k] - Eigen::Vector3d(origin.x(), origin.y(), 0.0);
@@ -170,14 +172,26 @@ struct SheetIndex {
       const double area2 = e1.x() * e2.y() - e1.y() * e2.x();
       // A (near-)vertical triangle covers no area of the plane: the faces around it decide.
       if (!(std::abs(area2) > 1e-12 * std::max(e1.squaredNorm(), e2.squaredNorm()))) continue;
-      const int id = static_cast<int>(triangles.size());
       triangles.push_back(local);
       Eigen::AlignedBox2d box;
       for (int k = 0; k < 3; ++k) box.extend(local[k].head<2>());
       const auto [i0, j0] = Cell(box.min());
       const auto [i1, j1] = Cell(box.max());
-      for (int i = i0; i <= i1; ++i) {
-        for (int j = j0; j <= j1; ++j) cells[static_cast<std::size_t>(j) * nx + i].push_back(id);
+      spans.push_back({i0, j0, i1, j1});
+    }
+    cell_start.assign(static_cast<std::size_t>(nx) * ny + 1, 0);
+    for (const auto& sp : spans) {
+      for (int j = sp[1]; j <= sp[3]; ++j) {
+        for (int i = sp[0]; i <= sp[2]; ++i) ++cell_start[static_cast<std::size_t>(j) * nx + i + 1];
+      }
+    }
+    for (std::size_t c = 1; c < cell_start.size(); ++c) cell_start[c] += cell_start[c - 1];
+    cell_items.resize(static_cast<std::size_t>(cell_start.back()));
+    std::vector<int> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t id = 0; id < spans.size(); ++id) {
+      const auto& sp = spans[id];
+      for (int j = sp[1]; j <= sp[3]; ++j) {
+        for (int i = sp[0]; i <= sp[2]; ++i) cell_items[fill[static_cast<std::size_t>(j) * nx + i]++] = static_cast<int>(id);
       }
     }
   }
@@ -192,9 +206,10 @@ struct SheetIndex {
     const Eigen::Vector2d q = p.head<2>() - origin;
     if (q.x() < -cell || q.y() < -cell || q.x() > (nx + 1) * cell || q.y() > (ny + 1) * cell) return false;
     const auto [i, j] = Cell(q);
+    const std::size_t c = static_cast<std::size_t>(j) * nx + i;
     bool covered = false;
-    for (int id : cells[static_cast<std::size_t>(j) * nx + i]) {
-      const std::array<Eigen::Vector3d, 3>& t = triangles[id];
+    for (int k = cell_start[c]; k < cell_start[c + 1]; ++k) {
+      const std::array<Eigen::Vector3d, 3>& t = triangles[cell_items[k]];
       const auto edge = [&](int k) {
         const Eigen::Vector2d a = t[k].head<2>(), b = t[(k + 1) % 3].head<2>();
         return (b.x() - a.x()) * (q.y() - a.y()) - (b.y() - a.y()) * (q.x() - a.x());
