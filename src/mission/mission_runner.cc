@@ -225,7 +225,8 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   TelemetrySample sample;
   long k = 0;
   // Anything thrown from here on is a failure of the run, not bad input (RunFailure). The loop's
-  // body keeps its indentation inside this try (RunMission is to be split up; see DESIGN.md).
+  // body keeps its indentation inside this try: RunMission is to be split into one loop with
+  // seams (docs/ARCHITECTURE.md), and re-indenting it now would only conflict with that.
   try {
   for (; k <= steps; ++k) {
     const double t = k * dt;

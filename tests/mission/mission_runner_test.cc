@@ -230,6 +230,47 @@ TEST(MissionRunnerTest, LidarPlanesOfAWallAreAllScoredByRayAndNoneIsFalse) {
   EXPECT_LT(e.angle_max_deg, 5.0);
 }
 
+// A valley as one open mesh: the slopes z = -|x| (NED: height |x|, 45 degrees) for |x| <= 8,
+// 200 m long. Flying along it off-centre, the stick pushing down into it, the vehicle is held
+// within d* of both slopes; the mesh's single closest point is on the nearer one. Both slopes' planes are scored (against the
+// surface each one's normal points at), not dropped as "unmatched".
+WorldModel Valley() {
+  WorldObject valley;
+  valley.name = "valley";
+  valley.kind = ObjectKind::kMesh;
+  TriangleMesh& m = valley.mesh;
+  for (double y : {-20.0, 180.0}) {
+    for (double x : {-8.0, 0.0, 8.0}) m.vertices_I.emplace_back(x, y, -std::abs(x));
+  }
+  // Counter-clockwise seen from above (-z, the side the vehicle is on).
+  m.triangles = {{0, 4, 1}, {0, 3, 4}, {1, 5, 2}, {1, 4, 5}};
+  WorldModel world;
+  world.objects.push_back(valley);
+  world.source = "test valley";
+  return world;
+}
+
+TEST(MissionRunnerTest, BothSlopesOfAOnePieceValleyAreScored) {
+  MissionConfig mission;
+  mission.world_file = "test valley";
+  mission.start.p_I = Eigen::Vector3d(0.5, 0.0, -2.0);
+  mission.goal.enabled = false;
+  mission.pilot.kind = PilotKind::kProfile;  // north at 3 m/s, pushing down into the valley at 1
+  mission.pilot.profile_t = {0.0};
+  mission.pilot.profile_v = {Eigen::Vector3d(0.0, 3.0, 1.0)};
+  mission.duration = 8.0;
+  const MissionResult r = RunMission(mission, Valley());
+  ASSERT_TRUE(r.completed) << r.failure.message;
+  EXPECT_FALSE(r.collided);
+  const PerceptionErrors& e = r.perception_errors;
+  // Two slopes within d* at (nearly) every update after the first.
+  EXPECT_GT(e.samples, static_cast<long>(1.5 * static_cast<double>(r.perception_updates)));
+  EXPECT_GT(e.scored_by_ray, e.samples * 9 / 10);
+  EXPECT_LE(e.false_planes, e.samples / 20);
+  EXPECT_LT(e.distance_p95_m, 0.3);
+  EXPECT_LT(e.angle_p95_deg, 10.0);
+}
+
 TEST(MissionRunnerTest, OraclePerceptionHasNoPlaneStatisticsNotZero) {
   const MissionResult r = RunMission(TowardTheWall(3.0, PerceptionMode::kOracle), WallWorld());
   EXPECT_EQ(r.perception_errors.samples, 0);
