@@ -149,7 +149,7 @@ BatchResult RunBatch(const BatchOptions& options,
   options.Validate();
   // The mission and its variation, checked on run 0 before anything is written.
   const MissionConfig base = LoadMission(options.mission_path);
-  MissionForRun(base, options.seed, 0);
+  CheckMissionRunnable(MissionForRun(base, options.seed, 0));
   std::unique_ptr<WorldModel> shared_world;
   if (!base.batch.world_seed) {
     WorldLoadReport report;

@@ -126,6 +126,12 @@ const char* FailureKindName(FailureKind kind) {
   return "none";
 }
 
+void CheckMissionRunnable(const MissionConfig& mission) {
+  mission.Validate();
+  StepsPer("mission.perception.lidar.rate_hz", 1.0 / mission.perception.lidar.rate_hz,
+           mission.stack.dt);
+}
+
 MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) {
   mission.Validate();
   const FlightStackConfig& stack = mission.stack;

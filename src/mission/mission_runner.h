@@ -119,4 +119,9 @@ struct MissionResult {
 // to it (telemetry, clearance, timing).
 MissionResult RunMission(const MissionConfig& mission, const WorldModel& world);
 
+// What RunMission refuses before flying, without a world: Validate() and a perception rate that
+// is not a whole number of dynamics steps (std::invalid_argument naming the field). For callers
+// that must refuse a bad mission before anything is written (batches).
+void CheckMissionRunnable(const MissionConfig& mission);
+
 }  // namespace hoverguard

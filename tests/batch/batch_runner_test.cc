@@ -201,6 +201,26 @@ TEST(BatchRunner, RefusesBadOptionsBeforeWritingAnything) {
   EXPECT_EQ(m, 5);
 }
 
+// A mission every run of which RunMission would refuse (a perception period of 1/7 s is not a
+// whole number of 1 ms steps) is bad input of the batch, refused before anything is written, not
+// N failed runs.
+TEST(BatchRunner, AMissionNoRunCanFlyIsRefusedBeforeWritingAnything) {
+  const std::string dir = FreshDir("unrunnable");
+  const std::string mission = dir + ".yaml";
+  std::ofstream(mission) << "world: " << HOVERGUARD_SOURCE_DIR
+                         << "/worlds/wall.yaml\nperception: {mode: oracle, lidar: {rate_hz: 7}}\n";
+  BatchOptions o = Options(dir, 3, 1);
+  o.mission_path = mission;
+  try {
+    RunBatch(o);
+    FAIL() << "accepted a mission no run can fly";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rate_hz"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir));
+  fs::remove(mission);
+}
+
 TEST(BatchRunner, AMissionThatVariesAnUnknownFieldIsRefused) {
   const std::string text = "world: " + std::string(HOVERGUARD_SOURCE_DIR) +
                            "/worlds/wall.yaml\nbatch:\n  mass: {min: 1, max: 2}\n";
