@@ -149,7 +149,11 @@ BatchResult RunBatch(const BatchOptions& options,
   options.Validate();
   // The mission and its variation, checked on run 0 before anything is written.
   const MissionConfig base = LoadMission(options.mission_path);
-  CheckMissionRunnable(MissionForRun(base, options.seed, 0));
+  try {
+    CheckMissionRunnable(MissionForRun(base, options.seed, 0));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(options.mission_path + ": " + e.what());
+  }
   std::unique_ptr<WorldModel> shared_world;
   if (!base.batch.world_seed) {
     WorldLoadReport report;

@@ -215,7 +215,8 @@ TEST(BatchRunner, AMissionNoRunCanFlyIsRefusedBeforeWritingAnything) {
     RunBatch(o);
     FAIL() << "accepted a mission no run can fly";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("rate_hz"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(mission + ": mission.perception.lidar.rate_hz"),
+              std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(dir));
   fs::remove(mission);
