@@ -58,6 +58,15 @@ class ProgressPrinter {
   long start_done_ = 0, last_bucket_ = -1;
 };
 
+// "diverged at t = 0.2 s: the state is not finite: ..." from a failed run's runs.jsonl line.
+std::string FailureText(const std::string& line) {
+  const nlohmann::json run = nlohmann::json::parse(line);
+  const auto it = run.find("failure");
+  if (it == run.end() || !it->is_object()) return "not completed";
+  return it->value("kind", std::string("?")) + " at t = " +
+         it->value("time_s", nlohmann::json()).dump() + " s: " + it->value("message", std::string());
+}
+
 int RunBatchCommand(BatchCommandOptions& o) {
   BatchResult result;
   try {
@@ -93,10 +102,7 @@ int RunBatchCommand(BatchCommandOptions& o) {
   }
   for (const BatchRun& run : result.runs) {
     if (!run.failed) continue;
-    const nlohmann::json failure = nlohmann::json::parse(run.line).value("failure", nlohmann::json());
-    std::printf("failed: run %ld (%s at t = %s s: %s); replay: %s\n", run.index,
-                failure.value("kind", std::string("?")).c_str(), failure["time_s"].dump().c_str(),
-                failure.value("message", std::string()).c_str(),
+    std::printf("failed: run %ld (%s); replay: %s\n", run.index, FailureText(run.line).c_str(),
                 ReplayCommand(o.batch, run.index).c_str());
   }
   if (!o.junit.empty()) {
@@ -113,10 +119,7 @@ int RunBatchCommand(BatchCommandOptions& o) {
                     col["time_s"].dump() + " s";
       }
       if (run.failed) {
-        const nlohmann::json failure = j.value("failure", nlohmann::json());
-        c.failure += std::string(c.failure.empty() ? "" : "; ") + "run failed (" +
-                     failure.value("kind", std::string("?")) + ") at t = " +
-                     failure["time_s"].dump() + " s: " + failure.value("message", std::string());
+        c.failure += std::string(c.failure.empty() ? "" : "; ") + "run failed: " + FailureText(run.line);
       }
       if (run.collided || run.failed) c.failure_detail = "replay: " + ReplayCommand(o.batch, run.index);
       c.system_out = "seed " + std::to_string(run.seed) + ", min clearance " +
