@@ -28,6 +28,25 @@ double Max(const std::vector<double>& v) {
   return v.empty() ? NAN : *std::max_element(v.begin(), v.end());
 }
 
+// The normal plane i should have, given where its ray met the surface (PlaneScores): the
+// direction from the hit object's closest point to p when that point lies within
+// kSamePartRadius of the hit (a trunk, a wall: the object's tangent plane, which eq. (10) wants),
+// else the surface normal at the hit (another part of a one-piece mesh, whose closest point is
+// elsewhere). Not the hit normal alone: on a trunk of radius r seen from D, a normal off by a
+// small theta meets the surface where the normal is off by asin(D sin(theta) / r) (31 deg for
+// 3 deg at D = 2.5 m, r = 0.25 m).
+Eigen::Vector3d TrueNormal(const GroundTruth& truth, const Eigen::Vector3d& p,
+                           const Eigen::Vector3d& hit_point, const SurfaceHit& hit) {
+  constexpr double kSamePartRadius = 1.0;  // [m]
+  const ClearanceResult near = truth.Clearance(p, hit.t + 1e-3);
+  for (const ObstacleClearance& o : near.obstacles) {
+    if (o.object_id == hit.object_id && (o.closest_point_I - hit_point).norm() <= kSamePartRadius) {
+      return o.normal_I;
+    }
+  }
+  return hit.normal_I;
+}
+
 }  // namespace
 
 std::optional<SurfaceHit> TraceRay(const GroundTruth& truth, const Eigen::Vector3d& p,
@@ -58,7 +77,7 @@ void PlaneScores::Add(const GroundTruth& truth, const PerceptionUpdate& update,
     Eigen::Vector3d n_true = Eigen::Vector3d::Zero();
     if (const std::optional<SurfaceHit> hit = TraceRay(truth, p, -plane.n_I, ray_reach)) {
       d_true = hit->t;
-      n_true = hit->normal_I;
+      n_true = TrueNormal(truth, p, p - hit->t * plane.n_I, *hit);
       ++by_ray_;
     } else {
       if (!everything) everything = truth.Clearance(p, kInf);

@@ -3,10 +3,13 @@
 // update (10 Hz, not on the control path).
 //
 // Every plane within d* of the vehicle is scored against the true surface along its normal: the
-// ray p - t n_i from the vehicle meets the first surface of any obstacle at t = d_true, whose
-// outward normal there is the true one. When the ray meets nothing within `ray_reach` (the
-// sensing range), d_true and the normal are those of the nearest point of any obstacle. Errors:
-// |d_i - d_true| and the angle between n_i and the true normal. A plane whose contact point
+// ray p - t n_i from the vehicle meets the first surface of any obstacle at t = d_true. The true
+// normal is the direction from that object's closest point to the vehicle when that point lies
+// within 1 m of the hit (a trunk, a wall: the object's tangent plane), else the surface normal
+// where the ray met it (another part of a one-piece mesh: a valley's far slope, a ridge). When
+// the ray meets nothing within `ray_reach` (the sensing range), d_true and the normal are those
+// of the nearest point of any obstacle. Errors: |d_i - d_true| and the angle between n_i and the
+// true normal. A plane whose contact point
 // (PerceptionUpdate::contacts_I) lies farther than kPlaneContactTolerance from every true
 // surface is a false plane: it is scored like the others, and counted with its worst error.
 // So a one-piece mesh (terrain, a building) is scored where each plane says it is, not at the

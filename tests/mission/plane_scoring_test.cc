@@ -112,6 +112,29 @@ TEST(PlaneScoring, APlaneOfAOnePieceMeshIsScoredWhereItIs) {
   EXPECT_LT(e.angle_max_deg, 1e-3);
 }
 
+// A trunk (radius 0.25 m) seen from 2.5 m, its plane's normal 3 deg off: the ray along -n meets
+// the trunk 0.13 m off its axis, where the surface normal is off by asin(2.5 sin 3 deg / 0.25) =
+// 31.6 deg. The angle is scored against the trunk's tangent plane at its closest point (3 deg);
+// the distance along the ray, 2.5 cos 3 deg - sqrt(r^2 - h^2) (h = 2.5 sin 3 deg).
+TEST(PlaneScoring, AThinTrunkIsScoredAgainstItsTangentPlaneNotTheNormalWhereTheRayMeetsIt) {
+  WorldModel world;
+  world.objects.push_back(MakeCylinder("trunk", At({0, 0, 0}), 0.25, 10.0, 256));
+  world.objects.back().id = 0;
+  const GroundTruth truth(world);
+  const Eigen::Vector3d p(-2.5, 0, 0);
+  const double theta = 3.0 * M_PI / 180.0, r = 0.25, h = 2.5 * std::sin(theta);
+  PerceptionUpdate u;
+  AddPlane(&u, 1, p, {-std::cos(theta), std::sin(theta), 0}, 2.25);
+  PlaneScores scores;
+  scores.Add(truth, u, p, kDStar, kReach);
+  const PerceptionErrors e = scores.Errors();
+  ASSERT_EQ(e.scored_by_ray, 1);
+  EXPECT_NEAR(e.angle_p95_deg, 3.0, 0.05);
+  // Inscribed facets are at most r (1 - cos(pi / 256)) = 2e-5 m inside the circle.
+  EXPECT_NEAR(e.distance_p95_m, 2.5 * std::cos(theta) - std::sqrt(r * r - h * h) - 2.25, 1e-3);
+  EXPECT_EQ(e.false_planes, 0);
+}
+
 TEST(PlaneScoring, NoPlaneWithinDStarGivesNoStatisticNotZero) {
   const WorldModel world = Wall(Eigen::Vector3d::Zero());
   const GroundTruth truth(world);
