@@ -126,6 +126,12 @@ const char* FailureKindName(FailureKind kind) {
   return "none";
 }
 
+void CheckMissionRunnable(const MissionConfig& mission) {
+  mission.Validate();
+  StepsPer("mission.perception.lidar.rate_hz", 1.0 / mission.perception.lidar.rate_hz,
+           mission.stack.dt);
+}
+
 MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) {
   mission.Validate();
   const FlightStackConfig& stack = mission.stack;
@@ -223,7 +229,8 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   TelemetrySample sample;
   long k = 0;
   // Anything thrown from here on is a failure of the run, not bad input (RunFailure). The loop's
-  // body keeps its indentation inside this try (RunMission is to be split up; see DESIGN.md).
+  // body keeps its indentation inside this try: RunMission is to be split into one loop with
+  // seams (docs/ARCHITECTURE.md), and re-indenting it now would only conflict with that.
   try {
   for (; k <= steps; ++k) {
     const double t = k * dt;
