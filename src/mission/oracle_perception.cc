@@ -19,7 +19,8 @@ constexpr double kDominanceTolerance = 1e-6;  // [m] a point closer by less is n
 constexpr double kMinPlaneDistance = 1e-9;    // [m] nearer: no direction, no plane
 constexpr int kLeafSize = 4;
 constexpr double kLargeTriangle = 16.0;  // [m] at least this large: not in the hierarchy
-constexpr int kNeighbourSteps = 8;  // step 2 first tries this many triangles next to q's own
+constexpr int kNeighbourSteps = 8;
+constexpr double kGatherSlack = 1.0;  // [m] the triangles near p are reused within this of p  // step 2 first tries this many triangles next to q's own
 
 double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / M_PI;
@@ -229,8 +230,24 @@ PerceptionUpdate OraclePerception::Update(double t, const Eigen::Vector3d& p_I) 
   PerceptionUpdate update;
   update.time = t;
   const double r = params_.neighbourhood;
-  Gather(p_I, range_ + r, &near_);
-  std::sort(near_.begin(), near_.end());  // index order: a mesh's neighbours next to each other
+  // The triangles within range + neighbourhood of p, gathered within kGatherSlack more and
+  // reused while p stays within kGatherSlack of where they were gathered.
+  if (!gathered_ || (p_I - gathered_at_).norm() > kGatherSlack) {
+    Gather(p_I, range_ + r + kGatherSlack, &near_);
+    std::sort(near_.begin(), near_.end());  // index order: a mesh's neighbours next to each other
+    run_begin_.resize(near_.size());
+    run_end_.resize(near_.size());
+    for (std::size_t j = 0, start = 0; j < near_.size(); ++j) {  // each object's run in near_
+      if (j > 0 && triangles_[near_[j]].object != triangles_[near_[j - 1]].object) start = j;
+      run_begin_[j] = static_cast<int>(start);
+    }
+    for (std::size_t j = near_.size(), end = near_.size(); j-- > 0;) {
+      run_end_[j] = static_cast<int>(end);
+      if (j > 0 && triangles_[near_[j]].object != triangles_[near_[j - 1]].object) end = j;
+    }
+    gathered_ = true;
+    gathered_at_ = p_I;
+  }
   closest_.resize(near_.size());
   distance_.resize(near_.size());
   distance_.resize(near_.size());
@@ -240,7 +257,6 @@ PerceptionUpdate OraclePerception::Update(double t, const Eigen::Vector3d& p_I) 
   for (std::size_t j = 0; j < near_.size(); ++j) {
     const Triangle& tri = triangles_[near_[j]];
     closest_[j] = ClosestPointOnTriangle(p_I, tri.a, tri.b, tri.c);
-    distance_[j] = std::sqrt(closest_[j].squared_distance);
     distance_[j] = std::sqrt(closest_[j].squared_distance);
     int& slot = best_slot_[tri.patch];
     if (slot < 0) {
@@ -261,43 +277,51 @@ PerceptionUpdate OraclePerception::Update(double t, const Eigen::Vector3d& p_I) 
     const double f = distance_[slot];
     if (f <= range_ && f > kMinPlaneDistance) candidates.push_back({f, patch, slot});
   }
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return a.f != b.f ? a.f < b.f : a.patch < b.patch;
-  });
+  // (Their order does not matter: GroupSurfaces below orders the planes by distance and patch.)
 
   std::vector<Plane> planes;
   std::vector<int> patches, objects;
   std::vector<Eigen::Vector3d> contacts;
+  bool have_last = false, last_kept = false;  // the last full test of step 2 and its point
+  Eigen::Vector3d last_q = Eigen::Vector3d::Zero();
   for (const Candidate& cand : candidates) {
     const Eigen::Vector3d& q = closest_[cand.slot].point;
     const double fq = cand.f;
     bool keep = true;
     // 2. A local minimum of the distance over the world's surface. First the triangles next to
-    // q's own in index order, where a mesh keeps the neighbours that usually dominate (a trunk's
-    // next facet), then all triangles within the neighbourhood of q.
+    // q's own in its object's index order (cyclically), where a mesh keeps the neighbours that
+    // usually dominate (a trunk's next facet), then all the triangles near p.
     if (closest_[cand.slot].feature != TriangleFeature::kFace) {
-      const int count = static_cast<int>(near_.size());
-      for (int step = 1; step <= kNeighbourSteps && keep; ++step) {
-        const int j = cand.slot + (step % 2 ? (step + 1) / 2 : -(step / 2));
-        if (j < 0 || j >= count) continue;
+      const int begin = run_begin_[cand.slot];
+      const int length = run_end_[cand.slot] - begin;
+      for (int step = 1; step <= std::min(kNeighbourSteps, length - 1) && keep; ++step) {
+        const int offset = step % 2 ? (step + 1) / 2 : -(step / 2);
+        const int j = begin + ((cand.slot - begin + offset) % length + length) % length;
         keep = !Dominates(triangles_[near_[j]], closest_[j].point, distance_[j], p_I, q, fq);
       }
-      if (keep) {
-        Gather(q, r, &around_);
-        for (std::size_t k = 0; k < around_.size() && keep; ++k) {
-          const Triangle& tri = triangles_[around_[k]];
-          const TriangleClosestPoint c = ClosestPointOnTriangle(p_I, tri.a, tri.b, tri.c);
-          keep = !Dominates(tri, c.point, std::sqrt(c.squared_distance), p_I, q, fq);
+      if (keep && have_last && q == last_q) {
+        keep = last_kept;  // an edge's two faces: the same point, the same answer
+      } else if (keep) {
+        const double closer = fq - kDominanceTolerance;
+        for (std::size_t j = 0; j < near_.size() && keep; ++j) {
+          if (distance_[j] >= closer) continue;  // Dominates' first test, inline
+          keep = !Dominates(triangles_[near_[j]], closest_[j].point, distance_[j], p_I, q, fq);
         }
+        have_last = true;
+        last_q = q;
+        last_kept = keep;
       }
     }
     // 3. Visible from p: the segment p -> q crosses no triangle nearer than q.
     if (keep && params_.visible_only) {
       const Eigen::Vector3d dir = q - p_I;
       const double t_max = 1.0 - kDominanceTolerance / fq;
+      Eigen::AlignedBox3d segment(p_I);
+      segment.extend(q);
       for (std::size_t j = 0; j < near_.size() && keep; ++j) {
         if (distance_[j] >= fq - kDominanceTolerance) continue;
         const Triangle& tri = triangles_[near_[j]];
+        if (!tri.box.intersects(segment)) continue;
         if (SegmentCrosses(p_I, dir, t_max, tri.a, tri.b, tri.c)) keep = false;
       }
     }

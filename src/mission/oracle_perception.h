@@ -118,7 +118,9 @@ class OraclePerception {
   std::vector<int> near_;
   std::vector<TriangleClosestPoint> closest_;
   std::vector<double> distance_;  // |p - closest point|
-  std::vector<int> around_;       // the triangles near one contact (step 2)
+  std::vector<int> run_begin_, run_end_;  // the run of near_ holding each one's object
+  bool gathered_ = false;                 // near_ holds the triangles near gathered_at_
+  Eigen::Vector3d gathered_at_ = Eigen::Vector3d::Zero();
   std::vector<int> best_slot_;
   std::vector<int> touched_;
 };
