@@ -1,9 +1,7 @@
 #include "src/mission/oracle_perception.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <map>
 #include <numeric>
 #include <stdexcept>
 
@@ -81,6 +79,7 @@ OraclePerception::OraclePerception(const WorldModel& world, double range, const 
   RequirePositive("oracle.range", range);
   params_.Validate("perception.oracle");
   triangle_of_.resize(world.objects.size());
+  triangles_.reserve(world.TriangleCount());
   for (std::size_t o = 0; o < world.objects.size(); ++o) {
     const TriangleMesh& mesh = world.objects[o].mesh;
     const std::string object_path = "world.objects[" + std::to_string(o) + "].mesh";
@@ -119,8 +118,35 @@ OraclePerception::OraclePerception(const WorldModel& world, double range, const 
   for (int i = 0; i < static_cast<int>(triangles_.size()); ++i) {
     (triangles_[i].box.sizes().maxCoeff() > large ? large_ : order_).push_back(i);
   }
-  nodes_.reserve(2 * order_.size() / kLeafSize + 2);
-  if (!order_.empty()) BuildNode(0, static_cast<int>(order_.size()));
+  if (!order_.empty()) {
+    // Morton codes of the box centres, 21 bits per axis within the hierarchy's bounds.
+    Eigen::AlignedBox3d bounds;
+    for (int i : order_) bounds.extend(triangles_[i].box.center());
+    const Eigen::Vector3d scale =
+        (2097151.0 / bounds.sizes().array().max(1e-9)).matrix();
+    const auto spread = [](std::uint64_t x) {  // bits b -> 3b
+      x &= 0x1fffff;
+      x = (x | x << 32) & 0x1f00000000ffffULL;
+      x = (x | x << 16) & 0x1f0000ff0000ffULL;
+      x = (x | x << 8) & 0x100f00f00f00f00fULL;
+      x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+      x = (x | x << 2) & 0x1249249249249249ULL;
+      return x;
+    };
+    std::vector<std::pair<std::uint64_t, int>> keyed;
+    keyed.reserve(order_.size());
+    for (int i : order_) {
+      const Eigen::Vector3d u = (triangles_[i].box.center() - bounds.min()).cwiseProduct(scale);
+      keyed.emplace_back(spread(static_cast<std::uint64_t>(u.x())) |
+                             spread(static_cast<std::uint64_t>(u.y())) << 1 |
+                             spread(static_cast<std::uint64_t>(u.z())) << 2,
+                         i);
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t k = 0; k < keyed.size(); ++k) order_[k] = keyed[k].second;
+    nodes_.reserve(2 * order_.size() / 2 + 2);
+    BuildNode(0, static_cast<int>(order_.size()));
+  }
   best_slot_.assign(patch_object_.size(), -1);
 }
 
@@ -129,22 +155,40 @@ void OraclePerception::BuildPatches() {
   Eigen::AlignedBox3d bounds;
   for (const Triangle& t : triangles_) bounds.extend(t.box);
   const Eigen::Vector3d origin = bounds.min();  // cell keys relative to the world's corner
-  std::map<std::array<long long, 3>, std::vector<int>> cells;  // ordered: deterministic ids
+  // (cell, triangle) pairs in order: cells in key order, triangles in index order within each,
+  // so that patch ids are deterministic.
+  const double cells_per_axis = (bounds.sizes() / params_.cell_size).maxCoeff() + 1.0;
+  if (!(cells_per_axis < 2097152.0)) {  // 21 bits per axis in one 64-bit key
+    throw std::invalid_argument("perception.oracle.cell_size = " + FormatValue(params_.cell_size) +
+                                ": too small for a world " + FormatValue(bounds.sizes().maxCoeff()) +
+                                " m wide (at most 2^21 cells per axis)");
+  }
+  std::vector<std::pair<std::uint64_t, int>> keyed;
+  keyed.reserve(triangles_.size());
   for (int i = 0; i < static_cast<int>(triangles_.size()); ++i) {
     const Triangle& t = triangles_[i];
     const Eigen::Vector3d centroid = (t.a - origin + t.b - origin + t.c - origin) / 3.0;
-    std::array<long long, 3> key;
-    for (int j = 0; j < 3; ++j) key[j] = static_cast<long long>(std::floor(centroid[j] / params_.cell_size));
-    cells[key].push_back(i);
+    std::uint64_t key = 0;
+    for (int j = 0; j < 3; ++j) {
+      const double cell = std::clamp(std::floor(centroid[j] / params_.cell_size), 0.0, 2097151.0);
+      key = key << 21 | static_cast<std::uint64_t>(cell);
+    }
+    keyed.emplace_back(key, i);
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::vector<int>> cells;
+  for (std::size_t k = 0; k < keyed.size(); ++k) {
+    if (k == 0 || keyed[k].first != keyed[k - 1].first) cells.emplace_back();
+    cells.back().push_back(keyed[k].second);
   }
   const double cos_min = std::cos(params_.patch_angle_deg * M_PI / 180.0);
   struct Seed {
     Eigen::Vector3d n, point;
     int patch;
   };
-  for (const auto& cell : cells) {
+  for (const std::vector<int>& cell : cells) {
     std::vector<Seed> seeds;
-    for (int i : cell.second) {
+    for (int i : cell) {
       Triangle& t = triangles_[i];
       const Eigen::Vector3d n = (t.b - t.a).cross(t.c - t.a).normalized();
       for (const Seed& s : seeds) {
@@ -167,33 +211,23 @@ void OraclePerception::BuildPatches() {
 }
 
 int OraclePerception::BuildNode(int begin, int end) {
+  // order_ is sorted along a Morton curve, so halving a range splits it in space.
   const int index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
-  Eigen::AlignedBox3d box, centroids;
-  for (int k = begin; k < end; ++k) {
-    const Triangle& t = triangles_[order_[k]];
-    box.extend(t.box);
-    centroids.extend(t.box.center());
-  }
-  nodes_[index].box = box;
   if (end - begin <= kLeafSize) {
+    Eigen::AlignedBox3d box;
+    for (int k = begin; k < end; ++k) box.extend(triangles_[order_[k]].box);
+    nodes_[index].box = box;
     nodes_[index].begin = begin;
     nodes_[index].end = end;
     return index;
   }
-  int axis = 0;
-  centroids.sizes().maxCoeff(&axis);
   const int mid = (begin + end) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](int a, int b) {
-                     const double ca = triangles_[a].box.center()[axis];
-                     const double cb = triangles_[b].box.center()[axis];
-                     return ca != cb ? ca < cb : a < b;
-                   });
   const int left = BuildNode(begin, mid);
   const int right = BuildNode(mid, end);
   nodes_[index].left = left;
   nodes_[index].right = right;
+  nodes_[index].box = nodes_[left].box.merged(nodes_[right].box);
   return index;
 }
 
