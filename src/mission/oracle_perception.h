@@ -34,6 +34,8 @@
 //     sigma filters stay continuous while the vehicle moves along a wall or round a trunk (whose
 //     nearest facet, and so patch, changes).
 // Planes closer than 1e-9 m (the vehicle on a surface: no direction) are not given.
+// Cost (the bundled forest, 9,922 triangles, 2,504 patches): 2 ms to build, 9.5 us per update
+// (the triangles near p are gathered 1 m beyond the range and reused while p stays within 1 m).
 
 #include <cstdint>
 #include <string>
