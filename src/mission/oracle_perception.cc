@@ -1,9 +1,7 @@
 #include "src/mission/oracle_perception.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <map>
 #include <numeric>
 #include <stdexcept>
 
@@ -19,7 +17,8 @@ constexpr double kDominanceTolerance = 1e-6;  // [m] a point closer by less is n
 constexpr double kMinPlaneDistance = 1e-9;    // [m] nearer: no direction, no plane
 constexpr int kLeafSize = 4;
 constexpr double kLargeTriangle = 16.0;  // [m] at least this large: not in the hierarchy
-constexpr int kNeighbourSteps = 8;  // step 2 first tries this many triangles next to q's own
+constexpr int kNeighbourSteps = 8;
+constexpr double kGatherSlack = 1.0;  // [m] the triangles near p are reused within this of p  // step 2 first tries this many triangles next to q's own
 
 double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / M_PI;
@@ -80,6 +79,7 @@ OraclePerception::OraclePerception(const WorldModel& world, double range, const 
   RequirePositive("oracle.range", range);
   params_.Validate("perception.oracle");
   triangle_of_.resize(world.objects.size());
+  triangles_.reserve(world.TriangleCount());
   for (std::size_t o = 0; o < world.objects.size(); ++o) {
     const TriangleMesh& mesh = world.objects[o].mesh;
     const std::string object_path = "world.objects[" + std::to_string(o) + "].mesh";
@@ -118,8 +118,35 @@ OraclePerception::OraclePerception(const WorldModel& world, double range, const 
   for (int i = 0; i < static_cast<int>(triangles_.size()); ++i) {
     (triangles_[i].box.sizes().maxCoeff() > large ? large_ : order_).push_back(i);
   }
-  nodes_.reserve(2 * order_.size() / kLeafSize + 2);
-  if (!order_.empty()) BuildNode(0, static_cast<int>(order_.size()));
+  if (!order_.empty()) {
+    // Morton codes of the box centres, 21 bits per axis within the hierarchy's bounds.
+    Eigen::AlignedBox3d bounds;
+    for (int i : order_) bounds.extend(triangles_[i].box.center());
+    const Eigen::Vector3d scale =
+        (2097151.0 / bounds.sizes().array().max(1e-9)).matrix();
+    const auto spread = [](std::uint64_t x) {  // bits b -> 3b
+      x &= 0x1fffff;
+      x = (x | x << 32) & 0x1f00000000ffffULL;
+      x = (x | x << 16) & 0x1f0000ff0000ffULL;
+      x = (x | x << 8) & 0x100f00f00f00f00fULL;
+      x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+      x = (x | x << 2) & 0x1249249249249249ULL;
+      return x;
+    };
+    std::vector<std::pair<std::uint64_t, int>> keyed;
+    keyed.reserve(order_.size());
+    for (int i : order_) {
+      const Eigen::Vector3d u = (triangles_[i].box.center() - bounds.min()).cwiseProduct(scale);
+      keyed.emplace_back(spread(static_cast<std::uint64_t>(u.x())) |
+                             spread(static_cast<std::uint64_t>(u.y())) << 1 |
+                             spread(static_cast<std::uint64_t>(u.z())) << 2,
+                         i);
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t k = 0; k < keyed.size(); ++k) order_[k] = keyed[k].second;
+    nodes_.reserve(2 * order_.size() / 2 + 2);
+    BuildNode(0, static_cast<int>(order_.size()));
+  }
   best_slot_.assign(patch_object_.size(), -1);
 }
 
@@ -128,22 +155,40 @@ void OraclePerception::BuildPatches() {
   Eigen::AlignedBox3d bounds;
   for (const Triangle& t : triangles_) bounds.extend(t.box);
   const Eigen::Vector3d origin = bounds.min();  // cell keys relative to the world's corner
-  std::map<std::array<long long, 3>, std::vector<int>> cells;  // ordered: deterministic ids
+  // (cell, triangle) pairs in order: cells in key order, triangles in index order within each,
+  // so that patch ids are deterministic.
+  const double cells_per_axis = (bounds.sizes() / params_.cell_size).maxCoeff() + 1.0;
+  if (!(cells_per_axis < 2097152.0)) {  // 21 bits per axis in one 64-bit key
+    throw std::invalid_argument("perception.oracle.cell_size = " + FormatValue(params_.cell_size) +
+                                ": too small for a world " + FormatValue(bounds.sizes().maxCoeff()) +
+                                " m wide (at most 2^21 cells per axis)");
+  }
+  std::vector<std::pair<std::uint64_t, int>> keyed;
+  keyed.reserve(triangles_.size());
   for (int i = 0; i < static_cast<int>(triangles_.size()); ++i) {
     const Triangle& t = triangles_[i];
     const Eigen::Vector3d centroid = (t.a - origin + t.b - origin + t.c - origin) / 3.0;
-    std::array<long long, 3> key;
-    for (int j = 0; j < 3; ++j) key[j] = static_cast<long long>(std::floor(centroid[j] / params_.cell_size));
-    cells[key].push_back(i);
+    std::uint64_t key = 0;
+    for (int j = 0; j < 3; ++j) {
+      const double cell = std::clamp(std::floor(centroid[j] / params_.cell_size), 0.0, 2097151.0);
+      key = key << 21 | static_cast<std::uint64_t>(cell);
+    }
+    keyed.emplace_back(key, i);
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::vector<int>> cells;
+  for (std::size_t k = 0; k < keyed.size(); ++k) {
+    if (k == 0 || keyed[k].first != keyed[k - 1].first) cells.emplace_back();
+    cells.back().push_back(keyed[k].second);
   }
   const double cos_min = std::cos(params_.patch_angle_deg * M_PI / 180.0);
   struct Seed {
     Eigen::Vector3d n, point;
     int patch;
   };
-  for (const auto& cell : cells) {
+  for (const std::vector<int>& cell : cells) {
     std::vector<Seed> seeds;
-    for (int i : cell.second) {
+    for (int i : cell) {
       Triangle& t = triangles_[i];
       const Eigen::Vector3d n = (t.b - t.a).cross(t.c - t.a).normalized();
       for (const Seed& s : seeds) {
@@ -166,33 +211,23 @@ void OraclePerception::BuildPatches() {
 }
 
 int OraclePerception::BuildNode(int begin, int end) {
+  // order_ is sorted along a Morton curve, so halving a range splits it in space.
   const int index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
-  Eigen::AlignedBox3d box, centroids;
-  for (int k = begin; k < end; ++k) {
-    const Triangle& t = triangles_[order_[k]];
-    box.extend(t.box);
-    centroids.extend(t.box.center());
-  }
-  nodes_[index].box = box;
   if (end - begin <= kLeafSize) {
+    Eigen::AlignedBox3d box;
+    for (int k = begin; k < end; ++k) box.extend(triangles_[order_[k]].box);
+    nodes_[index].box = box;
     nodes_[index].begin = begin;
     nodes_[index].end = end;
     return index;
   }
-  int axis = 0;
-  centroids.sizes().maxCoeff(&axis);
   const int mid = (begin + end) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](int a, int b) {
-                     const double ca = triangles_[a].box.center()[axis];
-                     const double cb = triangles_[b].box.center()[axis];
-                     return ca != cb ? ca < cb : a < b;
-                   });
   const int left = BuildNode(begin, mid);
   const int right = BuildNode(mid, end);
   nodes_[index].left = left;
   nodes_[index].right = right;
+  nodes_[index].box = nodes_[left].box.merged(nodes_[right].box);
   return index;
 }
 
@@ -229,8 +264,24 @@ PerceptionUpdate OraclePerception::Update(double t, const Eigen::Vector3d& p_I) 
   PerceptionUpdate update;
   update.time = t;
   const double r = params_.neighbourhood;
-  Gather(p_I, range_ + r, &near_);
-  std::sort(near_.begin(), near_.end());  // index order: a mesh's neighbours next to each other
+  // The triangles within range + neighbourhood of p, gathered within kGatherSlack more and
+  // reused while p stays within kGatherSlack of where they were gathered.
+  if (!gathered_ || (p_I - gathered_at_).norm() > kGatherSlack) {
+    Gather(p_I, range_ + r + kGatherSlack, &near_);
+    std::sort(near_.begin(), near_.end());  // index order: a mesh's neighbours next to each other
+    run_begin_.resize(near_.size());
+    run_end_.resize(near_.size());
+    for (std::size_t j = 0, start = 0; j < near_.size(); ++j) {  // each object's run in near_
+      if (j > 0 && triangles_[near_[j]].object != triangles_[near_[j - 1]].object) start = j;
+      run_begin_[j] = static_cast<int>(start);
+    }
+    for (std::size_t j = near_.size(), end = near_.size(); j-- > 0;) {
+      run_end_[j] = static_cast<int>(end);
+      if (j > 0 && triangles_[near_[j]].object != triangles_[near_[j - 1]].object) end = j;
+    }
+    gathered_ = true;
+    gathered_at_ = p_I;
+  }
   closest_.resize(near_.size());
   distance_.resize(near_.size());
   distance_.resize(near_.size());
@@ -240,7 +291,6 @@ PerceptionUpdate OraclePerception::Update(double t, const Eigen::Vector3d& p_I) 
   for (std::size_t j = 0; j < near_.size(); ++j) {
     const Triangle& tri = triangles_[near_[j]];
     closest_[j] = ClosestPointOnTriangle(p_I, tri.a, tri.b, tri.c);
-    distance_[j] = std::sqrt(closest_[j].squared_distance);
     distance_[j] = std::sqrt(closest_[j].squared_distance);
     int& slot = best_slot_[tri.patch];
     if (slot < 0) {
@@ -261,43 +311,51 @@ PerceptionUpdate OraclePerception::Update(double t, const Eigen::Vector3d& p_I) 
     const double f = distance_[slot];
     if (f <= range_ && f > kMinPlaneDistance) candidates.push_back({f, patch, slot});
   }
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return a.f != b.f ? a.f < b.f : a.patch < b.patch;
-  });
+  // (Their order does not matter: GroupSurfaces below orders the planes by distance and patch.)
 
   std::vector<Plane> planes;
   std::vector<int> patches, objects;
   std::vector<Eigen::Vector3d> contacts;
+  bool have_last = false, last_kept = false;  // the last full test of step 2 and its point
+  Eigen::Vector3d last_q = Eigen::Vector3d::Zero();
   for (const Candidate& cand : candidates) {
     const Eigen::Vector3d& q = closest_[cand.slot].point;
     const double fq = cand.f;
     bool keep = true;
     // 2. A local minimum of the distance over the world's surface. First the triangles next to
-    // q's own in index order, where a mesh keeps the neighbours that usually dominate (a trunk's
-    // next facet), then all triangles within the neighbourhood of q.
+    // q's own in its object's index order (cyclically), where a mesh keeps the neighbours that
+    // usually dominate (a trunk's next facet), then all the triangles near p.
     if (closest_[cand.slot].feature != TriangleFeature::kFace) {
-      const int count = static_cast<int>(near_.size());
-      for (int step = 1; step <= kNeighbourSteps && keep; ++step) {
-        const int j = cand.slot + (step % 2 ? (step + 1) / 2 : -(step / 2));
-        if (j < 0 || j >= count) continue;
+      const int begin = run_begin_[cand.slot];
+      const int length = run_end_[cand.slot] - begin;
+      for (int step = 1; step <= std::min(kNeighbourSteps, length - 1) && keep; ++step) {
+        const int offset = step % 2 ? (step + 1) / 2 : -(step / 2);
+        const int j = begin + ((cand.slot - begin + offset) % length + length) % length;
         keep = !Dominates(triangles_[near_[j]], closest_[j].point, distance_[j], p_I, q, fq);
       }
-      if (keep) {
-        Gather(q, r, &around_);
-        for (std::size_t k = 0; k < around_.size() && keep; ++k) {
-          const Triangle& tri = triangles_[around_[k]];
-          const TriangleClosestPoint c = ClosestPointOnTriangle(p_I, tri.a, tri.b, tri.c);
-          keep = !Dominates(tri, c.point, std::sqrt(c.squared_distance), p_I, q, fq);
+      if (keep && have_last && q == last_q) {
+        keep = last_kept;  // an edge's two faces: the same point, the same answer
+      } else if (keep) {
+        const double closer = fq - kDominanceTolerance;
+        for (std::size_t j = 0; j < near_.size() && keep; ++j) {
+          if (distance_[j] >= closer) continue;  // Dominates' first test, inline
+          keep = !Dominates(triangles_[near_[j]], closest_[j].point, distance_[j], p_I, q, fq);
         }
+        have_last = true;
+        last_q = q;
+        last_kept = keep;
       }
     }
     // 3. Visible from p: the segment p -> q crosses no triangle nearer than q.
     if (keep && params_.visible_only) {
       const Eigen::Vector3d dir = q - p_I;
       const double t_max = 1.0 - kDominanceTolerance / fq;
+      Eigen::AlignedBox3d segment(p_I);
+      segment.extend(q);
       for (std::size_t j = 0; j < near_.size() && keep; ++j) {
         if (distance_[j] >= fq - kDominanceTolerance) continue;
         const Triangle& tri = triangles_[near_[j]];
+        if (!tri.box.intersects(segment)) continue;
         if (SegmentCrosses(p_I, dir, t_max, tri.a, tri.b, tri.c)) keep = false;
       }
     }
