@@ -199,7 +199,8 @@ EmbreeScene::EmbreeScene(const WorldModel& world, const EmbreeSceneConfig& confi
   }
   if (HalfUlp(s.extent) > config.max_vertex_rounding) {
     throw std::invalid_argument(
-        "world: vertices extend " + FormatValue(s.extent) + " m from the scene centre (" +
+        (world.source.empty() ? std::string("world") : world.source) + ": vertices extend " +
+        FormatValue(s.extent) + " m from the scene centre (" +
         FormatValue(s.origin_I.x()) + ", " + FormatValue(s.origin_I.y()) + ", " +
         FormatValue(s.origin_I.z()) + "); Embree's floats round them by up to " +
         FormatValue(HalfUlp(s.extent)) + " m > embree.max_vertex_rounding = " +

@@ -88,8 +88,8 @@ class EmbreeScene {
  public:
   // Validates `config` (path "embree") and every object's mesh (indices in range, finite
   // vertices: std::invalid_argument naming "world.objects[k]..."), and the world's extent against
-  // config.max_vertex_rounding (std::invalid_argument naming the extent, the centre and the
-  // limit); Embree errors become std::runtime_error with Embree's error code and message.
+  // config.max_vertex_rounding (std::invalid_argument naming world.source, the extent, the centre
+  // and the limit); Embree errors become std::runtime_error with Embree's error code and message.
   explicit EmbreeScene(const WorldModel& world, const EmbreeSceneConfig& config = {});
   ~EmbreeScene();
   EmbreeScene(EmbreeScene&&) noexcept;

@@ -460,13 +460,14 @@ TEST(EmbreeScene, AWall3p3KmFromTheCentreOfAFarWorldIsWithinTheStatedBound) {
 
 TEST(EmbreeScene, RefusesAWorldTooLargeForItsFloats) {
   WorldModel world;
+  world.source = "big.yaml";
   world.objects.push_back(MakeGroundPlane("ground", 0.0, 80000.0));  // extent 40 km
   try {
     const EmbreeScene scene(testing::Translated(world, {1e6, 0.0, 0.0}));
     ADD_FAILURE() << "an 80 km world was accepted at 1 mm";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("vertices extend 4e+04 m"), std::string::npos) << what;
+    EXPECT_EQ(what.rfind("big.yaml translated: vertices extend 4e+04 m from the scene centre (1e+06, 0, 0)", 0), 0u) << what;
     EXPECT_NE(what.find("0.001953125 m > embree.max_vertex_rounding = 0.001 m"), std::string::npos) << what;
   }
   EmbreeSceneConfig lenient;
