@@ -73,11 +73,18 @@ void PlaneScores::Add(const GroundTruth& truth, const PerceptionUpdate& update,
     const Plane& plane = update.planes[i];
     const double d = plane.Distance(p);
     if (!(d <= d_star)) continue;
+    // Along the contact direction: toward where the plane says the surface is nearest (its
+    // contact point), or along -n when the contact is unusable.
+    const Eigen::Vector3d& contact = update.contacts_I[i];
+    const Eigen::Vector3d to_contact = contact - p;
+    const Eigen::Vector3d u = contact.allFinite() && to_contact.norm() > 1e-6
+                                  ? Eigen::Vector3d(to_contact.normalized())
+                                  : Eigen::Vector3d(-plane.n_I);
     double d_true = kInf;
     Eigen::Vector3d n_true = Eigen::Vector3d::Zero();
-    if (const std::optional<SurfaceHit> hit = TraceRay(truth, p, -plane.n_I, ray_reach)) {
+    if (const std::optional<SurfaceHit> hit = TraceRay(truth, p, u, ray_reach)) {
       d_true = hit->t;
-      n_true = TrueNormal(truth, p, p - hit->t * plane.n_I, *hit);
+      n_true = TrueNormal(truth, p, p + hit->t * u, *hit);
       ++by_ray_;
     } else {
       if (!everything) everything = truth.Clearance(p, kInf);
@@ -87,7 +94,6 @@ void PlaneScores::Add(const GroundTruth& truth, const PerceptionUpdate& update,
       }
     }
     const double error = std::abs(d - d_true);
-    const Eigen::Vector3d& contact = update.contacts_I[i];
     bool on_a_surface = false;
     if (contact.allFinite()) {
       const ClearanceResult near_contact = truth.Clearance(contact, kPlaneContactTolerance);

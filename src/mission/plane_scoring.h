@@ -2,8 +2,11 @@
 // The perceived planes of a lidar mission scored against the ground truth, at every perception
 // update (10 Hz, not on the control path).
 //
-// Every plane within d* of the vehicle is scored against the true surface along its normal: the
-// ray p - t n_i from the vehicle meets the first surface of any obstacle at t = d_true. The true
+// Every plane within d* of the vehicle is scored against the true surface along its contact
+// direction: the ray from the vehicle p toward the plane's contact point (its estimated nearest
+// surface point, PerceptionUpdate::contacts_I; along -n_i when there is none) meets the first
+// surface of any obstacle at t = d_true (along -n_i instead, a trunk plane only 9 degrees off
+// would send its ray past a 0.25 m lamp to the ceiling, 1.3 m farther). The true
 // normal is the direction from that object's closest point to the vehicle when that point lies
 // within 1 m of the hit (a trunk, a wall: the object's tangent plane), else the surface normal
 // where the ray met it (another part of a one-piece mesh: a valley's far slope, a ridge). When
