@@ -12,3 +12,4 @@ target_compile_definitions(bundled_missions_test PRIVATE HOVERGUARD_SOURCE_DIR="
 hoverguard_add_test(oracle_perception_test oracle_perception_test.cc hoverguard_mission)
 hoverguard_add_test(mission_bound_fields_test mission_bound_fields_test.cc hoverguard_mission_io)
 target_compile_definitions(mission_bound_fields_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
+hoverguard_add_test(oracle_missions_test oracle_missions_test.cc hoverguard_mission)
