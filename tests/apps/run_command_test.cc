@@ -111,9 +111,16 @@ TEST(RunCommand, BadInputExitsTwoAndWritesNothing) {
 // The divergence issue, as reported: the bundled forest with dynamics and control at 100 Hz and
 // k_omega = 300 printed "error: div.yaml: p_I = (nan, nan, nan): must be finite", exited 2 and
 // wrote nothing. It is a failed run: exit 4, its summary and telemetry up to the failure written.
-std::string DivergingMission(const std::string& name, const std::string& extra) {
+// open_air: in a world without obstacles (over the forest, without the bounds, the exploding
+// state is found inside the ground's solid first: a collision, rightly).
+std::string DivergingMission(const std::string& name, const std::string& extra, bool open_air = false) {
   const std::string path = FreshDir(name) + ".yaml";
-  std::ofstream(path) << "name: div\nworld: " << kRoot << "/worlds/forest.yaml\nduration: 40\n"
+  std::string world = std::string(kRoot) + "/worlds/forest.yaml";
+  if (open_air) {
+    world = FreshDir(name + "_world") + ".yaml";
+    std::ofstream(world) << "name: open_air\nobjects: []\n";
+  }
+  std::ofstream(path) << "name: div\nworld: " << world << "\nduration: 40\n"
                       << "goal: {position: [60, 0, -2], radius: 2}\npilot: {kind: careless, speed: 4}\n"
                       << "timing: {dt: 0.01, control_rate_hz: 100}\ncontroller: {k_omega: 300}\n"
                       << extra;
@@ -125,7 +132,7 @@ TEST(RunCommand, ADivergingRunExitsFourWithItsFailureWritten) {
        {std::pair<std::string, std::string>{"", "bound_violated"},
         std::pair<std::string, std::string>{"failure: {max_speed_mps: 1.0e300, max_distance_m: 1.0e300}\n",
                                             "diverged"}}) {
-    const std::string mission = DivergingMission("run_test_div_mission_" + kind, extra);
+    const std::string mission = DivergingMission("run_test_div_mission_" + kind, extra, kind == "diverged");
     const std::string out = FreshDir("run_test_div_" + kind);
     const CommandResult r = RunCli("run " + mission + " --out " + out + " --assert-no-collision");
     EXPECT_EQ(r.exit_code, 4) << r.output;

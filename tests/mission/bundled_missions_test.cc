@@ -72,7 +72,10 @@ MissionResult FlyUnstable(const std::string& name, double k_omega, bool bounds) 
   if (!bounds) text << "failure: {max_speed_mps: 1.0e300, max_distance_m: 1.0e300}\n";
   const MissionConfig mission = LoadMissionFromString(
       text.str(), path, std::string(HOVERGUARD_SOURCE_DIR) + "/worlds/missions");
-  return RunMission(mission, LoadWorld(mission.world_file));
+  // Without the bounds the runaway state is flown in open air: over the forest the judge finds
+  // it, a numerically exploding 4 km under the ground sheet, inside the ground's solid (a
+  // collision, rightly) before it overflows.
+  return RunMission(mission, bounds ? LoadWorld(mission.world_file) : WorldModel{});
 }
 
 void ExpectFailure(const MissionResult& r, FailureKind kind) {
@@ -85,7 +88,7 @@ void ExpectFailure(const MissionResult& r, FailureKind kind) {
 
 TEST(DivergingMission, ForestAtKOmega300IsAFailureNotBadInput) {
   ExpectFailure(FlyUnstable("forest", 300, true), FailureKind::kBoundViolated);
-  ExpectFailure(FlyUnstable("forest", 300, false), FailureKind::kDiverged);  // NaN or overflow
+  ExpectFailure(FlyUnstable("forest", 300, false), FailureKind::kDiverged);  // NaN or overflow, open air
 }
 
 TEST(DivergingMission, ForestAtKOmega250IsAFailureNotAFarAwayCollision) {
