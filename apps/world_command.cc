@@ -79,7 +79,14 @@ int RunWorld(const std::string& file) {
     if (!e.mesh_file.empty()) {
       std::printf(", %s, %zu degenerate dropped", e.mesh_file.c_str(), e.dropped_degenerate);
     }
+    if (e.grid_rows > 0) {  // a terrain: its grid (file and format for a heightmap)
+      const std::string source = e.grid_file.empty() ? "" : e.grid_file + " (" + e.grid_format + "), ";
+      std::printf(", grid %s%d x %d samples %.6g m apart, heights %.6g to %.6g m, steepest %.1f deg",
+                  source.c_str(), e.grid_rows, e.grid_columns, e.cell_size, e.height_min,
+                  e.height_max, e.max_slope_deg);
+    }
     std::printf("\n");
+    for (const std::string& warning : e.warnings) std::printf("    warning: %s\n", warning.c_str());
   }
   try {
     PrintTopology(world);
