@@ -78,6 +78,7 @@ struct LocalPlane {
   Eigen::Vector3d contact = Eigen::Vector3d::Zero();
   std::vector<int> support;  // indices of the fitted points (planar: the merge refits on them)
   std::vector<int> hull;     // planar: the support's convex hull in the plane (point indices)
+  SupportBox box;            // curved: the support's box (relative to the vehicle)
   int support_points = 0;
   double rms = 0.0;
   int obstacle = -1;
@@ -994,7 +995,14 @@ struct PlaneExtractor::Impl {
     const double r_f = f.norm();
     if (!(r_f > 1e-9)) return false;
     const Eigen::Vector3d fhat = f / r_f;
-    const double cos_cone = std::cos(params.foot_view_cone_deg * kDegToRad);
+    const double se = -fhat.z();
+    const double cone = params.foot_view_cone_deg * kDegToRad, cos_cone = std::cos(cone);
+    // No point can lie in a cone wholly outside the band: the sensor never looked there.
+    const double el = std::asin(std::clamp(se, -1.0, 1.0));
+    if (std::sin(std::min(M_PI_2, el + cone)) < sin_elevation_lo ||
+        std::sin(std::max(-M_PI_2, el - cone)) > sin_elevation_hi) {
+      return false;
+    }
     bool behind = false;
     const int n = static_cast<int>(cloud->size());
     for (int i = 0; i < n; ++i) {
@@ -1005,7 +1013,6 @@ struct PlaneExtractor::Impl {
       behind = true;
     }
     if (behind) return true;
-    const double se = -fhat.z();
     return se >= sin_elevation_lo && se <= sin_elevation_hi;
   }
 
@@ -1046,6 +1053,16 @@ struct PlaneExtractor::Impl {
     AtA = AtA.selfadjointView<Eigen::Lower>();
     AtA.diagonal().array() += 1e-9;
     const Eigen::Matrix<double, 6, 1> k = AtA.ldlt().solve(Atb);
+    // The quadric must fit (a patch that bends into another surface, a wall into the ground at
+    // its foot, is no smooth hill).
+    double sq = 0.0;
+    for (int i : pts) {
+      const Eigen::Vector3d x = Point(i) - o;
+      const double a = x.dot(u) - mean.x(), b = x.dot(v) - mean.y();
+      const double r = x.dot(n) - (k[0] + k[1] * a + k[2] * b + 0.5 * k[3] * a * a + k[4] * a * b + 0.5 * k[5] * b * b);
+      sq += r * r;
+    }
+    if (!(std::sqrt(sq / static_cast<double>(pts.size())) <= params.planar_rms_max)) return;
     const auto surface = [&](const Eigen::Vector2d& w, Eigen::Vector3d* x, Eigen::Vector3d* normal) {
       const double h = k[0] + k[1] * w.x() + k[2] * w.y() + 0.5 * k[3] * w.x() * w.x() + k[4] * w.x() * w.y() +
                        0.5 * k[5] * w.y() * w.y();
@@ -1070,7 +1087,9 @@ struct PlaneExtractor::Impl {
     surface(w, &x, &normal);
     if (normal.dot(x) > 0.0) normal = -normal;  // toward the vehicle
     const double d = -normal.dot(x);
-    if (!(d > 0.0)) return;
+    // A gentle hill or dome only (the tangent plane turns by at most merge_angle_deg x 4 = 32 deg
+    // from the fitted plane).
+    if (!(d > 0.0) || AngleBetween(normal, n) > 4.0 * params.merge_angle_deg * kDegToRad) return;
     plane->n = normal;
     plane->c_rel = -d;
     plane->contact = x;
@@ -1089,18 +1108,18 @@ struct PlaneExtractor::Impl {
       box->half.setZero();
       return;
     }
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    // The in-plane spread about the contact (one pass; the contact is near the points, so the
+    // sums do not cancel).
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d sum2 = Eigen::Matrix2d::Zero();
     for (int i : pts) {
-      const Eigen::Vector3d x = Point(i);
-      mean += Eigen::Vector2d(x.dot(u), x.dot(v));
+      const Eigen::Vector3d x = Point(i) - plane.contact;
+      const Eigen::Vector2d w(x.dot(u), x.dot(v));
+      sum += w;
+      sum2 += w * w.transpose();
     }
-    mean /= static_cast<double>(pts.size());
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (int i : pts) {
-      const Eigen::Vector3d x = Point(i);
-      const Eigen::Vector2d w = Eigen::Vector2d(x.dot(u), x.dot(v)) - mean;
-      cov += w * w.transpose();
-    }
+    const double m = static_cast<double>(pts.size());
+    const Eigen::Matrix2d cov = sum2 / m - (sum / m) * (sum / m).transpose();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
     const Eigen::Vector2d e = eig.eigenvectors().col(1);
     const Eigen::Vector3d a1 = (e.x() * u + e.y() * v).normalized(), a2 = n.cross(a1);
@@ -1149,7 +1168,9 @@ struct PlaneExtractor::Impl {
         continue;
       }
       if (pl.obstacle != label[i] || offset > params.explain_offset) continue;
-      if ((q - pl.contact).norm() <= params.explain_radius) return true;
+      // Within its fit ball: the tangent plane at an eave's edge, tilted down toward the
+      // vehicle, passes within explain_offset of the wall under it too.
+      if ((q - pl.contact).norm() <= std::min(params.explain_radius, FitRadius(range[i]))) return true;
     }
     return false;
   }
@@ -1256,7 +1277,9 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
     if (impl.Explained(q0, planes)) continue;
     ++stats.fits;
     LocalPlane plane = impl.Fit(q0);
-    if (!impl.Duplicate(plane, planes)) planes.push_back(std::move(plane));
+    if (impl.Duplicate(plane, planes)) continue;
+    if (plane.kind == SurfaceKind::kCurved) impl.SupportBoxOf(plane, Eigen::Vector3d::Zero(), &plane.box);
+    planes.push_back(std::move(plane));
   }
   stats.fit_ms = Ms(t0);
 
