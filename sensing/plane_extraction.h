@@ -3,7 +3,11 @@
 // vehicle, a plane with unit normal n_I pointing away from the obstacle toward the vehicle and an
 // offset c such that d = <p_I, n_I> - c is the distance from the vehicle to the obstacle's local
 // surface (control/plane.h). Input: occupied voxel centres of the local map (or raw returns) in
-// the inertial NED frame, and the vehicle position p_I. PCL is confined to plane_extraction.cc.
+// an NED frame (z down; any origin: all geometry is taken relative to p_I, so the result moves
+// with a translation of the input), and the vehicle position p_I. No step uses a shape aligned
+// with the frame's axes: supports are hulls and boxes in each plane's own frame. The one use of
+// the z axis is step 8's band of elevations the points span (where the sensor has looked).
+// PCL is confined to plane_extraction.cc.
 //
 // The algorithm, per update (all geometry relative to p_I):
 //  1. Crop to the points within d_star + range_margin + fit_radius_max of the vehicle.
@@ -21,7 +25,9 @@
 //     from near a side wall, whose cells touch the side wall's nearer ones at the corner (such a
 //     candidate is fitted on those points only). Candidates are taken nearest first; one lying
 //     within explain_offset of a plane already accepted for its obstacle (planar: anywhere;
-//     curved: within explain_radius of its contact) is that plane's, and is skipped.
+//     curved: within min(explain_radius, its fit radius) of its contact: the tangent plane at an
+//     eave's edge passes within explain_offset of the wall under it) is that plane's, and is
+//     skipped.
 //  4. Fit at each contact q0, with PCA (PCL computeMeanAndCovarianceMatrix + eigen33) of the
 //     obstacle's points within fit_radius(range) of q0 — a radius neighbourhood, never k-NN
 //     (DESIGN.md: k-NN on lidar rings errs by ~15 deg):
@@ -61,18 +67,40 @@
 //       taken for an edge).
 //  5. Coplanar planar patches (of one obstacle, or of several, or pieces of a wall split by an
 //     opening) are merged when their normals differ by <= merge_angle_deg, their offsets by
-//     <= merge_offset and their supports' bounding boxes come within merge_max_gap; the merged
-//     plane is refitted on the union of the supports. Curved planes are never merged.
+//     <= merge_offset and their supports' convex hulls (in the first one's plane) come within
+//     merge_max_gap; the merged plane is refitted on the union of the supports. Curved planes are
+//     never merged.
 //  6. Curved planes whose contact lies on a planar plane (within explain_offset + tan(
 //     explain_angle_deg) x lateral, normals within curved_on_planar_angle_deg = 30 deg) are
 //     dropped: facing a window, the rim's sliver of rings is nearer than any candidate of the
 //     wall proper and reads curved.
 //  7. Planes with d > d_star + range_margin are dropped.
-//  8. A planar plane whose foot (the vehicle's projection onto it) lies outside its support box
-//     (the bounding box of its points, widened by foot_tolerance) is replaced by the tangent plane
-//     at the box's closest point q: n = (p - q)/|p - q|, d = |p - q|. Round a corridor's corner
-//     the next leg's wall, extended as an infinite plane, passes right beside the vehicle (d ->
-//     0.1 m, sigma -> hundreds of m/s, measured); its support box does not, and holds the wall.
+//  8. A planar plane's support is the convex hull of its points projected into its plane (in the
+//     plane's own frame, whatever its orientation). When the vehicle's foot on the plane lies
+//     within foot_tolerance of the hull, the plane is kept. Else:
+//     - if the sensor looked at the foot and saw nothing there (a point behind the plane within
+//       foot_view_cone_deg of the foot's direction: the rays went through; or no point there at
+//       all while the foot's elevation lies within the band the points span: sky), the surface
+//       ends: the plane becomes the tangent plane at the hull's closest point q,
+//       n = (p - q)/|p - q|, d = |p - q|. The hull holds the patch, so the patch lies behind it
+//       (projection onto a convex set), and q lies on the fitted plane, so it is never nearer than
+//       the fitted plane. Round a corridor's corner the next leg's wall, extended, passes right
+//       beside the vehicle (d -> 0.1 m, sigma -> hundreds of m/s, measured); its hull does not.
+//       (An axis-aligned bounding box, used before, is mostly air on a slope: a vehicle flying
+//       low over one came within 1 cm of its face, a normal of exactly +x, sigma 3851 m/s; the
+//       tilted-ground test reproduced it: normals exactly along an axis, up to 4.2 m too near.)
+//     - else (the foot lies where the sensor never looked, out of its elevations or behind a
+//       nearer point: the ground under a low vehicle whose lidar sees +-15 deg) the surface is
+//       taken to go on: the fitted plane, or, on a patch at least edge_min_face_width wide both
+//       ways, the tangent plane at the point closest to the vehicle of its quadric height over
+//       the plane (a hillside or a dome seen only at the lowest beams curves away from the plane,
+//       which, extended, would come nearer than the surface), when the quadric fits within
+//       planar_rms_max and turns the normal by <= 4 merge_angle_deg.
+//     Measured against the analytic truth in plane_extraction_test's scenes at every 15 deg of yaw
+//     (figures in sensing/README.md): on planar ground (30-40 deg slopes) no plane is nearer than
+//     the surface by more than the allowance max(0.1 m, 2 % d); on a hillside (R 30 m) by at most
+//     0.3 m more; on a dome, or a roof seen past its edge, the extended plane can be up to ~2 m
+//     nearer (on the safe side: the data cannot say where an unseen surface ends).
 //
 // A box corner gives the tangent plane at its closest point: the face's plane when the vehicle
 // faces a face (only that face is then visible), the plane through the edge (or vertex)
@@ -167,7 +195,8 @@ enum class SurfaceKind {
 const char* SurfaceKindName(SurfaceKind kind);  // "planar", "curved"
 
 // The box of a plane's fitted points in the plane's own frame: axes_I's columns are the normal and
-// the principal directions of the points' spread in the plane; half the extents along them.
+// the principal directions of the points' spread in the plane; half the extents along them
+// (all zero for a plane without points). The tracker gates and tests occlusion with it.
 struct SupportBox {
   Eigen::Vector3d centre_I = Eigen::Vector3d::Zero();
   Eigen::Matrix3d axes_I = Eigen::Matrix3d::Identity();
