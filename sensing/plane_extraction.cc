@@ -78,7 +78,8 @@ struct LocalPlane {
   Eigen::Vector3d contact = Eigen::Vector3d::Zero();
   std::vector<int> support;  // indices of the fitted points (planar: the merge refits on them)
   std::vector<int> hull;     // planar: the support's convex hull in the plane (point indices)
-  SupportBox box;            // curved: the support's box (relative to the vehicle)
+  bool hull_ready = false;   // hull is that of the current support and plane (made on demand)
+  Eigen::Vector3d spread_axis = Eigen::Vector3d::Zero();  // the support's long axis (or zero)
   int support_points = 0;
   double rms = 0.0;
   int obstacle = -1;
@@ -605,6 +606,7 @@ struct PlaneExtractor::Impl {
         static_cast<int>(ball.size()) >= P.min_planar_points) {
       plane.kind = SurfaceKind::kPlanar;
       plane.n = n;
+      plane.spread_axis = pca.axes.col(2);
       plane.c_rel = n.dot(pca.mean);
       plane.contact = n * plane.c_rel;  // foot of the vehicle on the plane
       plane.support = ball;
@@ -648,6 +650,7 @@ struct PlaneExtractor::Impl {
       if (AngleBetween(nn, plane->n) > P.merge_angle_deg * kDegToRad) return extent;
       extent = std::sqrt(pca.values[1]);
       plane->n = nn;
+      plane->spread_axis = pca.axes.col(2);
       plane->c_rel = nn.dot(pca.mean);
       plane->contact = nn * plane->c_rel;
       plane->rms = std::sqrt(pca.values[0]);
@@ -888,6 +891,7 @@ struct PlaneExtractor::Impl {
     for (int i : core) q += Point(i);
     q /= static_cast<double>(core.size());
     Eigen::Vector3d n = -q.normalized();
+    plane->spread_axis = pca != nullptr ? Eigen::Vector3d(pca->axes.col(2)) : Eigen::Vector3d::Zero();
     if (pca != nullptr && static_cast<int>(ball.size()) >= P.min_axis_points) {
       // Along a trunk's generator or a box's edge the normal at the closest point is
       // perpendicular to it: remove the core direction's component along the axis (the core's
@@ -912,6 +916,7 @@ struct PlaneExtractor::Impl {
         }
       }
       axis_seed = -1;
+      if (a.squaredNorm() > 0.5) plane->spread_axis = a;
       const Eigen::Vector3d np = n - n.dot(a) * a;
       if (np.norm() > 0.5) n = np.normalized();
       // A box's edge: the tangent plane from its two faces' planes instead (see EdgeFit).
@@ -932,6 +937,8 @@ struct PlaneExtractor::Impl {
   // The convex hull (Andrew's monotone chain) of a planar plane's support projected into its
   // plane: the support's shape in the plane's own frame (step 8), whatever its orientation.
   void ComputeHull(LocalPlane* plane) {
+    if (plane->hull_ready) return;
+    plane->hull_ready = true;
     Eigen::Vector3d u, v;
     PlaneBasis(plane->n, &u, &v);
     std::vector<std::pair<Eigen::Vector2d, int>>& pts = hull_points;
@@ -1005,9 +1012,12 @@ struct PlaneExtractor::Impl {
     }
     bool behind = false;
     const int n = static_cast<int>(cloud->size());
+    const float fx = static_cast<float>(fhat.x()), fy = static_cast<float>(fhat.y()),
+                fz = static_cast<float>(fhat.z()), cf = static_cast<float>(cos_cone);
     for (int i = 0; i < n; ++i) {
+      const pcl::PointXYZ& c = (*cloud)[i];
+      if (c.x * fx + c.y * fy + c.z * fz < cf * range[i]) continue;  // outside the cone
       const Eigen::Vector3d x = Point(i);
-      if (x.dot(fhat) < cos_cone * range[i]) continue;
       const double off = plane.n.dot(x) - plane.c_rel;  // > 0 toward the vehicle
       if (off >= -params.explain_offset) return false;
       behind = true;
@@ -1034,22 +1044,26 @@ struct PlaneExtractor::Impl {
     for (int i : pts) mean += Eigen::Vector2d((Point(i) - o).dot(u), (Point(i) - o).dot(v));
     mean /= static_cast<double>(pts.size());
     Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    Eigen::Matrix<double, 6, 6> AtA = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> Atb = Eigen::Matrix<double, 6, 1>::Zero();
     double reach = 0.0;
     for (int i : pts) {
       const Eigen::Vector3d x = Point(i) - o;
       const Eigen::Vector2d w(x.dot(u) - mean.x(), x.dot(v) - mean.y());
       cov += w * w.transpose();
       reach = std::max(reach, w.norm());
+    }
+    cov /= static_cast<double>(pts.size());
+    const double narrow = 2.0 * std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvalues()[0]));
+    if (!(narrow >= params.edge_min_face_width)) return;
+    Eigen::Matrix<double, 6, 6> AtA = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> Atb = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int i : pts) {
+      const Eigen::Vector3d x = Point(i) - o;
+      const Eigen::Vector2d w(x.dot(u) - mean.x(), x.dot(v) - mean.y());
       Eigen::Matrix<double, 6, 1> row;
       row << 1.0, w.x(), w.y(), 0.5 * w.x() * w.x(), w.x() * w.y(), 0.5 * w.y() * w.y();
       AtA.selfadjointView<Eigen::Lower>().rankUpdate(row);
       Atb += row * x.dot(n);
     }
-    cov /= static_cast<double>(pts.size());
-    const double narrow = 2.0 * std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvalues()[0]));
-    if (!(narrow >= params.edge_min_face_width)) return;
     AtA = AtA.selfadjointView<Eigen::Lower>();
     AtA.diagonal().array() += 1e-9;
     const Eigen::Matrix<double, 6, 1> k = AtA.ldlt().solve(Atb);
@@ -1108,6 +1122,14 @@ struct PlaneExtractor::Impl {
       box->half.setZero();
       return;
     }
+    const Eigen::Vector3d along = plane.spread_axis - plane.spread_axis.dot(n) * n;
+    Eigen::Matrix3d axes;
+    if (along.norm() > 0.5) {  // the fit's own long axis: one pass
+      const Eigen::Vector3d a1 = along.normalized();
+      axes << n, a1, n.cross(a1);
+      Extents(pts, axes, p_I, box);
+      return;
+    }
     // The in-plane spread about the contact (one pass; the contact is near the points, so the
     // sums do not cancel).
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
@@ -1123,8 +1145,13 @@ struct PlaneExtractor::Impl {
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
     const Eigen::Vector2d e = eig.eigenvectors().col(1);
     const Eigen::Vector3d a1 = (e.x() * u + e.y() * v).normalized(), a2 = n.cross(a1);
-    Eigen::Matrix3d axes;
     axes << n, a1, a2;
+    Extents(pts, axes, p_I, box);
+  }
+
+  // The box with the given axes (columns) around the points.
+  void Extents(const std::vector<int>& pts, const Eigen::Matrix3d& axes, const Eigen::Vector3d& p_I,
+               SupportBox* box) const {
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (int i : pts) {
       const Eigen::Vector3d y = axes.transpose() * Point(i);
@@ -1168,9 +1195,15 @@ struct PlaneExtractor::Impl {
         continue;
       }
       if (pl.obstacle != label[i] || offset > params.explain_offset) continue;
-      // Within its fit ball: the tangent plane at an eave's edge, tilted down toward the
-      // vehicle, passes within explain_offset of the wall under it too.
-      if ((q - pl.contact).norm() <= std::min(params.explain_radius, FitRadius(range[i]))) return true;
+      // Within explain_radius along its axis (a trunk's generator, an edge) but within its fit
+      // ball across it: the tangent plane at an eave's edge, tilted down toward the vehicle,
+      // passes within explain_offset of the wall under it too.
+      const Eigen::Vector3d dq = q - pl.contact;
+      if (dq.norm() > params.explain_radius) continue;
+      const Eigen::Vector3d a = pl.spread_axis - pl.spread_axis.dot(pl.n) * pl.n;
+      if (a.squaredNorm() < 0.25) return true;
+      const Eigen::Vector3d an = a.normalized();
+      if ((dq - dq.dot(an) * an).norm() <= FitRadius(range[i])) return true;
     }
     return false;
   }
@@ -1207,13 +1240,15 @@ struct PlaneExtractor::Impl {
     const double max_angle = params.merge_angle_deg * kDegToRad;
     uf.Reset(n);
     for (int a = 0; a < n; ++a) {
-      const LocalPlane& A = (*planes)[a];
+      LocalPlane& A = (*planes)[a];
       if (A.kind != SurfaceKind::kPlanar) continue;
       for (int b = a + 1; b < n; ++b) {
-        const LocalPlane& B = (*planes)[b];
+        LocalPlane& B = (*planes)[b];
         if (B.kind != SurfaceKind::kPlanar) continue;
         if (AngleBetween(A.n, B.n) > max_angle) continue;
         if (std::abs(A.c_rel - B.c_rel) > params.merge_offset) continue;
+        ComputeHull(&A);
+        ComputeHull(&B);
         if (SupportGap(A, B) > params.merge_max_gap) continue;
         uf.Unite(a, b);
       }
@@ -1235,11 +1270,12 @@ struct PlaneExtractor::Impl {
       Eigen::Vector3d nn = pca.axes.col(0);
       if (nn.dot(pca.mean) > 0.0) nn = -nn;
       R.n = nn;
+      R.spread_axis = pca.axes.col(2);
       R.c_rel = nn.dot(pca.mean);
       R.contact = nn * R.c_rel;
       R.rms = std::sqrt(pca.values[0]);
       R.support_points = static_cast<int>(R.support.size());
-      ComputeHull(&R);
+      R.hull_ready = false;
     }
   }
 };
@@ -1277,16 +1313,11 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
     if (impl.Explained(q0, planes)) continue;
     ++stats.fits;
     LocalPlane plane = impl.Fit(q0);
-    if (impl.Duplicate(plane, planes)) continue;
-    if (plane.kind == SurfaceKind::kCurved) impl.SupportBoxOf(plane, Eigen::Vector3d::Zero(), &plane.box);
-    planes.push_back(std::move(plane));
+    if (!impl.Duplicate(plane, planes)) planes.push_back(std::move(plane));
   }
   stats.fit_ms = Ms(t0);
 
   t0 = Clock::now();
-  for (LocalPlane& pl : planes) {
-    if (pl.kind == SurfaceKind::kPlanar) impl.ComputeHull(&pl);
-  }
   impl.Merge(&planes);
   impl.DropCurvedOnPlanar(&planes);
   const double d_report = P.d_star + P.range_margin;
@@ -1299,7 +1330,9 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
     // (projection onto a convex set), and q lies on the fitted plane, so the new plane is never
     // nearer than it. Where the sensor did not look (the ground under a low vehicle), the fitted
     // plane is kept: the surface is taken to go on.
-    if (pl.kind == SurfaceKind::kPlanar && !pl.hull.empty()) {
+    // (Skipped for a plane beyond d_report, which the tangent plane only moves farther.)
+    if (pl.kind == SurfaceKind::kPlanar && pl.Distance() <= d_report) impl.ComputeHull(&pl);
+    if (pl.kind == SurfaceKind::kPlanar && pl.Distance() <= d_report && !pl.hull.empty()) {
       Eigen::Vector3d u, v;
       PlaneBasis(pl.n, &u, &v);
       impl.ProjectHull(pl, u, v, &impl.hull_a);
