@@ -25,9 +25,9 @@
 //     from near a side wall, whose cells touch the side wall's nearer ones at the corner (such a
 //     candidate is fitted on those points only). Candidates are taken nearest first; one lying
 //     within explain_offset of a plane already accepted for its obstacle (planar: anywhere;
-//     curved: within min(explain_radius, its fit radius) of its contact: the tangent plane at an
-//     eave's edge passes within explain_offset of the wall under it) is that plane's, and is
-//     skipped.
+//     curved: within explain_radius of its contact along its axis, within its fit radius across
+//     it: the tangent plane at an eave's edge passes within explain_offset of the wall under it)
+//     is that plane's, and is skipped.
 //  4. Fit at each contact q0, with PCA (PCL computeMeanAndCovarianceMatrix + eigen33) of the
 //     obstacle's points within fit_radius(range) of q0 — a radius neighbourhood, never k-NN
 //     (DESIGN.md: k-NN on lidar rings errs by ~15 deg):

@@ -493,6 +493,57 @@ TEST(PlaneExtraction, TrunksStandingOnTheGroundEachGetAPlane) {
   EXPECT_EQ(result.planes.size(), centres.size() + 1);
 }
 
+// The support box lies in the plane's own frame: a slanted wall's box hugs the wall, so a point
+// 1 m in front of it is 1 m away, not inside an axis-aligned box that is mostly air.
+TEST(PlaneExtraction, SupportBoxIsThePointsBoxInThePlanesFrame) {
+  std::mt19937_64 rng(9);
+  Panel wall;  // 30 deg from the x axis, tilted 35 deg back from vertical
+  wall.u = Horizontal(30 * kDeg);
+  wall.v = Eigen::AngleAxisd(35 * kDeg, wall.u) * Vector3d::UnitZ();
+  wall.half_u = 6.0;
+  wall.half_v = 3.0;
+  const Vector3d n = wall.Normal();
+  const Vector3d p = 3.0 * n;
+  const auto result = PlaneExtractor({}).Extract(VoxelCentres(Scan(RandomPose(p, rng), {&wall}, rng)), p);
+  ASSERT_EQ(result.planes.size(), 1u);
+  const SupportBox& box = result.planes[0].support;
+  EXPECT_GT(std::abs(box.axes_I.col(0).dot(n)), std::cos(1.0 * kDeg));  // its first axis: the normal
+  EXPECT_LT(box.half[0], 0.15);  // the depth of the voxel centres (an axis-aligned box: metres)
+  EXPECT_NEAR(box.Distance(p), 3.0, 0.15);
+  EXPECT_NEAR(box.Distance(wall.center + 0.5 * n), 0.5, 0.15);
+  EXPECT_EQ(box.Distance(wall.center), 0.0);
+  EXPECT_TRUE(box.SegmentHits(p, wall.center - n, 0.0));
+  EXPECT_FALSE(box.SegmentHits(p, wall.center + 0.5 * n, 0.1));
+}
+
+// All geometry is relative to the vehicle: the same scene 1 km away gives the same planes.
+TEST(PlaneExtraction, PlanesMoveWithATranslationOfTheInput) {
+  std::mt19937_64 rng(10);
+  Box box;
+  box.half = Vector3d(2.0, 2.0, 6.0);
+  box.T_IB.rotate(Eigen::AngleAxisd(0.4, Vector3d::UnitZ()));
+  Panel ground;
+  ground.center = Vector3d(0, 0, 2.0);
+  ground.u = Vector3d::UnitX();
+  ground.v = Vector3d::UnitY();
+  ground.half_u = ground.half_v = 20.0;
+  const Vector3d p(4.0, 3.0, 0.0);
+  const auto voxels = VoxelCentres(Scan(RandomPose(p, rng), {&box, &ground}, rng, Lidar{64}));
+  const Vector3d offset(1000.0, -2000.0, 50.0);
+  std::vector<Vector3d> moved;
+  for (const Vector3d& x : voxels) moved.push_back(x + offset);
+  PlaneExtractor extractor({});
+  const auto a = extractor.Extract(voxels, p);
+  const auto b = extractor.Extract(moved, p + offset);
+  ASSERT_GE(a.planes.size(), 2u);
+  ASSERT_EQ(a.planes.size(), b.planes.size());
+  for (std::size_t i = 0; i < a.planes.size(); ++i) {
+    EXPECT_LT(AngleDeg(a.planes[i].plane.n_I, b.planes[i].plane.n_I), 1e-4);
+    EXPECT_NEAR(a.planes[i].distance, b.planes[i].distance, 1e-5);
+    EXPECT_LT((a.planes[i].contact_I + offset - b.planes[i].contact_I).norm(), 1e-5);
+  }
+}
+
 TEST(PlaneExtraction, PclEuclideanClusteringAgreesOnSeparatedObstacles) {
   std::mt19937_64 rng(8);
   std::vector<std::unique_ptr<Cylinder>> trunks;
