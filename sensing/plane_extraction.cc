@@ -190,6 +190,7 @@ void PlaneExtractionParams::Validate(const std::string& path) const {
   RequireNonNegative(path + ".range_margin", range_margin);
   RequireNonNegative(path + ".foot_tolerance", foot_tolerance);
   RequireInRange(path + ".foot_view_cone_deg", foot_view_cone_deg, 1e-6, 45.0);
+  RequireInRange(path + ".unseen_extension_max_tilt_deg", unseen_extension_max_tilt_deg, 0.0, 90.0);
   if (clustering != ClusteringMethod::kVoxelGrid && clustering != ClusteringMethod::kPclEuclidean) {
     throw std::invalid_argument(path + ".clustering = " + std::to_string(static_cast<int>(clustering)) +
                                 ": must be kVoxelGrid or kPclEuclidean");
@@ -1342,7 +1343,9 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
       const Eigen::Vector2d q2 = ClosestOnPolygon(impl.hull_a, f2, &inside);
       const Eigen::Vector3d q = foot + (q2 - f2).x() * u + (q2 - f2).y() * v;
       if ((q2 - f2).norm() > P.foot_tolerance && q.norm() > 1e-6) {
-        if (impl.FootSeenEmpty(pl, foot)) {
+        // Up is -z (NED): the plane faces up within the tilt when -n_z >= cos(tilt).
+        const bool faces_up = -pl.n.z() >= std::cos(P.unseen_extension_max_tilt_deg * kDegToRad);
+        if (!faces_up || impl.FootSeenEmpty(pl, foot)) {
           pl.n = -q.normalized();
           pl.c_rel = pl.n.dot(q);
           pl.contact = q;

@@ -89,9 +89,11 @@
 //       (An axis-aligned bounding box, used before, is mostly air on a slope: a vehicle flying
 //       low over one came within 1 cm of its face, a normal of exactly +x, sigma 3851 m/s; the
 //       tilted-ground test reproduced it: normals exactly along an axis, up to 4.2 m too near.)
-//     - else (the foot lies where the sensor never looked, out of its elevations or behind a
-//       nearer point: the ground under a low vehicle whose lidar sees +-15 deg) the surface is
-//       taken to go on: the fitted plane, or, on a patch at least edge_min_face_width wide both
+//     - else, when the foot lies where the sensor never looked (out of its elevations or behind
+//       a nearer point: the ground under a low vehicle whose lidar sees +-15 deg) and the plane
+//       faces up within unseen_extension_max_tilt_deg of the vertical, the surface is taken to
+//       go on (a plane facing any other way, an eave's underside over the vehicle, gives the
+//       tangent plane at the hull's closest point, as above): the fitted plane, or, on a patch at least edge_min_face_width wide both
 //       ways, the tangent plane at the point closest to the vehicle of its quadric height over
 //       the plane (a hillside or a dome seen only at the lowest beams curves away from the plane,
 //       which, extended, would come nearer than the surface), when the quadric fits within
@@ -139,6 +141,13 @@ struct PlaneExtractionParams {
                                 // support's convex hull in the plane
   double foot_view_cone_deg = 3.0;  // [deg] in (0, 45]: step 8: the cone around the direction of
                                     // the foot in which points say whether the sensor saw it
+  // [deg] in [0, 90]: step 8: a plane whose foot the sensor never looked at is taken to go on
+  // only when it faces up within this of the vertical (the ground, terrain, a roof seen from
+  // above: what lies under the vehicle goes on under it); any other (an eave's underside, a
+  // ceiling, a wall) gives the tangent plane at its hull's closest point. Extended, an eave's
+  // underside became a ceiling right over a vehicle flying beside the house, pushing it into
+  // the ground (tests/verdicts/house_flights_test.cc).
+  double unseen_extension_max_tilt_deg = 50.0;
   ClusteringMethod clustering = ClusteringMethod::kVoxelGrid;
   double cluster_cell = 0.4;  // [m] > 0: grid edge; bridges lidar ring gaps (0.35 m at 10 m for 2 deg)
   int min_cluster_points = 3;  // >= 1: smaller components are noise
