@@ -78,6 +78,8 @@ struct LocalPlane {
   Eigen::Vector3d contact = Eigen::Vector3d::Zero();
   std::vector<int> support;  // indices of the fitted points (planar: the merge refits on them)
   std::vector<int> hull;     // planar: the support's convex hull in the plane (point indices)
+  bool hull_ready = false;   // hull is that of the current support and plane (made on demand)
+  Eigen::Vector3d spread_axis = Eigen::Vector3d::Zero();  // the support's long axis (or zero)
   int support_points = 0;
   double rms = 0.0;
   int obstacle = -1;
@@ -188,6 +190,7 @@ void PlaneExtractionParams::Validate(const std::string& path) const {
   RequireNonNegative(path + ".range_margin", range_margin);
   RequireNonNegative(path + ".foot_tolerance", foot_tolerance);
   RequireInRange(path + ".foot_view_cone_deg", foot_view_cone_deg, 1e-6, 45.0);
+  RequireInRange(path + ".unseen_extension_max_tilt_deg", unseen_extension_max_tilt_deg, 0.0, 90.0);
   if (clustering != ClusteringMethod::kVoxelGrid && clustering != ClusteringMethod::kPclEuclidean) {
     throw std::invalid_argument(path + ".clustering = " + std::to_string(static_cast<int>(clustering)) +
                                 ": must be kVoxelGrid or kPclEuclidean");
@@ -604,6 +607,7 @@ struct PlaneExtractor::Impl {
         static_cast<int>(ball.size()) >= P.min_planar_points) {
       plane.kind = SurfaceKind::kPlanar;
       plane.n = n;
+      plane.spread_axis = pca.axes.col(2);
       plane.c_rel = n.dot(pca.mean);
       plane.contact = n * plane.c_rel;  // foot of the vehicle on the plane
       plane.support = ball;
@@ -647,6 +651,7 @@ struct PlaneExtractor::Impl {
       if (AngleBetween(nn, plane->n) > P.merge_angle_deg * kDegToRad) return extent;
       extent = std::sqrt(pca.values[1]);
       plane->n = nn;
+      plane->spread_axis = pca.axes.col(2);
       plane->c_rel = nn.dot(pca.mean);
       plane->contact = nn * plane->c_rel;
       plane->rms = std::sqrt(pca.values[0]);
@@ -887,6 +892,7 @@ struct PlaneExtractor::Impl {
     for (int i : core) q += Point(i);
     q /= static_cast<double>(core.size());
     Eigen::Vector3d n = -q.normalized();
+    plane->spread_axis = pca != nullptr ? Eigen::Vector3d(pca->axes.col(2)) : Eigen::Vector3d::Zero();
     if (pca != nullptr && static_cast<int>(ball.size()) >= P.min_axis_points) {
       // Along a trunk's generator or a box's edge the normal at the closest point is
       // perpendicular to it: remove the core direction's component along the axis (the core's
@@ -911,6 +917,7 @@ struct PlaneExtractor::Impl {
         }
       }
       axis_seed = -1;
+      if (a.squaredNorm() > 0.5) plane->spread_axis = a;
       const Eigen::Vector3d np = n - n.dot(a) * a;
       if (np.norm() > 0.5) n = np.normalized();
       // A box's edge: the tangent plane from its two faces' planes instead (see EdgeFit).
@@ -931,6 +938,8 @@ struct PlaneExtractor::Impl {
   // The convex hull (Andrew's monotone chain) of a planar plane's support projected into its
   // plane: the support's shape in the plane's own frame (step 8), whatever its orientation.
   void ComputeHull(LocalPlane* plane) {
+    if (plane->hull_ready) return;
+    plane->hull_ready = true;
     Eigen::Vector3d u, v;
     PlaneBasis(plane->n, &u, &v);
     std::vector<std::pair<Eigen::Vector2d, int>>& pts = hull_points;
@@ -994,18 +1003,27 @@ struct PlaneExtractor::Impl {
     const double r_f = f.norm();
     if (!(r_f > 1e-9)) return false;
     const Eigen::Vector3d fhat = f / r_f;
-    const double cos_cone = std::cos(params.foot_view_cone_deg * kDegToRad);
+    const double se = -fhat.z();
+    const double cone = params.foot_view_cone_deg * kDegToRad, cos_cone = std::cos(cone);
+    // No point can lie in a cone wholly outside the band: the sensor never looked there.
+    const double el = std::asin(std::clamp(se, -1.0, 1.0));
+    if (std::sin(std::min(M_PI_2, el + cone)) < sin_elevation_lo ||
+        std::sin(std::max(-M_PI_2, el - cone)) > sin_elevation_hi) {
+      return false;
+    }
     bool behind = false;
     const int n = static_cast<int>(cloud->size());
+    const float fx = static_cast<float>(fhat.x()), fy = static_cast<float>(fhat.y()),
+                fz = static_cast<float>(fhat.z()), cf = static_cast<float>(cos_cone);
     for (int i = 0; i < n; ++i) {
+      const pcl::PointXYZ& c = (*cloud)[i];
+      if (c.x * fx + c.y * fy + c.z * fz < cf * range[i]) continue;  // outside the cone
       const Eigen::Vector3d x = Point(i);
-      if (x.dot(fhat) < cos_cone * range[i]) continue;
       const double off = plane.n.dot(x) - plane.c_rel;  // > 0 toward the vehicle
       if (off >= -params.explain_offset) return false;
       behind = true;
     }
     if (behind) return true;
-    const double se = -fhat.z();
     return se >= sin_elevation_lo && se <= sin_elevation_hi;
   }
 
@@ -1027,25 +1045,39 @@ struct PlaneExtractor::Impl {
     for (int i : pts) mean += Eigen::Vector2d((Point(i) - o).dot(u), (Point(i) - o).dot(v));
     mean /= static_cast<double>(pts.size());
     Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    Eigen::Matrix<double, 6, 6> AtA = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> Atb = Eigen::Matrix<double, 6, 1>::Zero();
     double reach = 0.0;
     for (int i : pts) {
       const Eigen::Vector3d x = Point(i) - o;
       const Eigen::Vector2d w(x.dot(u) - mean.x(), x.dot(v) - mean.y());
       cov += w * w.transpose();
       reach = std::max(reach, w.norm());
+    }
+    cov /= static_cast<double>(pts.size());
+    const double narrow = 2.0 * std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvalues()[0]));
+    if (!(narrow >= params.edge_min_face_width)) return;
+    Eigen::Matrix<double, 6, 6> AtA = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> Atb = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int i : pts) {
+      const Eigen::Vector3d x = Point(i) - o;
+      const Eigen::Vector2d w(x.dot(u) - mean.x(), x.dot(v) - mean.y());
       Eigen::Matrix<double, 6, 1> row;
       row << 1.0, w.x(), w.y(), 0.5 * w.x() * w.x(), w.x() * w.y(), 0.5 * w.y() * w.y();
       AtA.selfadjointView<Eigen::Lower>().rankUpdate(row);
       Atb += row * x.dot(n);
     }
-    cov /= static_cast<double>(pts.size());
-    const double narrow = 2.0 * std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvalues()[0]));
-    if (!(narrow >= params.edge_min_face_width)) return;
     AtA = AtA.selfadjointView<Eigen::Lower>();
     AtA.diagonal().array() += 1e-9;
     const Eigen::Matrix<double, 6, 1> k = AtA.ldlt().solve(Atb);
+    // The quadric must fit (a patch that bends into another surface, a wall into the ground at
+    // its foot, is no smooth hill).
+    double sq = 0.0;
+    for (int i : pts) {
+      const Eigen::Vector3d x = Point(i) - o;
+      const double a = x.dot(u) - mean.x(), b = x.dot(v) - mean.y();
+      const double r = x.dot(n) - (k[0] + k[1] * a + k[2] * b + 0.5 * k[3] * a * a + k[4] * a * b + 0.5 * k[5] * b * b);
+      sq += r * r;
+    }
+    if (!(std::sqrt(sq / static_cast<double>(pts.size())) <= params.planar_rms_max)) return;
     const auto surface = [&](const Eigen::Vector2d& w, Eigen::Vector3d* x, Eigen::Vector3d* normal) {
       const double h = k[0] + k[1] * w.x() + k[2] * w.y() + 0.5 * k[3] * w.x() * w.x() + k[4] * w.x() * w.y() +
                        0.5 * k[5] * w.y() * w.y();
@@ -1070,7 +1102,9 @@ struct PlaneExtractor::Impl {
     surface(w, &x, &normal);
     if (normal.dot(x) > 0.0) normal = -normal;  // toward the vehicle
     const double d = -normal.dot(x);
-    if (!(d > 0.0)) return;
+    // A gentle hill or dome only (the tangent plane turns by at most merge_angle_deg x 4 = 32 deg
+    // from the fitted plane).
+    if (!(d > 0.0) || AngleBetween(normal, n) > 4.0 * params.merge_angle_deg * kDegToRad) return;
     plane->n = normal;
     plane->c_rel = -d;
     plane->contact = x;
@@ -1089,23 +1123,36 @@ struct PlaneExtractor::Impl {
       box->half.setZero();
       return;
     }
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (int i : pts) {
-      const Eigen::Vector3d x = Point(i);
-      mean += Eigen::Vector2d(x.dot(u), x.dot(v));
+    const Eigen::Vector3d along = plane.spread_axis - plane.spread_axis.dot(n) * n;
+    Eigen::Matrix3d axes;
+    if (along.norm() > 0.5) {  // the fit's own long axis: one pass
+      const Eigen::Vector3d a1 = along.normalized();
+      axes << n, a1, n.cross(a1);
+      Extents(pts, axes, p_I, box);
+      return;
     }
-    mean /= static_cast<double>(pts.size());
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    // The in-plane spread about the contact (one pass; the contact is near the points, so the
+    // sums do not cancel).
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d sum2 = Eigen::Matrix2d::Zero();
     for (int i : pts) {
-      const Eigen::Vector3d x = Point(i);
-      const Eigen::Vector2d w = Eigen::Vector2d(x.dot(u), x.dot(v)) - mean;
-      cov += w * w.transpose();
+      const Eigen::Vector3d x = Point(i) - plane.contact;
+      const Eigen::Vector2d w(x.dot(u), x.dot(v));
+      sum += w;
+      sum2 += w * w.transpose();
     }
+    const double m = static_cast<double>(pts.size());
+    const Eigen::Matrix2d cov = sum2 / m - (sum / m) * (sum / m).transpose();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
     const Eigen::Vector2d e = eig.eigenvectors().col(1);
     const Eigen::Vector3d a1 = (e.x() * u + e.y() * v).normalized(), a2 = n.cross(a1);
-    Eigen::Matrix3d axes;
     axes << n, a1, a2;
+    Extents(pts, axes, p_I, box);
+  }
+
+  // The box with the given axes (columns) around the points.
+  void Extents(const std::vector<int>& pts, const Eigen::Matrix3d& axes, const Eigen::Vector3d& p_I,
+               SupportBox* box) const {
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (int i : pts) {
       const Eigen::Vector3d y = axes.transpose() * Point(i);
@@ -1149,7 +1196,15 @@ struct PlaneExtractor::Impl {
         continue;
       }
       if (pl.obstacle != label[i] || offset > params.explain_offset) continue;
-      if ((q - pl.contact).norm() <= params.explain_radius) return true;
+      // Within explain_radius along its axis (a trunk's generator, an edge) but within its fit
+      // ball across it: the tangent plane at an eave's edge, tilted down toward the vehicle,
+      // passes within explain_offset of the wall under it too.
+      const Eigen::Vector3d dq = q - pl.contact;
+      if (dq.norm() > params.explain_radius) continue;
+      const Eigen::Vector3d a = pl.spread_axis - pl.spread_axis.dot(pl.n) * pl.n;
+      if (a.squaredNorm() < 0.25) return true;
+      const Eigen::Vector3d an = a.normalized();
+      if ((dq - dq.dot(an) * an).norm() <= FitRadius(range[i])) return true;
     }
     return false;
   }
@@ -1186,13 +1241,15 @@ struct PlaneExtractor::Impl {
     const double max_angle = params.merge_angle_deg * kDegToRad;
     uf.Reset(n);
     for (int a = 0; a < n; ++a) {
-      const LocalPlane& A = (*planes)[a];
+      LocalPlane& A = (*planes)[a];
       if (A.kind != SurfaceKind::kPlanar) continue;
       for (int b = a + 1; b < n; ++b) {
-        const LocalPlane& B = (*planes)[b];
+        LocalPlane& B = (*planes)[b];
         if (B.kind != SurfaceKind::kPlanar) continue;
         if (AngleBetween(A.n, B.n) > max_angle) continue;
         if (std::abs(A.c_rel - B.c_rel) > params.merge_offset) continue;
+        ComputeHull(&A);
+        ComputeHull(&B);
         if (SupportGap(A, B) > params.merge_max_gap) continue;
         uf.Unite(a, b);
       }
@@ -1214,11 +1271,12 @@ struct PlaneExtractor::Impl {
       Eigen::Vector3d nn = pca.axes.col(0);
       if (nn.dot(pca.mean) > 0.0) nn = -nn;
       R.n = nn;
+      R.spread_axis = pca.axes.col(2);
       R.c_rel = nn.dot(pca.mean);
       R.contact = nn * R.c_rel;
       R.rms = std::sqrt(pca.values[0]);
       R.support_points = static_cast<int>(R.support.size());
-      ComputeHull(&R);
+      R.hull_ready = false;
     }
   }
 };
@@ -1261,9 +1319,6 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
   stats.fit_ms = Ms(t0);
 
   t0 = Clock::now();
-  for (LocalPlane& pl : planes) {
-    if (pl.kind == SurfaceKind::kPlanar) impl.ComputeHull(&pl);
-  }
   impl.Merge(&planes);
   impl.DropCurvedOnPlanar(&planes);
   const double d_report = P.d_star + P.range_margin;
@@ -1276,7 +1331,9 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
     // (projection onto a convex set), and q lies on the fitted plane, so the new plane is never
     // nearer than it. Where the sensor did not look (the ground under a low vehicle), the fitted
     // plane is kept: the surface is taken to go on.
-    if (pl.kind == SurfaceKind::kPlanar && !pl.hull.empty()) {
+    // (Skipped for a plane beyond d_report, which the tangent plane only moves farther.)
+    if (pl.kind == SurfaceKind::kPlanar && pl.Distance() <= d_report) impl.ComputeHull(&pl);
+    if (pl.kind == SurfaceKind::kPlanar && pl.Distance() <= d_report && !pl.hull.empty()) {
       Eigen::Vector3d u, v;
       PlaneBasis(pl.n, &u, &v);
       impl.ProjectHull(pl, u, v, &impl.hull_a);
@@ -1286,7 +1343,9 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
       const Eigen::Vector2d q2 = ClosestOnPolygon(impl.hull_a, f2, &inside);
       const Eigen::Vector3d q = foot + (q2 - f2).x() * u + (q2 - f2).y() * v;
       if ((q2 - f2).norm() > P.foot_tolerance && q.norm() > 1e-6) {
-        if (impl.FootSeenEmpty(pl, foot)) {
+        // Up is -z (NED): the plane faces up within the tilt when -n_z >= cos(tilt).
+        const bool faces_up = -pl.n.z() >= std::cos(P.unseen_extension_max_tilt_deg * kDegToRad);
+        if (!faces_up || impl.FootSeenEmpty(pl, foot)) {
           pl.n = -q.normalized();
           pl.c_rel = pl.n.dot(q);
           pl.contact = q;
