@@ -147,7 +147,7 @@ struct PlaneExtractionParams {
   // ceiling, a wall) gives the tangent plane at its hull's closest point. Extended, an eave's
   // underside became a ceiling right over a vehicle flying beside the house, pushing it into
   // the ground (tests/verdicts/house_flights_test.cc).
-  double unseen_extension_max_tilt_deg = 50.0;
+  double unseen_extension_max_tilt_deg = 0.0;
   ClusteringMethod clustering = ClusteringMethod::kVoxelGrid;
   double cluster_cell = 0.4;  // [m] > 0: grid edge; bridges lidar ring gaps (0.35 m at 10 m for 2 deg)
   int min_cluster_points = 3;  // >= 1: smaller components are noise

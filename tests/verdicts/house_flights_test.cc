@@ -104,9 +104,12 @@ class HouseFlight : public ::testing::TestWithParam<Case> {};
 TEST_P(HouseFlight, VerdictAgreesWithBruteForce) {
   const auto& [variant, approach, speed] = GetParam();
   const Flight f = Fly(variant, kApproaches[approach], speed);
-  std::printf("verdict %s: collided %d, min clearance %.3f m, planes %.2f, goal %d\n",
+  const PerceptionErrors& e = f.result.perception_errors;
+  std::printf("verdict %s: collided %d, min clearance %.3f m, planes %.2f, goal %d, scored %ld "
+              "(false %ld), p95 %.2f deg %.3f m\n",
               CaseName(GetParam()).c_str(), f.result.collided, f.result.min_clearance_m,
-              f.result.mean_planes, f.result.goal_reached);
+              f.result.mean_planes, f.result.goal_reached, e.samples, e.false_planes,
+              e.angle_p95_deg, e.distance_p95_m);
   ExpectVerdictAgreesWithBruteForce(f);
 }
 
