@@ -77,6 +77,7 @@ nlohmann::json SummaryObject(const MissionResult& r) {
   const PerceptionErrors& p = r.perception_errors;
   s["perception"] = {{"samples", p.samples},
                      {"scored_by_ray", p.scored_by_ray},
+                     {"scored_by_true_plane", p.scored_by_true_plane},
                      {"angle_p95_deg", Number(p.angle_p95_deg)},
                      {"angle_max_deg", Number(p.angle_max_deg)},
                      {"distance_p95_m", Number(p.distance_p95_m)},

@@ -172,12 +172,14 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
   std::unique_ptr<EmbreeScene> scene;
   std::unique_ptr<LidarPerception> lidar;
   std::unique_ptr<OraclePerception> oracle;
+  std::unique_ptr<OraclePerception> true_planes;  // lidar mode: what its planes are scored against
   if (mission.perception.mode == PerceptionMode::kLidar) {
     EmbreeSceneConfig scene_config;
     scene_config.threads = 1;  // a run is single-threaded (batches run several side by side)
     scene = std::make_unique<EmbreeScene>(world, scene_config);
     lidar = std::make_unique<LidarPerception>(*scene, mission.perception, d_star,
                                               DeriveSeed(mission.seed, 1));
+    true_planes = std::make_unique<OraclePerception>(world, d_star + 1.0, mission.perception.oracle);
   } else {
     oracle = std::make_unique<OraclePerception>(world, d_star + mission.perception.planes.range_margin,
                                                 mission.perception.oracle);
@@ -254,7 +256,8 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
         timing.map_ms += update.map_ms;
         timing.planes_ms += update.planes_ms;
         const Clock::time_point a = Clock::now();
-        plane_scores.Add(truth, update, body.p_I, d_star, std::max(sensing_range, d_star + 1.0));
+        plane_scores.Add(truth, true_planes->Update(t, body.p_I), update, body.p_I, d_star,
+                         std::max(sensing_range, d_star + 1.0));
         timing.validation_ms += Ms(a, Clock::now());
       } else {
         const Clock::time_point a = Clock::now();

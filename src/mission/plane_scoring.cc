@@ -28,23 +28,19 @@ double Max(const std::vector<double>& v) {
   return v.empty() ? NAN : *std::max_element(v.begin(), v.end());
 }
 
-// The normal plane i should have, given where its ray met the surface (PlaneScores): the
-// direction from the hit object's closest point to p when that point lies within
-// kSamePartRadius of the hit (a trunk, a wall: the object's tangent plane, which eq. (10) wants),
-// else the surface normal at the hit (another part of a one-piece mesh, whose closest point is
-// elsewhere). Not the hit normal alone: on a trunk of radius r seen from D, a normal off by a
-// small theta meets the surface where the normal is off by asin(D sin(theta) / r) (31 deg for
-// 3 deg at D = 2.5 m, r = 0.25 m).
-Eigen::Vector3d TrueNormal(const GroundTruth& truth, const Eigen::Vector3d& p,
-                           const Eigen::Vector3d& hit_point, const SurfaceHit& hit) {
-  constexpr double kSamePartRadius = 1.0;  // [m]
-  const ClearanceResult near = truth.Clearance(p, hit.t + 1e-3);
-  for (const ObstacleClearance& o : near.obstacles) {
-    if (o.object_id == hit.object_id && (o.closest_point_I - hit_point).norm() <= kSamePartRadius) {
-      return o.normal_I;
+// The true plane nearest `point` among the oracle's (truth_planes: the true tangent plane of
+// every surface patch within range), if its contact lies within kPlaneContactTolerance.
+int NearestTruePlane(const PerceptionUpdate& truth_planes, const Eigen::Vector3d& point) {
+  int best = -1;
+  double best_gap = kPlaneContactTolerance;
+  for (std::size_t j = 0; j < truth_planes.planes.size(); ++j) {
+    const double gap = (truth_planes.contacts_I[j] - point).norm();
+    if (gap <= best_gap) {
+      best_gap = gap;
+      best = static_cast<int>(j);
     }
   }
-  return hit.normal_I;
+  return best;
 }
 
 }  // namespace
@@ -66,8 +62,9 @@ std::optional<SurfaceHit> TraceRay(const GroundTruth& truth, const Eigen::Vector
   return std::nullopt;
 }
 
-void PlaneScores::Add(const GroundTruth& truth, const PerceptionUpdate& update,
-                      const Eigen::Vector3d& p, double d_star, double ray_reach) {
+void PlaneScores::Add(const GroundTruth& truth, const PerceptionUpdate& truth_planes,
+                      const PerceptionUpdate& update, const Eigen::Vector3d& p, double d_star,
+                      double ray_reach) {
   std::optional<ClearanceResult> everything;  // the nearest point of any obstacle, when needed
   for (std::size_t i = 0; i < update.planes.size(); ++i) {
     const Plane& plane = update.planes[i];
@@ -82,16 +79,26 @@ void PlaneScores::Add(const GroundTruth& truth, const PerceptionUpdate& update,
                                   : Eigen::Vector3d(-plane.n_I);
     double d_true = kInf;
     Eigen::Vector3d n_true = Eigen::Vector3d::Zero();
+    Eigen::Vector3d met = contact;  // where the plane's surface was met
     if (const std::optional<SurfaceHit> hit = TraceRay(truth, p, u, ray_reach)) {
       d_true = hit->t;
-      n_true = TrueNormal(truth, p, p + hit->t * u, *hit);
+      n_true = hit->normal_I;
+      met = p + hit->t * u;
       ++by_ray_;
     } else {
       if (!everything) everything = truth.Clearance(p, kInf);
       if (const ObstacleClearance* nearest = NearestSurface(*everything)) {
         d_true = nearest->distance;
         n_true = nearest->normal_I;
+        met = nearest->closest_point_I;
       }
+    }
+    // The surface met has a true tangent plane (the oracle's) whose contact is near: that is
+    // the plane this one should be.
+    if (const int j = NearestTruePlane(truth_planes, met); j >= 0) {
+      d_true = truth_planes.planes[j].Distance(p);
+      n_true = truth_planes.planes[j].n_I;
+      ++by_true_plane_;
     }
     const double error = std::abs(d - d_true);
     bool on_a_surface = false;
@@ -115,6 +122,7 @@ PerceptionErrors PlaneScores::Errors() const {
   PerceptionErrors e;
   e.samples = static_cast<long>(angles_.size());
   e.scored_by_ray = by_ray_;
+  e.scored_by_true_plane = by_true_plane_;
   e.angle_p95_deg = Percentile95(angles_);
   e.angle_max_deg = Max(angles_);
   e.distance_p95_m = Percentile95(distances_);

@@ -5,18 +5,20 @@
 // Every plane within d* of the vehicle is scored against the true surface along its contact
 // direction: the ray from the vehicle p toward the plane's contact point (its estimated nearest
 // surface point, PerceptionUpdate::contacts_I; along -n_i when there is none) meets the first
-// surface of any obstacle at t = d_true (along -n_i instead, a trunk plane only 9 degrees off
-// would send its ray past a 0.25 m lamp to the ceiling, 1.3 m farther). The true
-// normal is the direction from that object's closest point to the vehicle when that point lies
-// within 1 m of the hit (a trunk, a wall: the object's tangent plane), else the surface normal
-// where the ray met it (another part of a one-piece mesh: a valley's far slope, a ridge). When
-// the ray meets nothing within `ray_reach` (the sensing range), d_true and the normal are those
-// of the nearest point of any obstacle. Errors: |d_i - d_true| and the angle between n_i and the
-// true normal. A plane whose contact point
-// (PerceptionUpdate::contacts_I) lies farther than kPlaneContactTolerance from every true
-// surface is a false plane: it is scored like the others, and counted with its worst error.
-// So a one-piece mesh (terrain, a building) is scored where each plane says it is, not at the
-// object's single closest point, and no plane is dropped from the statistics.
+// surface of any obstacle at t; where the ray meets nothing within `ray_reach` (the sensing
+// range), the nearest point of any obstacle stands for it. The plane the surface there should
+// give is the true tangent plane of its patch (the oracle's, OraclePerception: exact for walls,
+// trunks, corners, recesses, one-piece and split meshes alike) whose contact lies within
+// kPlaneContactTolerance of the point met; errors are |d_i - d_true| and the angle between n_i
+// and the true normal. Where no true plane is that near (a surface the oracle gives no plane
+// for: hidden, or not a local minimum of the distance), d_true is the ray's t and the true
+// normal the surface's at the point met. A plane whose contact point lies farther than
+// kPlaneContactTolerance from every true surface is a false plane: it is scored like the
+// others, and counted with its worst error. So a one-piece mesh (terrain, a building) is
+// scored where each plane says it is, not at the object's single closest point, and no plane is
+// dropped from the statistics. (Along -n_i instead of the contact direction, a trunk plane only
+// 9 degrees off sends its ray past a 0.25 m lamp to the ceiling; against the object's closest
+// point instead of the oracle's planes, exact planes of a one-piece house scored up to 60 deg.)
 
 #include <cmath>
 #include <optional>
@@ -36,6 +38,7 @@ inline constexpr double kPlaneContactTolerance = 0.5;  // [m] 5 map voxels of 0.
 struct PerceptionErrors {
   long samples = 0;              // planes within d* scored, false planes included
   long scored_by_ray = 0;        // of them, against a surface the ray met
+  long scored_by_true_plane = 0; // of them, against a true (oracle) plane near where it was met
   double angle_p95_deg = NAN;    // [deg]
   double angle_max_deg = NAN;
   double distance_p95_m = NAN;   // [m] |d_i - d_true|
@@ -61,14 +64,16 @@ std::optional<SurfaceHit> TraceRay(const GroundTruth& truth, const Eigen::Vector
 // The scores of a run so far.
 class PlaneScores {
  public:
-  // Scores update.planes (with their contacts_I) seen from p: those with d_i <= d_star.
-  void Add(const GroundTruth& truth, const PerceptionUpdate& update, const Eigen::Vector3d& p,
-           double d_star, double ray_reach);
+  // Scores update.planes (with their contacts_I) seen from p: those with d_i <= d_star, against
+  // truth_planes, the oracle's planes at p (OraclePerception::Update) within at least d_star + 1 m.
+  void Add(const GroundTruth& truth, const PerceptionUpdate& truth_planes,
+           const PerceptionUpdate& update, const Eigen::Vector3d& p, double d_star,
+           double ray_reach);
   PerceptionErrors Errors() const;
 
  private:
   std::vector<double> angles_, distances_;
-  long by_ray_ = 0, false_planes_ = 0;
+  long by_ray_ = 0, by_true_plane_ = 0, false_planes_ = 0;
   double false_max_ = NAN;
 };
 

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "src/mission/oracle_perception.h"
 #include "src/world/primitives.h"
 
 namespace hoverguard {
@@ -28,6 +29,12 @@ WorldModel Wall(const Eigen::Vector3d& origin) {
   world.objects.push_back(MakeBox("wall", At(origin + Eigen::Vector3d(0.5, 0, 0)), {1, 10, 10}));
   world.objects.back().id = 0;
   return world;
+}
+
+// The true planes at p: the oracle's tangent plane of every surface within d* + 1 m.
+PerceptionUpdate TruePlanes(const WorldModel& world, const Eigen::Vector3d& p) {
+  OraclePerception oracle(world, kDStar + 1.0);
+  return oracle.Update(0.0, p);
 }
 
 // The plane with unit normal n at distance d from p, and its contact p - d n.
@@ -51,7 +58,7 @@ void ExpectWallScores(const Eigen::Vector3d& origin) {
   AddPlane(&u, 3, p, {1, 0, 0}, 1.0);                                      // facing away: false
   AddPlane(&u, 4, p, {-1, 0, 0}, 5.0);                                     // beyond d*: not scored
   PlaneScores scores;
-  scores.Add(truth, u, p, kDStar, kReach);
+  scores.Add(truth, TruePlanes(world, p), u, p, kDStar, kReach);
   const PerceptionErrors e = scores.Errors();
   EXPECT_EQ(e.samples, 3);
   EXPECT_EQ(e.scored_by_ray, 2);  // the third's ray leaves the wall behind
@@ -66,15 +73,15 @@ void ExpectWallScores(const Eigen::Vector3d& origin) {
   PlaneScores tilted;
   PerceptionUpdate only;
   AddPlane(&only, 2, p, {-std::cos(tilt), std::sin(tilt), 0}, 2.0);
-  only.contacts_I[0] = origin + Eigen::Vector3d(0, -1.155, 0);  // where the tilted ray meets the face
-  tilted.Add(truth, only, p, kDStar, kReach);
+  only.contacts_I[0] = origin + Eigen::Vector3d(0, -2.0 * std::tan(tilt), 0);  // where the tilted ray meets the face
+  tilted.Add(truth, TruePlanes(world, p), only, p, kDStar, kReach);
   EXPECT_NEAR(tilted.Errors().distance_p95_m, 2.0 / std::cos(tilt) - 2.0, 1e-4);
   EXPECT_NEAR(tilted.Errors().angle_p95_deg, 30.0, 1e-4);
   EXPECT_EQ(tilted.Errors().false_planes, 0);
   EXPECT_TRUE(std::isnan(tilted.Errors().false_plane_max_error_m));
 }
 
-TEST(PlaneScoring, ScoresEachPlaneAlongItsNormalAndCountsFalsePlanes) {
+TEST(PlaneScoring, ScoresEachPlaneAlongItsContactDirectionAndCountsFalsePlanes) {
   ExpectWallScores(Eigen::Vector3d::Zero());
 }
 
@@ -103,7 +110,7 @@ TEST(PlaneScoring, APlaneOfAOnePieceMeshIsScoredWhereItIs) {
   AddPlane(&u, 1, p, {-1, 0, 0}, 2.0);  // the wall
   AddPlane(&u, 2, p, {0, 0, -1}, 1.0);  // the floor
   PlaneScores scores;
-  scores.Add(truth, u, p, kDStar, kReach);
+  scores.Add(truth, TruePlanes(world, p), u, p, kDStar, kReach);
   const PerceptionErrors e = scores.Errors();
   EXPECT_EQ(e.samples, 2);
   EXPECT_EQ(e.scored_by_ray, 2);
@@ -112,10 +119,10 @@ TEST(PlaneScoring, APlaneOfAOnePieceMeshIsScoredWhereItIs) {
   EXPECT_LT(e.angle_max_deg, 1e-3);
 }
 
-// A trunk (radius 0.25 m) seen from 2.5 m, its plane's normal 3 deg off: the ray along -n meets
-// the trunk 0.13 m off its axis, where the surface normal is off by asin(2.5 sin 3 deg / 0.25) =
-// 31.6 deg. The angle is scored against the trunk's tangent plane at its closest point (3 deg);
-// the distance along the ray, 2.5 cos 3 deg - sqrt(r^2 - h^2) (h = 2.5 sin 3 deg).
+// A trunk (radius 0.25 m) seen from 2.5 m, its plane's normal 3 deg off and its contact the foot
+// p - d n: the ray toward the contact meets the trunk 0.13 m off its axis, where the surface
+// normal is off by asin(2.5 sin 3 deg / 0.25) = 31.6 deg. The plane is scored against the
+// trunk's true tangent plane at its closest point (the oracle's): 3 deg, and its true distance.
 TEST(PlaneScoring, AThinTrunkIsScoredAgainstItsTangentPlaneNotTheNormalWhereTheRayMeetsIt) {
   WorldModel world;
   world.objects.push_back(MakeCylinder("trunk", At({0, 0, 0}), 0.25, 10.0, 256));
@@ -126,12 +133,15 @@ TEST(PlaneScoring, AThinTrunkIsScoredAgainstItsTangentPlaneNotTheNormalWhereTheR
   PerceptionUpdate u;
   AddPlane(&u, 1, p, {-std::cos(theta), std::sin(theta), 0}, 2.25);
   PlaneScores scores;
-  scores.Add(truth, u, p, kDStar, kReach);
+  scores.Add(truth, TruePlanes(world, p), u, p, kDStar, kReach);
   const PerceptionErrors e = scores.Errors();
   ASSERT_EQ(e.scored_by_ray, 1);
+  ASSERT_EQ(e.scored_by_true_plane, 1);  // the ray met the trunk 0.13 m from its true contact
   EXPECT_NEAR(e.angle_p95_deg, 3.0, 0.05);
-  // Inscribed facets are at most r (1 - cos(pi / 256)) = 2e-5 m inside the circle.
-  EXPECT_NEAR(e.distance_p95_m, 2.5 * std::cos(theta) - std::sqrt(r * r - h * h) - 2.25, 1e-3);
+  // The plane's distance is the trunk's (2.25 m; inscribed facets are at most
+  // r (1 - cos(pi / 256)) = 2e-5 m inside the circle), not the ray's 2.5 cos 3 deg - sqrt(r^2 - h^2).
+  EXPECT_LT(e.distance_p95_m, 1e-4);
+  EXPECT_GT(2.5 * std::cos(theta) - std::sqrt(r * r - h * h) - 2.25, 0.03);
   EXPECT_EQ(e.false_planes, 0);
 }
 
@@ -141,7 +151,7 @@ TEST(PlaneScoring, NoPlaneWithinDStarGivesNoStatisticNotZero) {
   PerceptionUpdate u;
   AddPlane(&u, 1, {-8, 0, 0}, {-1, 0, 0}, 8.0);
   PlaneScores scores;
-  scores.Add(truth, u, {-8, 0, 0}, kDStar, kReach);
+  scores.Add(truth, TruePlanes(world, {-8, 0, 0}), u, {-8, 0, 0}, kDStar, kReach);
   const PerceptionErrors e = scores.Errors();
   EXPECT_EQ(e.samples, 0);
   EXPECT_TRUE(std::isnan(e.angle_p95_deg));
