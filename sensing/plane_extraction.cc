@@ -1033,7 +1033,7 @@ struct PlaneExtractor::Impl {
   // becomes the quadric's tangent plane there. On a flat patch the quadric is the plane. Skipped
   // when the support is narrower than edge_min_face_width in either direction (its curvature
   // across is not known) or the closest point does not converge within that reach.
-  void ExtrapolateCurved(LocalPlane* plane) {
+  void ExtrapolateCurved(double d_seen, LocalPlane* plane) {
     const std::vector<int>& pts = plane->support;
     if (static_cast<int>(pts.size()) < 4 * params.min_planar_points) return;
     Eigen::Vector3d u, v;
@@ -1095,7 +1095,7 @@ struct PlaneExtractor::Impl {
       const Eigen::Vector2d next((foot - o).dot(u) - mean.x(), (foot - o).dot(v) - mean.y());
       converged = (next - w).norm() < 1e-4;
       w = next;
-      if (!(w.norm() <= 3.0 * reach)) return;
+      if (!(w.norm() <= reach)) return;
     }
     if (!converged) return;
     surface(w, &x, &normal);
@@ -1104,6 +1104,8 @@ struct PlaneExtractor::Impl {
     // A gentle hill or dome only (the tangent plane turns by at most merge_angle_deg x 4 = 32 deg
     // from the fitted plane).
     if (!(d > 0.0) || AngleBetween(normal, n) > 4.0 * params.merge_angle_deg * kDegToRad) return;
+    // Never farther than the support's nearest seen part: the surface reaches at least there.
+    if (!(d <= d_seen)) return;
     plane->n = normal;
     plane->c_rel = -d;
     plane->contact = x;
@@ -1347,7 +1349,7 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
           pl.c_rel = pl.n.dot(q);
           pl.contact = q;
         } else {
-          impl.ExtrapolateCurved(&pl);
+          impl.ExtrapolateCurved(q.norm(), &pl);
         }
       }
     }

@@ -95,12 +95,14 @@
 //       ways, the tangent plane at the point closest to the vehicle of its quadric height over
 //       the plane (a hillside or a dome seen only at the lowest beams curves away from the plane,
 //       which, extended, would come nearer than the surface), when the quadric fits within
-//       planar_rms_max and turns the normal by <= 4 merge_angle_deg.
+//       planar_rms_max, the foot lies within the patch's own radius of its centre, the normal
+//       turns by <= 4 merge_angle_deg and the distance stays <= |p - q| (the surface reaches at
+//       least to its nearest seen point).
 //     Measured against the analytic truth in plane_extraction_test's scenes at every 15 deg of yaw
 //     (figures in sensing/README.md): on planar ground (30-40 deg slopes) no plane is nearer than
-//     the surface by more than the allowance max(0.1 m, 2 % d); on a hillside (R 30 m) by at most
-//     0.3 m more; on a dome, or a roof seen past its edge, the extended plane can be up to ~2 m
-//     nearer (on the safe side: the data cannot say where an unseen surface ends).
+//     the surface by more than the allowance max(0.1 m, 2 % d); on a hillside (R 30 m) or a dome
+//     whose closest point is never seen, or a roof seen past its edge, the extended plane can be
+//     up to ~2 m nearer (on the safe side: the data cannot say where an unseen surface ends).
 //
 // A box corner gives the tangent plane at its closest point: the face's plane when the vehicle
 // faces a face (only that face is then visible), the plane through the edge (or vertex)
