@@ -286,9 +286,10 @@ struct PlaneExtractor::Impl {
       if (!(d2 <= r2)) continue;  // also drops NaN
       cloud->push_back(pcl::PointXYZ(static_cast<float>(rel.x()), static_cast<float>(rel.y()),
                                      static_cast<float>(rel.z())));
-      range.push_back(static_cast<float>(std::sqrt(d2)));
-      if (d2 > 0.0) {
-        const double se = -rel.z() / std::sqrt(d2);  // NED: up is -z
+      const double r = std::sqrt(d2);
+      range.push_back(static_cast<float>(r));
+      if (r > 0.0) {
+        const double se = -rel.z() / r;  // NED: up is -z
         sin_elevation_lo = std::min(sin_elevation_lo, se);
         sin_elevation_hi = std::max(sin_elevation_hi, se);
       }
@@ -947,6 +948,34 @@ struct PlaneExtractor::Impl {
       const Eigen::Vector3d x = Point(i);
       pts.push_back({Eigen::Vector2d(x.dot(u), x.dot(v)), i});
     }
+    // Akl-Toussaint: the points strictly inside the octagon of the extreme points along u, v and
+    // the diagonals are no hull vertices; dropping them first leaves a few per cent to sort.
+    if (pts.size() > 64) {
+      const Eigen::Vector2d dirs[8] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+      Eigen::Vector2d ext[8];
+      double best[8];
+      for (int k = 0; k < 8; ++k) best[k] = -std::numeric_limits<double>::infinity();
+      for (const auto& q : pts) {
+        for (int k = 0; k < 8; ++k) {
+          const double h = dirs[k].dot(q.first);
+          if (h > best[k]) {
+            best[k] = h;
+            ext[k] = q.first;
+          }
+        }
+      }
+      const auto strictly_inside = [&](const Eigen::Vector2d& x) {
+        for (int k = 0; k < 8; ++k) {
+          const Eigen::Vector2d& a = ext[k];
+          const Eigen::Vector2d& b = ext[(k + 1) % 8];
+          if (a == b) continue;
+          if (Cross2(a, b, x) <= 0.0) return false;
+        }
+        return true;
+      };
+      pts.erase(std::remove_if(pts.begin(), pts.end(), [&](const auto& q) { return strictly_inside(q.first); }),
+                pts.end());
+    }
     std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) {
       return a.first.x() != b.first.x() ? a.first.x() < b.first.x() : a.first.y() < b.first.y();
     });
@@ -1154,15 +1183,17 @@ struct PlaneExtractor::Impl {
   // The box with the given axes (columns) around the points.
   void Extents(const std::vector<int>& pts, const Eigen::Matrix3d& axes, const Eigen::Vector3d& p_I,
                SupportBox* box) const {
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    // In float, as the cropped points are stored (relative to the vehicle: within tens of metres).
+    const Eigen::Matrix3f At = axes.transpose().cast<float>();
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity()), hi = -lo;
     for (int i : pts) {
-      const Eigen::Vector3d y = axes.transpose() * Point(i);
+      const Eigen::Vector3f y = At * (*cloud)[i].getVector3fMap();
       lo = lo.cwiseMin(y);
       hi = hi.cwiseMax(y);
     }
     box->axes_I = axes;
-    box->centre_I = axes * (0.5 * (lo + hi)) + p_I;
-    box->half = 0.5 * (hi - lo);
+    box->centre_I = axes * (0.5 * (lo + hi)).cast<double>() + p_I;
+    box->half = (0.5 * (hi - lo)).cast<double>();
   }
 
   // True when a new plane repeats an accepted plane of its obstacle: normals within
