@@ -159,6 +159,12 @@ double SupportBox::Distance(const Eigen::Vector3d& x_I) const {
 }
 
 bool SupportBox::SegmentHits(const Eigen::Vector3d& a_I, const Eigen::Vector3d& b_I, double margin) const {
+  // Far from the box's bounding sphere: no hit (most pairs of the tracker's occlusion test).
+  const Eigen::Vector3d ab = b_I - a_I, ac = centre_I - a_I;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp(ac.dot(ab) / len2, 0.0, 1.0) : 0.0;
+  const double reach = half.norm() + margin;
+  if ((ac - t * ab).squaredNorm() > reach * reach) return false;
   // The slab test in the box's frame.
   const Eigen::Vector3d a = axes_I.transpose() * (a_I - centre_I), d = axes_I.transpose() * (b_I - a_I);
   const Eigen::Vector3d h = half.array() + margin;
