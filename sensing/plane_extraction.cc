@@ -159,6 +159,12 @@ double SupportBox::Distance(const Eigen::Vector3d& x_I) const {
 }
 
 bool SupportBox::SegmentHits(const Eigen::Vector3d& a_I, const Eigen::Vector3d& b_I, double margin) const {
+  // Far from the box's bounding sphere: no hit (most pairs of the tracker's occlusion test).
+  const Eigen::Vector3d ab = b_I - a_I, ac = centre_I - a_I;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp(ac.dot(ab) / len2, 0.0, 1.0) : 0.0;
+  const double reach = half.norm() + margin;
+  if ((ac - t * ab).squaredNorm() > reach * reach) return false;
   // The slab test in the box's frame.
   const Eigen::Vector3d a = axes_I.transpose() * (a_I - centre_I), d = axes_I.transpose() * (b_I - a_I);
   const Eigen::Vector3d h = half.array() + margin;
@@ -287,9 +293,10 @@ struct PlaneExtractor::Impl {
       if (!(d2 <= r2)) continue;  // also drops NaN
       cloud->push_back(pcl::PointXYZ(static_cast<float>(rel.x()), static_cast<float>(rel.y()),
                                      static_cast<float>(rel.z())));
-      range.push_back(static_cast<float>(std::sqrt(d2)));
-      if (d2 > 0.0) {
-        const double se = -rel.z() / std::sqrt(d2);  // NED: up is -z
+      const double r = std::sqrt(d2);
+      range.push_back(static_cast<float>(r));
+      if (r > 0.0) {
+        const double se = -rel.z() / r;  // NED: up is -z
         sin_elevation_lo = std::min(sin_elevation_lo, se);
         sin_elevation_hi = std::max(sin_elevation_hi, se);
       }
@@ -948,6 +955,34 @@ struct PlaneExtractor::Impl {
       const Eigen::Vector3d x = Point(i);
       pts.push_back({Eigen::Vector2d(x.dot(u), x.dot(v)), i});
     }
+    // Akl-Toussaint: the points strictly inside the octagon of the extreme points along u, v and
+    // the diagonals are no hull vertices; dropping them first leaves a few per cent to sort.
+    if (pts.size() > 64) {
+      const Eigen::Vector2d dirs[8] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+      Eigen::Vector2d ext[8];
+      double best[8];
+      for (int k = 0; k < 8; ++k) best[k] = -std::numeric_limits<double>::infinity();
+      for (const auto& q : pts) {
+        for (int k = 0; k < 8; ++k) {
+          const double h = dirs[k].dot(q.first);
+          if (h > best[k]) {
+            best[k] = h;
+            ext[k] = q.first;
+          }
+        }
+      }
+      const auto strictly_inside = [&](const Eigen::Vector2d& x) {
+        for (int k = 0; k < 8; ++k) {
+          const Eigen::Vector2d& a = ext[k];
+          const Eigen::Vector2d& b = ext[(k + 1) % 8];
+          if (a == b) continue;
+          if (Cross2(a, b, x) <= 0.0) return false;
+        }
+        return true;
+      };
+      pts.erase(std::remove_if(pts.begin(), pts.end(), [&](const auto& q) { return strictly_inside(q.first); }),
+                pts.end());
+    }
     std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) {
       return a.first.x() != b.first.x() ? a.first.x() < b.first.x() : a.first.y() < b.first.y();
     });
@@ -1034,7 +1069,7 @@ struct PlaneExtractor::Impl {
   // becomes the quadric's tangent plane there. On a flat patch the quadric is the plane. Skipped
   // when the support is narrower than edge_min_face_width in either direction (its curvature
   // across is not known) or the closest point does not converge within that reach.
-  void ExtrapolateCurved(LocalPlane* plane) {
+  void ExtrapolateCurved(double d_seen, LocalPlane* plane) {
     const std::vector<int>& pts = plane->support;
     if (static_cast<int>(pts.size()) < 4 * params.min_planar_points) return;
     Eigen::Vector3d u, v;
@@ -1096,7 +1131,7 @@ struct PlaneExtractor::Impl {
       const Eigen::Vector2d next((foot - o).dot(u) - mean.x(), (foot - o).dot(v) - mean.y());
       converged = (next - w).norm() < 1e-4;
       w = next;
-      if (!(w.norm() <= 3.0 * reach)) return;
+      if (!(w.norm() <= reach)) return;
     }
     if (!converged) return;
     surface(w, &x, &normal);
@@ -1105,6 +1140,8 @@ struct PlaneExtractor::Impl {
     // A gentle hill or dome only (the tangent plane turns by at most merge_angle_deg x 4 = 32 deg
     // from the fitted plane).
     if (!(d > 0.0) || AngleBetween(normal, n) > 4.0 * params.merge_angle_deg * kDegToRad) return;
+    // Never farther than the support's nearest seen part: the surface reaches at least there.
+    if (!(d <= d_seen)) return;
     plane->n = normal;
     plane->c_rel = -d;
     plane->contact = x;
@@ -1153,15 +1190,17 @@ struct PlaneExtractor::Impl {
   // The box with the given axes (columns) around the points.
   void Extents(const std::vector<int>& pts, const Eigen::Matrix3d& axes, const Eigen::Vector3d& p_I,
                SupportBox* box) const {
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    // In float, as the cropped points are stored (relative to the vehicle: within tens of metres).
+    const Eigen::Matrix3f At = axes.transpose().cast<float>();
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity()), hi = -lo;
     for (int i : pts) {
-      const Eigen::Vector3d y = axes.transpose() * Point(i);
+      const Eigen::Vector3f y = At * (*cloud)[i].getVector3fMap();
       lo = lo.cwiseMin(y);
       hi = hi.cwiseMax(y);
     }
     box->axes_I = axes;
-    box->centre_I = axes * (0.5 * (lo + hi)) + p_I;
-    box->half = 0.5 * (hi - lo);
+    box->centre_I = axes * (0.5 * (lo + hi)).cast<double>() + p_I;
+    box->half = (0.5 * (hi - lo)).cast<double>();
   }
 
   // True when a new plane repeats an accepted plane of its obstacle: normals within
@@ -1350,7 +1389,7 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
           pl.c_rel = pl.n.dot(q);
           pl.contact = q;
         } else {
-          impl.ExtrapolateCurved(&pl);
+          impl.ExtrapolateCurved(q.norm(), &pl);
         }
       }
     }
