@@ -1383,13 +1383,14 @@ PlaneExtractionResult PlaneExtractor::Impl::Run(const std::vector<Vec>& points_I
       const Eigen::Vector3d q = foot + (q2 - f2).x() * u + (q2 - f2).y() * v;
       if ((q2 - f2).norm() > P.foot_tolerance && q.norm() > 1e-6) {
         // Up is -z (NED): the plane faces up within the tilt when -n_z >= cos(tilt).
-        const bool faces_up = -pl.n.z() >= std::cos(P.unseen_extension_max_tilt_deg * kDegToRad);
-        if (!faces_up || impl.FootSeenEmpty(pl, foot)) {
+        const bool may_extend = P.unseen_extension_max_tilt_deg > 0.0 &&
+                                -pl.n.z() >= std::cos(P.unseen_extension_max_tilt_deg * kDegToRad);
+        if (may_extend && !impl.FootSeenEmpty(pl, foot)) {
+          impl.ExtrapolateCurved(q.norm(), &pl);
+        } else {
           pl.n = -q.normalized();
           pl.c_rel = pl.n.dot(q);
           pl.contact = q;
-        } else {
-          impl.ExtrapolateCurved(q.norm(), &pl);
         }
       }
     }

@@ -89,12 +89,12 @@
 //       (An axis-aligned bounding box, used before, is mostly air on a slope: a vehicle flying
 //       low over one came within 1 cm of its face, a normal of exactly +x, sigma 3851 m/s; the
 //       tilted-ground test reproduced it: normals exactly along an axis, up to 4.2 m too near.)
-//     - else, when the foot lies where the sensor never looked (out of its elevations or behind
-//       a nearer point: the ground under a low vehicle whose lidar sees +-15 deg) and the plane
-//       faces up within unseen_extension_max_tilt_deg of the vertical, the surface is taken to
-//       go on (a plane facing any other way, an eave's underside over the vehicle, gives the
-//       tangent plane at the hull's closest point, as above): the fitted plane, or, on a patch at least edge_min_face_width wide both
-//       ways, the tangent plane at the point closest to the vehicle of its quadric height over
+//     - else, only with the unseen-foot extension on (unseen_extension_max_tilt_deg > 0; off
+//       by default, which gives the tangent plane above here too), when the foot lies where the
+//       sensor never looked (out of its elevations or behind a nearer point: the ground under a
+//       low vehicle whose lidar sees +-15 deg) and the plane faces up within that tilt, the
+//       surface is taken to go on: the fitted plane, or, on a patch at least
+//       edge_min_face_width wide both ways, the tangent plane at the point closest to the vehicle of its quadric height over
 //       the plane (a hillside or a dome seen only at the lowest beams curves away from the plane,
 //       which, extended, would come nearer than the surface), when the quadric fits within
 //       planar_rms_max, the foot lies within the patch's own radius of its centre, the normal
@@ -144,11 +144,14 @@ struct PlaneExtractionParams {
   double foot_view_cone_deg = 3.0;  // [deg] in (0, 45]: step 8: the cone around the direction of
                                     // the foot in which points say whether the sensor saw it
   // [deg] in [0, 90]: step 8: a plane whose foot the sensor never looked at is taken to go on
-  // only when it faces up within this of the vertical (the ground, terrain, a roof seen from
-  // above: what lies under the vehicle goes on under it); any other (an eave's underside, a
-  // ceiling, a wall) gives the tangent plane at its hull's closest point. Extended, an eave's
-  // underside became a ceiling right over a vehicle flying beside the house, pushing it into
-  // the ground (tests/verdicts/house_flights_test.cc).
+  // (the unseen-foot extension) only when this is > 0 and it faces up within this of the
+  // vertical (the ground, terrain, a roof seen from above); otherwise, and by default (0), it
+  // gives the tangent plane at its hull's closest point, so no plane is ever nearer than the
+  // points it was fitted from. Extended, an eave's underside became a ceiling right over a
+  // vehicle flying beside a house and pushed it into the ground, and a valley's side slopes,
+  // extended under the vehicle, became false planes off the floor by 1-2 m
+  // (tests/verdicts/); in a mission the map remembers the ground under the vehicle, so the
+  // extension is needed only for single scans (the scene tests use 50).
   double unseen_extension_max_tilt_deg = 0.0;
   ClusteringMethod clustering = ClusteringMethod::kVoxelGrid;
   double cluster_cell = 0.4;  // [m] > 0: grid edge; bridges lidar ring gaps (0.35 m at 10 m for 2 deg)

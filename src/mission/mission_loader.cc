@@ -405,6 +405,9 @@ void ReadPlanes(MapReader& r, PlaneExtractionParams& p) {
   p.cluster_cell = Number(r, "cluster_cell", p.cluster_cell, Sign::kPositive);
   p.min_cluster_points = Count(r, "min_cluster_points", p.min_cluster_points, 1, 1000000);
   p.facing_angle_deg = Number(r, "facing_angle_deg", p.facing_angle_deg, Sign::kNonNegative);
+  p.foot_view_cone_deg = Number(r, "foot_view_cone_deg", p.foot_view_cone_deg, Sign::kPositive);
+  p.unseen_extension_max_tilt_deg = Number(r, "unseen_extension_max_tilt_deg",
+                                           p.unseen_extension_max_tilt_deg, Sign::kNonNegative);
   p.fit_radius_min = Number(r, "fit_radius_min", p.fit_radius_min, Sign::kPositive);
   p.fit_radius_per_m = Number(r, "fit_radius_per_m", p.fit_radius_per_m, Sign::kNonNegative);
   p.fit_radius_max = Number(r, "fit_radius_max", p.fit_radius_max, Sign::kPositive);

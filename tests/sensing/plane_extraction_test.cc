@@ -790,11 +790,21 @@ void ExpectScene(const SceneErrors& e, const SceneLimits& limits = {}) {
   EXPECT_LE(e.worst_too_near, limits.too_near_worst);
 }
 
+// The scenes are single scans, with no map remembering the ground under the vehicle: they fly
+// the unseen-foot extension (off by default: PlaneExtractionParams::unseen_extension_max_tilt_deg),
+// except DefaultNeverComesNearerThanWhatItSaw.
+PlaneExtractionParams WithUnseenExtension() {
+  PlaneExtractionParams params;
+  params.unseen_extension_max_tilt_deg = 50.0;
+  return params;
+}
+
 // Runs `poses` samples per yaw (0, 15, ..., 345 deg) of a scene built by make(yaw) with the
 // vehicle at pose(yaw, rng); both d_eval = 2.5 m (the missions' d*) and 5 m are evaluated.
 template <typename Make, typename Pose>
 std::pair<SceneErrors, SceneErrors> RunScene(const char* name, Make make, Pose pose, int poses_per_yaw,
-                                            std::uint64_t seed, const PlaneExtractionParams& params = {},
+                                            std::uint64_t seed,
+                                            const PlaneExtractionParams& params = WithUnseenExtension(),
                                             const Lidar& lidar = {}, double fov_deg = 90.0) {
   std::mt19937_64 rng(seed);
   PlaneExtractor extractor(params);
@@ -856,6 +866,42 @@ TEST(PlaneExtractionScenes, TiltedGroundAtEveryYawGivesTheSlopesPlane) {
   }
 }
 
+// The default (no unseen-foot extension): whatever the scene, no plane comes nearer than the
+// surface (beyond the allowance max(0.1 m, 2 % d)) — on tilted ground at every yaw and on a dome
+// whose closest point the lidar never sees. The price: where the foot is unseen the plane is the
+// tangent plane at the nearest point seen, whose normal may be off the true one (counted as
+// "without a plane" by the scene report); in missions the map remembers the ground under the
+// vehicle (tests/verdicts/terrain_flights_test.cc: p95 0.2-0.7 deg along the valley).
+TEST(PlaneExtractionScenes, DefaultNeverComesNearerThanWhatItSaw) {
+  const PlaneExtractionParams defaults;
+  ASSERT_EQ(defaults.unseen_extension_max_tilt_deg, 0.0);
+  for (const double slope_deg : {10.0, 35.0}) {
+    const double slope = slope_deg * kDeg;
+    SCOPED_TRACE(slope_deg);
+    const auto [near, far] = RunScene(
+        "ground tilted, default", [&](double yaw) { return TiltedGround(yaw, slope); },
+        [&](double yaw, std::mt19937_64& rng) { return OverSlope(yaw, slope, rng); }, 4, 31, defaults);
+    EXPECT_EQ(near.too_near, 0);
+    EXPECT_EQ(far.too_near, 0);
+  }
+  const auto [near, far] = RunScene(
+      "dome R 4 m, default",
+      [](double) {
+        SolidScene s;
+        s.AddSphere(Vector3d::Zero(), 4.0);
+        s.AddBox(At(Vector3d(0, 0, 1.0)), Vector3d(50, 50, 1.0));
+        return s;
+      },
+      [](double yaw, std::mt19937_64& rng) {
+        std::uniform_real_distribution<double> elevation(10 * kDeg, 60 * kDeg), h(1.0, 4.5);
+        const double e = elevation(rng);
+        return Vector3d((4.0 + h(rng)) * Vector3d(std::cos(e) * std::cos(yaw), std::cos(e) * std::sin(yaw), -std::sin(e)));
+      },
+      4, 33, defaults);
+  EXPECT_EQ(near.too_near, 0);
+  EXPECT_EQ(far.too_near, 0);
+}
+
 // A hillside: the flank (20-45 deg slope) of a hill of radius 30 m; the vehicle 1-4.5 m off it.
 TEST(PlaneExtractionScenes, HillsideAtEveryYaw) {
   static constexpr double kR = 30.0;
@@ -895,9 +941,10 @@ TEST(PlaneExtractionScenes, DomeOnTheGroundAtEveryYaw) {
         return Vector3d((4.0 + h(rng)) * Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), -std::sin(e)));
       },
       4, 33);
-  // Not at the target (sensing/README.md): the closest point is never seen.
-  ExpectScene(near, {5.5, 0.6, 0.62, 0.55, 1.95});
-  ExpectScene(far, {6.3, 0.6, 0.78, 0.4, 1.95});
+  // Not at the target (sensing/README.md): the closest point is never seen. (With the extension
+  // limited to planes facing up, the dome's steep flanks no longer extend: p95 6.6 and 8.0 deg.)
+  ExpectScene(near, {7.0, 0.6, 0.62, 0.55, 1.95});
+  ExpectScene(far, {8.5, 0.9, 0.78, 0.4, 1.95});
 }
 
 // A pitched roof (two 0.2 m slabs meeting at a ridge 6 m up, overlapping under it, as modellers
