@@ -1,5 +1,5 @@
 #pragma once
-// Braking envelope: hoverguard's addition for actuator limits (the paper has none; DESIGN.md).
+// Braking envelope: hoverguard's addition for actuator limits (the paper has none; docs/ARCHITECTURE.md).
 // With a bounded thrust the vehicle brakes at most at some a, so a fixed d* cannot stop every stick
 // speed. This stick limiter keeps the speed toward each plane below the speed from which the vehicle
 // still stops before the plane: after a latency tau (sensing period, latency, the reference filter's

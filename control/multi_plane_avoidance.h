@@ -1,5 +1,5 @@
 #pragma once
-// Eq. (10) summed over the tracked planes (DESIGN.md's loop):
+// Eq. (10) summed over the tracked planes (docs/ARCHITECTURE.md's loop):
 //   x_dot_r = x_dot_xi + sum_i sigma_i n_i,   sigma_i from its own SigmaFilter (eq. (15) by default),
 // with the derivatives of ModifyReference(). Each tracked surface keeps one filter state:
 //  - one surface counts once: the planes of an update that describe the same surface (normals

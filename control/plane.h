@@ -1,5 +1,5 @@
 #pragma once
-// The obstacle plane exchanged between sensing and control (DESIGN.md): a unit normal n_I pointing
+// The obstacle plane exchanged between sensing and control (docs/ARCHITECTURE.md): a unit normal n_I pointing
 // away from the obstacle, toward the vehicle, and an offset c so that the vehicle at p_I is at the
 // signed distance d = <p_I, n_I> - c. Planes live in the inertial (NED) frame, so between two
 // updates d and d_dot = <xdot_I, n_I> follow the vehicle's own motion.

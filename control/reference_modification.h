@@ -1,7 +1,7 @@
 #pragma once
 // Eq. (10) summed over planes: x_dot_r = x_dot_xi + sum_i sigma_i n_i, with its derivatives
 //   x_ddot_r = x_ddot_xi + sum_i sigma_dot_i n_i,   x_r^(3) = x_xi^(3) + sum_i sigma_ddot_i n_i.
-// The normals are constant between plane updates (DESIGN.md), so no n_dot terms appear.
+// The normals are constant between plane updates (docs/ARCHITECTURE.md), so no n_dot terms appear.
 
 #include <vector>
 

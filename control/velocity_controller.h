@@ -14,7 +14,7 @@
 //   gamma_dot = F_e_dot/m - x_r^(3) + h(|I_v|^2) I_v_dot + 2 h'(|I_v|^2) (I_v . I_v_dot) I_v.
 // S(a) b = a x b, so gamma^T S(a) gamma_dot = gamma . (a x gamma_dot).
 //
-// Frames: NED inertial frame I, body frame B with thrust along -e3 of B (DESIGN.md).
+// Frames: NED inertial frame I, body frame B with thrust along -e3 of B (docs/ARCHITECTURE.md).
 //
 // Guard for assumption ii) (gamma != 0): when |gamma| < gamma_min the controller uses
 // gamma_min along gamma's direction (along R e3, the current thrust axis, if |gamma| is 0),

@@ -30,7 +30,7 @@
 //     is that plane's, and is skipped.
 //  4. Fit at each contact q0, with PCA (PCL computeMeanAndCovarianceMatrix + eigen33) of the
 //     obstacle's points within fit_radius(range) of q0 — a radius neighbourhood, never k-NN
-//     (DESIGN.md: k-NN on lidar rings errs by ~15 deg):
+//     (docs/ARCHITECTURE.md: k-NN on lidar rings errs by ~15 deg):
 //     - planar (RMS off the PCA plane <= planar_rms_max, 2-D spread sqrt(lambda1) >=
 //       min_planar_extent, >= min_planar_points points): n = the PCA normal oriented toward
 //       the vehicle, c = <centroid, n>. Walls, box faces, the ground. The patch is then grown:

@@ -1,6 +1,6 @@
 #pragma once
 // Stable identities for the extracted planes, so that each plane's sigma filter (eq. (15))
-// keeps its state across updates. Stateless compute, explicit state (DESIGN.md):
+// keeps its state across updates. Stateless compute, explicit state (docs/ARCHITECTURE.md):
 //   PlaneTrackerOutput out = tracker.Update(state, extraction.planes, p_I);  state = out.state;
 //
 // Association, per update: every (track, measurement) pair within all three gates

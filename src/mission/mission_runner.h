@@ -13,7 +13,7 @@
 //   inner loop and dynamics every step; then the state's bounds (RunFailure, below), then the
 //   collision monitor (collision_monitor.h), every step.
 // Between perception updates each plane's d_i = <x, n_i> - c_i follows the vehicle's true
-// position (DESIGN.md: planes live in the world frame); a scan only refreshes n_i, c_i.
+// position (docs/ARCHITECTURE.md: planes live in the world frame); a scan only refreshes n_i, c_i.
 //
 // Random streams, each from DeriveSeed(mission.seed, k): k = 1 lidar noise, k = 2 the random
 // pilot. Same mission and seed, same run, bit for bit.

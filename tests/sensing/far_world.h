@@ -1,7 +1,7 @@
 #pragma once
 // Georeferenced test worlds: one small scene (a wall, a box corner, trunks on the ground) that the
 // far-from-origin tests build at the origin and translated by 1e4, 1e6 and 1e7 m, to check that
-// the lidar, the map and the planes give the same results there (DESIGN.md: georeferenced worlds
+// the lidar, the map and the planes give the same results there (docs/ARCHITECTURE.md: georeferenced worlds
 // sit 1e4..1e7 m from the origin).
 
 #include <cmath>
