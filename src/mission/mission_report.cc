@@ -84,7 +84,8 @@ nlohmann::json SummaryObject(const MissionResult& r) {
                      {"distance_max_m", Number(p.distance_max_m)},
                      {"false_planes", p.false_planes},
                      {"false_plane_max_error_m", Number(p.false_plane_max_error_m)},
-                     {"updates", r.perception_updates}};
+                     {"updates", r.perception_updates},
+                     {"map_rejected_points", r.map_rejected_points}};
   const AvoidanceExtremes& e = r.extremes;
   const auto plane = [](int id) { return id >= 0 ? nlohmann::json(id) : nlohmann::json(nullptr); };
   s["avoidance"] = {{"sigma_max_mps",
@@ -166,6 +167,12 @@ std::string MissionSummaryText(const MissionResult& r) {
                     p.angle_p95_deg, p.distance_p95_m, p.samples, p.false_planes);
       out << line;
     }
+  }
+  if (r.map_rejected_points > 0) {
+    std::snprintf(line, sizeof line,
+                  "warning: the local map could not store %ld lidar returns (non-finite or out of "
+                  "its key range)\n", r.map_rejected_points);
+    out << line;
   }
   std::snprintf(line, sizeof line, "%.0fx real time (%.0f ms wall)\n", r.timing.real_time_factor,
                 r.timing.total_ms);

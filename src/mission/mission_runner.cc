@@ -264,6 +264,7 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
         update = oracle->Update(t, body.p_I);
         timing.planes_ms += Ms(a, Clock::now());
       }
+      result.map_rejected_points += static_cast<long>(update.map_rejected);
       ++result.perception_updates;
       pending.push_back(std::move(update));
     }

@@ -113,6 +113,9 @@ struct MissionResult {
   AvoidanceExtremes extremes;
   StageTiming timing;
   long steps = 0, control_ticks = 0, perception_updates = 0;
+  // Lidar returns the local map could not store (non-finite, or outside its key range: the
+  // map frame follows the vehicle, so a finite return is never out of range); summed, never silent.
+  long map_rejected_points = 0;
   long checked_steps = 0, clearance_queries = 0;  // collision monitor's work
   double mean_planes = 0.0;
   std::vector<TelemetrySample> telemetry;

@@ -146,6 +146,7 @@ TEST(HouseFlightFarAway, FliesAsAtTheOrigin) {
       const Flight far = Fly({mode, false, true, false}, kApproaches[approach], 6.0);
       SCOPED_TRACE(std::string(PerceptionModeName(mode)) + " " + kApproaches[approach].name);
       EXPECT_EQ(near.result.collided, far.result.collided);
+      EXPECT_EQ(far.result.map_rejected_points, 0) << "returns dropped by the local map far away";
       EXPECT_NEAR(far.result.mean_planes, near.result.mean_planes, 0.1 * near.result.mean_planes)
           << "blind far away";
       const double tolerance = mode == PerceptionMode::kOracle ? 1e-3 : 0.3;
