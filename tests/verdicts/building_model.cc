@@ -26,7 +26,7 @@ std::vector<Quad> BoxQuads(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi)
 }
 
 BuildingPart Box(std::string name, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  return {std::move(name), true, BoxQuads(lo, hi)};
+  return {std::move(name), BoxQuads(lo, hi)};
 }
 
 }  // namespace
@@ -54,11 +54,10 @@ std::vector<BuildingPart> HouseParts(const BuildingModelOptions& options) {
   // Pitched roof: two open slopes from the slab's edges up to a ridge along x at y = 4.
   const V ridge_s(-0.5, 4, -4.5), ridge_n(10.5, 4, -4.5);
   parts.push_back({"roof_pitched",
-                   false,
                    {{V(-0.5, -0.5, -3.25), ridge_s, ridge_n, V(10.5, -0.5, -3.25)},
                     {V(-0.5, 8.5, -3.25), V(10.5, 8.5, -3.25), ridge_n, ridge_s}}});
   // Garden wall: one quad facing south (-x), 4 m in front of the house.
-  parts.push_back({"garden_wall", false, {{V(-4, 10, 0), V(-4, 14, 0), V(-4, 14, -2), V(-4, 10, -2)}}});
+  parts.push_back({"garden_wall", {{V(-4, 10, 0), V(-4, 14, 0), V(-4, 14, -2), V(-4, 10, -2)}}});
 
   for (BuildingPart& part : parts) {
     const bool flip = options.flip_some_parts && (part.name == "wall_west" ||
@@ -97,17 +96,6 @@ std::string HouseObj(const BuildingModelOptions& options) {
     }
   }
   return obj;
-}
-
-std::vector<Triangle> HouseTriangles(const BuildingModelOptions& options) {
-  std::vector<Triangle> triangles;
-  for (const BuildingPart& part : HouseParts(options)) {
-    for (const Quad& q : part.quads_I) {
-      triangles.push_back({q[0], q[1], q[2]});
-      triangles.push_back({q[0], q[2], q[3]});
-    }
-  }
-  return triangles;
 }
 
 }  // namespace hoverguard::verdicts

@@ -28,11 +28,8 @@ struct BuildingModelOptions {
   std::uint64_t seed = 1;        // of the jitter
 };
 
-using Triangle = std::array<Eigen::Vector3d, 3>;
-
 struct BuildingPart {
   std::string name;
-  bool closed = true;               // a box (closed solid) or an open sheet
   std::vector<std::array<Eigen::Vector3d, 4>> quads_I;  // NED, counter-clockwise from outside
 };
 
@@ -42,10 +39,5 @@ std::vector<BuildingPart> HouseParts(const BuildingModelOptions& options);
 // The OBJ text: y-up file axes (x east, y up, z south: the world loader's `frame: y_up`),
 // "%.9f" coordinates, quads as `f` lines, jittered and flipped as the options say.
 std::string HouseObj(const BuildingModelOptions& options);
-
-// The triangles of the parts as the OBJ's quads split into two along their first diagonal (what
-// assimp's triangulation does for a convex quad), in NED, jitter excluded: the brute-force
-// reference geometry (the jitter is 1e-7 m, far below the tests' 1 mm tolerance).
-std::vector<Triangle> HouseTriangles(const BuildingModelOptions& options);
 
 }  // namespace hoverguard::verdicts
