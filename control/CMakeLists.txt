@@ -15,6 +15,7 @@ add_library(hoverguard_control
   multi_plane_avoidance.cc
   braking_envelope.cc
   pilot.cc
+  avoidance_law.cc
 )
 target_include_directories(hoverguard_control PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_control PUBLIC Eigen3::Eigen)

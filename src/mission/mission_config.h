@@ -5,6 +5,7 @@
 // mission_loader.h. Validate() checks everything a run relies on, naming the field.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +56,12 @@ struct PerceptionConfig {
 };
 
 struct AvoidanceConfig {
+  // The law (control/avoidance_law.h) by its registered name; "hua" is the paper's multi-plane
+  // sigma law with the braking envelope, configured by the fields below. Another law's own
+  // parameters come from the mission file's `avoidance.<law>:` section (text values, read and
+  // checked by that law: LawParameters).
+  std::string law = "hua";
+  std::map<std::string, std::string> law_parameters;
   SigmaFilterParams sigma;  // mode and kappa (eq. (15)); one filter per plane
   // Eq. (18). Missions fly among obstacles a few metres apart: d* = 2.5 m, kappa* = 24 puts
   // Lemma 1's equilibrium chi^{-1}(kappa eta) at 1.83 m for eta = 2 m/s and 1.17 m for 4 m/s.
