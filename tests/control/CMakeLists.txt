@@ -1,6 +1,6 @@
 foreach(name parameter_checks chi_function chi_properties sigma_filter reference_modification
              reference_filter velocity_controller inner_rate_loop external_force_observer
              section_v_pilot multi_plane_avoidance braking_envelope pilot plane_merge
-             reference_bound)
+             reference_bound law_scenes)
   hoverguard_add_test(${name}_test ${name}_test.cc hoverguard_control)
 endforeach()
