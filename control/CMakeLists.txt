@@ -1,6 +1,11 @@
 # control: embeddable flight code. Eigen only, nothing else of ours or anyone's.
+
+# The checks every Validate() uses (RequirePositive, FormatValue, ...): the standard library
+# only, so the world and the judge validate their parameters without linking the flight code.
+add_library(hoverguard_parameter_checks parameter_checks.cc)
+target_include_directories(hoverguard_parameter_checks PUBLIC ${HOVERGUARD_ROOT})
+
 add_library(hoverguard_control
-  parameter_checks.cc
   chi_function.cc
   chi_properties.cc
   sigma_filter.cc
@@ -18,4 +23,4 @@ add_library(hoverguard_control
   avoidance_law.cc
 )
 target_include_directories(hoverguard_control PUBLIC ${HOVERGUARD_ROOT})
-target_link_libraries(hoverguard_control PUBLIC Eigen3::Eigen)
+target_link_libraries(hoverguard_control PUBLIC hoverguard_parameter_checks Eigen3::Eigen)

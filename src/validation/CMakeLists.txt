@@ -10,6 +10,6 @@ add_library(hoverguard_validation
 )
 target_include_directories(hoverguard_validation PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_validation
-  PUBLIC hoverguard_world hoverguard_control Eigen3::Eigen
-  PRIVATE fcl spdlog::spdlog
+  PUBLIC hoverguard_world Eigen3::Eigen
+  PRIVATE hoverguard_parameter_checks fcl spdlog::spdlog
 )

@@ -23,4 +23,4 @@ add_library(hoverguard_world
 target_include_directories(hoverguard_world PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_world
   PUBLIC Eigen3::Eigen
-  PRIVATE hoverguard_control yaml-cpp assimp::assimp spdlog::spdlog PNG::PNG)
+  PRIVATE hoverguard_parameter_checks yaml-cpp assimp::assimp spdlog::spdlog PNG::PNG)
