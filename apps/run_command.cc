@@ -21,6 +21,7 @@ struct RunOptions {
   std::string out_dir = "out/run";
   std::optional<std::uint64_t> seed;
   std::string perception;  // "" keeps the mission's
+  std::optional<std::string> law;  // replaces the mission's avoidance.law
   bool assert_no_collision = false;
   std::optional<std::uint64_t> batch_seed;  // with run_index: replay run i of a batch
   std::optional<long> run_index;
@@ -56,6 +57,15 @@ int Run(const RunOptions& options) {
     if (!options.perception.empty()) {
       mission.perception.mode = ParsePerceptionMode("--perception", options.perception);
     }
+    if (options.law) {
+      if (options.law->empty()) throw std::invalid_argument("--law = \"\": must name a law");
+      if (*options.law != mission.avoidance.law) {
+        std::fprintf(stderr, "note: flying law %s instead of the mission's %s (its parameters "
+                     "for %s are not used)\n", options.law->c_str(), mission.avoidance.law.c_str(),
+                     mission.avoidance.law.c_str());
+      }
+      SelectLaw(mission.avoidance, *options.law);
+    }
     WorldLoadReport report;
     world = LoadWorld(mission.world_file, report, mission.world_seed);
   } catch (const std::exception& e) {
@@ -74,7 +84,8 @@ int Run(const RunOptions& options) {
     std::fprintf(stderr, "error: %s: %s\n", options.mission.c_str(), e.what());
     return 2;
   }
-  std::printf("mission \"%s\" in %s\n%s", result.mission.c_str(), mission.world_file.c_str(),
+  std::printf("mission \"%s\" in %s, law %s\n%s", result.mission.c_str(),
+              mission.world_file.c_str(), mission.avoidance.law.c_str(),
               MissionSummaryText(result).c_str());
   std::printf("wrote %s/telemetry.csv and %s/summary.json\n", options.out_dir.c_str(),
               options.out_dir.c_str());
@@ -102,6 +113,9 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
   run->add_option("--out", options->out_dir, "output directory (created if missing)");
   run->add_option("--seed", options->seed, "overrides the mission's seed");
   run->add_option("--perception", options->perception, "overrides the mission's: lidar or oracle");
+  run->add_option("--law", options->law,
+                  "overrides the mission's avoidance.law (hua, none, ...): the mission flown "
+                  "with another law, from that law's defaults");
   run->add_option("--batch-seed", options->batch_seed,
                   "with --run-index: replay run i of `hoverguard batch --seed S` bit for bit");
   run->add_option("--run-index", options->run_index, "the run of the batch to replay (0-based)")

@@ -1,5 +1,5 @@
 #pragma once
-// `hoverguard run [MISSION.yaml] [--out DIR] [--seed N] [--perception lidar|oracle]
+// `hoverguard run [MISSION.yaml] [--out DIR] [--seed N] [--perception lidar|oracle] [--law NAME]
 //                 [--batch-seed S --run-index I] [--assert-no-collision]`: flies one mission and writes DIR/telemetry.csv and
 // DIR/summary.json. With no mission, the bundled forest (worlds/missions/forest.yaml).
 

@@ -67,6 +67,12 @@ void AvoidanceConfig::Validate(const std::string& path) const {
   }
 }
 
+void SelectLaw(AvoidanceConfig& avoidance, const std::string& law) {
+  if (law == avoidance.law) return;
+  avoidance.law = law;
+  avoidance.law_parameters.clear();
+}
+
 void ValidationConfig::Validate(const std::string& path) const {
   shape.Validate(path + ".shape");
   RequirePositive(path + ".clearance_radius", clearance_radius);

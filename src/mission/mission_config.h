@@ -61,7 +61,7 @@ struct AvoidanceConfig {
   // parameters come from the mission file's `avoidance.<law>:` section (text values, read and
   // checked by that law: LawParameters).
   std::string law = "hua";
-  std::map<std::string, std::string> law_parameters;
+  std::map<std::string, std::string> law_parameters;  // `avoidance.<law>:` (empty for hua)
   SigmaFilterParams sigma;  // mode and kappa (eq. (15)); one filter per plane
   // Eq. (18). Missions fly among obstacles a few metres apart: d* = 2.5 m, kappa* = 24 puts
   // Lemma 1's equilibrium chi^{-1}(kappa eta) at 1.83 m for eta = 2 m/s and 1.17 m for 4 m/s.
@@ -178,6 +178,12 @@ struct MissionConfig {
   // Throws std::invalid_argument naming the field path, e.g. "mission.duration = -1: ...".
   void Validate(const std::string& path = "mission") const;
 };
+
+// Flies the mission with `law` instead of its own (hoverguard run --law): when it differs from
+// avoidance.law, the mission's `avoidance.<law>:` parameters (law_parameters) are dropped, so
+// the new law starts from its defaults; hua's fields stay as the mission gave them (d* among
+// them, which perception's range also uses). The name is checked by the run, like the file's.
+void SelectLaw(AvoidanceConfig& avoidance, const std::string& law);
 
 // The braking envelope the run uses: `avoidance.braking` as given, or derived (derive_braking):
 //   a     = safety_factor * min(sqrt((T_max/m)^2 - g^2), alpha)       (braking_envelope.h)

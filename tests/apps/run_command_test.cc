@@ -85,6 +85,61 @@ TEST(RunCommand, SameSeedGivesTheSameTelemetry) {
   EXPECT_EQ(ReadJson(a + "/summary.json")["seed"].get<std::uint64_t>(), 5u);
 }
 
+// --law flies a mission with another law than its own; the file is still checked against its own.
+TEST(RunCommand, LawOverridesTheMissionsAvoidanceLaw) {
+  const std::string dir = FreshDir("run_test_law");
+  fs::create_directories(dir);
+  const std::string mission = dir + "/law_none.yaml";
+  std::ofstream(mission) << "world: " << kRoot << "/worlds/wall.yaml\nduration: 2\n"
+                         << "perception: {mode: oracle}\navoidance: {law: none}\n";
+  const CommandResult hua = RunCli("run " + mission + " --law hua --out " + dir + "/out");
+  EXPECT_EQ(hua.exit_code, 0) << hua.output;
+  EXPECT_NE(hua.output.find("mission \"law_none\" in " + kRoot + "/worlds/wall.yaml, law hua"),
+            std::string::npos)
+      << hua.output;
+  EXPECT_NE(hua.output.find("note: flying law hua instead of the mission's none"), std::string::npos)
+      << hua.output;
+
+  const CommandResult same = RunCli("run " + kRoot + "/worlds/missions/wall.yaml --perception oracle "
+                                    "--law hua --out " + dir + "/same");
+  EXPECT_EQ(same.exit_code, 0) << same.output;
+  EXPECT_NE(same.output.find(", law hua\n"), std::string::npos) << same.output;
+  EXPECT_EQ(same.output.find("note: flying law"), std::string::npos) << same.output;
+
+  const CommandResult empty = RunCli("run " + mission + " --law '' --out " + dir + "/empty");
+  EXPECT_EQ(empty.exit_code, 2) << empty.output;
+  EXPECT_NE(empty.output.find("error: --law = \"\": must name a law"), std::string::npos)
+      << empty.output;
+  EXPECT_FALSE(fs::exists(dir + "/empty"));
+  fs::remove_all(dir);
+}
+
+// A parameter of another law is refused before the run: file, line:column, field and value.
+TEST(RunCommand, AParameterOfAnotherLawExitsTwo) {
+  const std::string dir = FreshDir("run_test_law_bad");
+  fs::create_directories(dir);
+  const std::string hua_field = dir + "/hua_field.yaml";
+  std::ofstream(hua_field) << "world: " << kRoot << "/worlds/wall.yaml\n"
+                           << "avoidance:\n  law: none\n  d_star: 3\n";
+  const CommandResult r = RunCli("run " + hua_field + " --out " + dir + "/out");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("error: " + hua_field + ":4:11: avoidance.d_star = 3: a parameter of law "
+                          "hua (avoidance.law is none)"),
+            std::string::npos)
+      << r.output;
+  // --law does not excuse the file: its sections are checked against its own law.
+  const std::string other_section = dir + "/other_section.yaml";
+  std::ofstream(other_section) << "world: " << kRoot << "/worlds/wall.yaml\n"
+                               << "avoidance:\n  law: none\n  px4: {max_accel: 3}\n";
+  const CommandResult o = RunCli("run " + other_section + " --law px4 --out " + dir + "/out");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find(other_section + ":4:8: avoidance.px4 = a mapping: not a key of avoidance"),
+            std::string::npos)
+      << o.output;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+  fs::remove_all(dir);
+}
+
 TEST(RunCommand, BadInputExitsTwoAndWritesNothing) {
   const std::string out = FreshDir("run_test_bad");
   const CommandResult missing = RunCli("run " + kRoot + "/worlds/missions/nope.yaml --out " + out);

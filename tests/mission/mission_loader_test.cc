@@ -1,11 +1,13 @@
 #include "src/mission/mission_loader.h"
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "control/avoidance_law.h"
 #include "sensing/beam_pattern.h"
 #include "src/world/world_loader.h"
 
@@ -541,6 +543,106 @@ TEST(LoadMission, BadInputIsRefusedNamingFileLineFieldAndValue) {
           << c.name << "\n  message:  " << message << "\n  expected: " << expected;
     }
   }
+}
+
+TEST(LoadMission, TheLawIsHuaUnlessNamedAndAnotherLawReadsItsOwnSection) {
+  const MissionConfig hua = Parse("world: world.yaml\navoidance: {d_star: 3}\n");
+  EXPECT_EQ(hua.avoidance.law, "hua");
+  EXPECT_TRUE(hua.avoidance.law_parameters.empty());
+  EXPECT_DOUBLE_EQ(hua.avoidance.chi.d_star, 3.0);
+
+  const MissionConfig none = Parse("world: world.yaml\navoidance: {law: none}\n");
+  EXPECT_EQ(none.avoidance.law, "none");
+  EXPECT_TRUE(none.avoidance.law_parameters.empty());
+  // hua's fields keep their defaults (d* is also perception's range: SensingRange).
+  EXPECT_DOUBLE_EQ(none.avoidance.chi.d_star, AvoidanceConfig().chi.d_star);
+
+  // Each value is kept as its scalar text; the law reads and checks it.
+  const MissionConfig other = Parse(R"(
+world: world.yaml
+avoidance:
+  law: px4
+  px4: {min_distance: 1.5e0, max_accel: 3, guidance: true, mode: gentle}
+)");
+  EXPECT_EQ(other.avoidance.law, "px4");
+  const std::map<std::string, std::string> expected = {
+      {"min_distance", "1.5e0"}, {"max_accel", "3"}, {"guidance", "true"}, {"mode", "gentle"}};
+  EXPECT_EQ(other.avoidance.law_parameters, expected);
+  const LawParameters parameters("avoidance.px4", other.avoidance.law_parameters);
+  EXPECT_DOUBLE_EQ(parameters.Number("min_distance", 0.0), 1.5);
+  EXPECT_TRUE(parameters.Flag("guidance", false));
+}
+
+// Every key kHuaKeys lists is read for hua (the everything-mission's avoidance section above and
+// the merge, bound fields here) and refused, as hua's, for another law.
+TEST(LoadMission, HuasFieldsAreRefusedForAnotherLaw) {
+  const std::vector<std::pair<std::string, std::string>> hua_fields = {
+      {"mode", "second_order"}, {"kappa", "6"}, {"xi", "2.5"}, {"omega0", "2.5"},
+      {"d_floor", "0.01"}, {"kappa_star", "20"}, {"d_star", "4"}, {"measure_d_dot", "false"},
+      {"measure_d_ddot", "false"}, {"release_sigma", "0.001"}, {"merge", "{enabled: false}"},
+      {"bound_reference", "false"}, {"max_reference_speed_mps", "5"},
+      {"max_reference_accel_mps2", "4"}, {"reference_bound_knee", "0.5"},
+      {"braking", "{enabled: false}"}};
+  for (const auto& [key, value] : hua_fields) {
+    SCOPED_TRACE(key);
+    const std::string field = "\n  " + key + ": " + value + "\n";
+    EXPECT_NO_THROW(Parse("world: world.yaml\navoidance:" + field));
+    const std::string message = ParseError("world: world.yaml\navoidance:\n  law: none" + field);
+    EXPECT_NE(message.find("inline.yaml:4:" + std::to_string(5 + key.size()) + ": avoidance." +
+                           key + " = "),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find(": a parameter of law hua (avoidance.law is none)"), std::string::npos)
+        << message;
+  }
+}
+
+TEST(LoadMission, LawSectionsAreRefusedUnlessTheSelectedLawsOwn) {
+  const std::string w = "world: world.yaml\n";  // line 1
+  const std::vector<BadCase> cases = {
+      {"another law's section", w + "avoidance:\n  law: none\n  px4: {max_accel: 3}\n",
+       {"inline.yaml:4:8: avoidance.px4 = a mapping: not a key of avoidance; a law's parameters "
+        "are given only for the selected law (avoidance.law is none)"}},
+      {"another law's section under hua", w + "avoidance:\n  px4: {max_accel: 3}\n",
+       {"inline.yaml:3:8: avoidance.px4 = a mapping: ", "(avoidance.law is hua)"}},
+      {"a section for hua", w + "avoidance:\n  hua: {kappa: 3}\n",
+       {"inline.yaml:3:8: avoidance.hua = a mapping: law hua takes its parameters from the fields "
+        "of avoidance itself"}},
+      {"a nested value", w + "avoidance:\n  law: px4\n  px4: {limits: {accel: 3}}\n",
+       {"inline.yaml:4:17: avoidance.px4.limits = a mapping: expected a number or true/false"}},
+      {"a list value", w + "avoidance:\n  law: px4\n  px4: {gains: [1, 2]}\n",
+       {"inline.yaml:4:16: avoidance.px4.gains = a sequence: expected a number or true/false"}},
+      {"a quoted value", w + "avoidance:\n  law: px4\n  px4: {max_accel: \"3\"}\n",
+       {"inline.yaml:4:20: avoidance.px4.max_accel = \"3\": expected a number or true/false"}},
+      {"an empty value", w + "avoidance:\n  law: px4\n  px4: {max_accel: }\n",
+       {"avoidance.px4.max_accel = null: expected a number or true/false"}},
+      {"a duplicate parameter", w + "avoidance:\n  law: px4\n  px4: {a: 1, a: 2}\n",
+       {"inline.yaml:4:15: avoidance.px4.a: duplicate key"}},
+      {"the section not a mapping", w + "avoidance:\n  law: px4\n  px4: 3\n",
+       {"inline.yaml:4:8: avoidance.px4 = 3: expected a mapping"}},
+      {"an empty law name", w + "avoidance: {law: \"\"}\n",
+       {"inline.yaml:2:18: avoidance.law = \"\": must name a law"}},
+      {"a law name that is a mapping", w + "avoidance: {law: {name: px4}}\n",
+       {"inline.yaml:2:18: avoidance.law = a mapping: expected a string"}},
+      {"an unknown scalar key", w + "avoidance: {law: none, speed: 3}\n",
+       {"inline.yaml:2:24: avoidance.speed: unknown key"}},
+  };
+  for (const BadCase& c : cases) {
+    const std::string message = ParseError(c.yaml);
+    for (const std::string& expected : c.expected) {
+      EXPECT_NE(message.find(expected), std::string::npos)
+          << c.name << "\n  message:  " << message << "\n  expected: " << expected;
+    }
+  }
+}
+
+TEST(SelectLaw, AnotherLawDropsTheMissionsLawParametersTheSameLawKeepsThem) {
+  MissionConfig m = Parse("world: world.yaml\navoidance: {law: px4, px4: {max_accel: 3}}\n");
+  SelectLaw(m.avoidance, "px4");
+  EXPECT_EQ(m.avoidance.law_parameters.size(), 1u);
+  SelectLaw(m.avoidance, "none");
+  EXPECT_EQ(m.avoidance.law, "none");
+  EXPECT_TRUE(m.avoidance.law_parameters.empty());
 }
 
 // Random bytes and truncations of a valid file: always a MissionLoadError, never a crash or hang.
