@@ -51,12 +51,14 @@ void PerceptionConfig::Validate(const std::string& path) const {
 }
 
 void AvoidanceConfig::Validate(const std::string& path) const {
-  sigma.Validate(path + ".sigma");
-  chi.Validate(path + ".chi");
+  if (law.empty()) throw std::invalid_argument(path + ".law: must name a law");
+  // Law hua's fields, named as in the mission file: sigma's and chi's directly under `path`.
+  sigma.Validate(path);
+  chi.Validate(path);
   RequirePositive(path + ".release_sigma", release_sigma);
-  RequireInRange(path + ".braking_safety_factor", braking_safety_factor, 1e-6, 1.0);
-  RequireNonNegative(path + ".stop_margin", stop_margin);
-  RequireNonNegative(path + ".velocity_loop_lag", velocity_loop_lag);
+  RequireInRange(path + ".braking.safety_factor", braking_safety_factor, 1e-6, 1.0);
+  RequireNonNegative(path + ".braking.stop_margin", stop_margin);
+  RequireNonNegative(path + ".braking.velocity_loop_lag", velocity_loop_lag);
   if (!derive_braking) braking.Validate(path + ".braking");
   merge.Validate(path + ".merge");
   RequireNonNegative(path + ".max_reference_speed_mps", max_reference_speed_mps);
@@ -95,25 +97,40 @@ FlightStackConfig MissionConfig::MissionFlightStack() {
 }
 
 void MissionConfig::Validate(const std::string& path) const {
-  if (world_file.empty()) throw std::invalid_argument(path + ".world: must name a world file");
-  stack.Validate(path + ".stack");
-  perception.Validate(path + ".perception");
-  avoidance.Validate(path + ".avoidance");
-  pilot.Validate(path + ".pilot");
+  // Each part under its path in the mission file (worlds/README.md): the file's layout is the
+  // mission's, so a message names the field as written ("mission.vehicle.mass"; the loader passes
+  // "" for "vehicle.mass"). A few fields are named otherwise by their part's own Validate()
+  // (vehicle.inertia as inertia_diagonal, controller.observer_bandwidth as observer.bandwidth,
+  // pilot.goal as goal_I, ...): the loader checks each of those as it reads it, so a mission
+  // file never meets those names.
+  const std::string p = path.empty() ? "" : path + ".";
+  if (world_file.empty()) throw std::invalid_argument(p + "world: must name a world file");
+  stack.vehicle.Validate(p + "vehicle");
+  validation.shape.Validate(p + "vehicle.shape");
+  stack.controller.Validate(p + "controller");
+  stack.inner_loop.Validate(p + "controller");
+  stack.observer.Validate(p + "controller.observer");
+  stack.reference_filter.Validate(p + "controller.prefilter");
+  for (int i = 0; i < 3; ++i) RequireFinite(p + "wind[" + std::to_string(i) + "]", stack.wind_I[i]);
+  stack.Validate(p + "timing");  // dt, the control decimation, log_interval (its parts: above)
+  perception.lidar.pattern.Validate(p + "perception.lidar");
+  perception.Validate(p + "perception");
+  avoidance.Validate(p + "avoidance");
+  pilot.Validate(p + "pilot");
   for (int i = 0; i < 3; ++i) {
-    RequireFinite(path + ".start.position[" + std::to_string(i) + "]", start.p_I[i]);
-    RequireFinite(path + ".goal.position[" + std::to_string(i) + "]", goal.p_I[i]);
+    RequireFinite(p + "start.position[" + std::to_string(i) + "]", start.p_I[i]);
+    RequireFinite(p + "goal.position[" + std::to_string(i) + "]", goal.p_I[i]);
   }
-  RequireFinite(path + ".start.yaw", start.yaw_deg);
-  RequirePositive(path + ".goal.radius", goal.radius);
-  RequirePositive(path + ".duration", duration);
+  RequireFinite(p + "start.yaw", start.yaw_deg);
+  RequirePositive(p + "goal.radius", goal.radius);
+  RequirePositive(p + "duration", duration);
   if (duration / stack.dt > 1e9) {
-    throw std::invalid_argument(path + ".duration = " + FormatValue(duration) +
+    throw std::invalid_argument(p + "duration = " + FormatValue(duration) +
                                 ": more than 1e9 dynamics steps");
   }
-  validation.Validate(path + ".validation");
-  batch.Validate(path + ".batch");
-  failure.Validate(path + ".failure");
+  validation.Validate(p + "validation");
+  batch.Validate(p + "batch");
+  failure.Validate(p + "failure");
 }
 
 BrakingEnvelopeParams ResolveBrakingEnvelope(const MissionConfig& mission) {

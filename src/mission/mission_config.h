@@ -90,6 +90,8 @@ struct AvoidanceConfig {
   double max_reference_speed_mps = 0.0;   // [m/s] >= 0: |x_dot_r| bound, 0: derived
   double max_reference_accel_mps2 = 0.0;  // [m/s^2] >= 0: |x_ddot_r| bound, 0: derived
   double reference_bound_knee = 0.7;      // in (0, 1): the bound acts above this share of it
+  // Names the fields as the mission file does (sigma's and chi's directly under `path`,
+  // path.braking.safety_factor, ...).
   void Validate(const std::string& path) const;
 };
 
@@ -175,7 +177,8 @@ struct MissionConfig {
 
   // Actuator limits on, controller at 500 Hz (decimation 2 of the 1 kHz dynamics), 50 Hz log.
   static FlightStackConfig MissionFlightStack();
-  // Throws std::invalid_argument naming the field path, e.g. "mission.duration = -1: ...".
+  // Throws std::invalid_argument naming the field by its path in the mission file under `path`
+  // ("mission.vehicle.mass = -1: ..."; "" gives the file's own path, "vehicle.mass").
   void Validate(const std::string& path = "mission") const;
 };
 

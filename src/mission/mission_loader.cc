@@ -28,99 +28,6 @@ constexpr std::uintmax_t kMaxMissionFileBytes = 1u << 20;
 constexpr double kDefaultControlRateHz = 500.0;  // MissionConfig::MissionFlightStack(): 2 x 1 ms
 constexpr double kPi = 3.14159265358979323846;
 
-// ---- Validate() paths (MissionConfig's fields) to the file's paths ----
-
-// A path of MissionConfig::Validate() ("mission.stack.vehicle.mass") starts with one of these;
-// the longest match is replaced by the file's path ("vehicle.mass"), the rest kept.
-const std::pair<const char*, const char*> kPathMap[] = {
-    {"mission", ""},
-    {"mission.world", "world"},
-    {"mission.duration", "duration"},
-    {"mission.start", "start"},
-    {"mission.goal", "goal"},
-    {"mission.stack", ""},
-    {"mission.stack.wind", "wind"},
-    {"mission.stack.dt", "timing.dt"},
-    {"mission.stack.control_decimation", "timing.control_rate_hz"},
-    {"mission.stack.log_interval", "timing.log_interval"},
-    {"mission.stack.vehicle", "vehicle"},
-    {"mission.stack.vehicle.inertia_diagonal", "vehicle.inertia"},
-    {"mission.stack.vehicle.aero", "vehicle"},
-    {"mission.stack.controller", "controller"},
-    {"mission.stack.inner_loop", "controller"},
-    {"mission.stack.inner_loop.inertia_diagonal", "controller.inertia"},
-    {"mission.stack.observer", "controller"},
-    {"mission.stack.observer.bandwidth", "controller.observer_bandwidth"},
-    {"mission.stack.observer.mass", "controller.observer_mass"},
-    {"mission.stack.reference_filter", "controller"},
-    {"mission.stack.reference_filter.bandwidth", "controller.prefilter_bandwidth"},
-    {"mission.perception", "perception"},
-    {"mission.perception.lidar.pattern", "perception.lidar"},
-    {"mission.perception.lidar.mount.R_BS", "perception.lidar.mount.rpy"},
-    {"mission.perception.lidar.mount.p_BS", "perception.lidar.mount.position"},
-    {"mission.avoidance", "avoidance"},
-    {"mission.avoidance.sigma", "avoidance"},
-    {"mission.avoidance.chi", "avoidance"},
-    {"mission.avoidance.braking_safety_factor", "avoidance.braking.safety_factor"},
-    {"mission.avoidance.stop_margin", "avoidance.braking.stop_margin"},
-    {"mission.avoidance.velocity_loop_lag", "avoidance.braking.velocity_loop_lag"},
-    {"mission.pilot", "pilot"},
-    {"mission.pilot.goal_I", "pilot.goal"},
-    {"mission.pilot.random_mean", "pilot.random.mean"},
-    {"mission.pilot.random_theta", "pilot.random.theta"},
-    {"mission.pilot.random_sigma", "pilot.random.sigma"},
-    {"mission.pilot.max_speed", "pilot.random.max_speed"},
-    {"mission.pilot.profile_t", "pilot.profile"},
-    {"mission.pilot.profile_v", "pilot.profile"},
-    {"mission.validation", "validation"},
-    {"mission.validation.shape", "vehicle.shape"},
-    {"mission.batch", "batch"},
-    {"mission.failure", "failure"},
-};
-
-bool IsPathChar(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-         c == '.' || c == '[' || c == ']';
-}
-
-// "mission.stack.vehicle.limits.thrust_max" -> "vehicle.limits.thrust_max".
-std::string TranslatePath(const std::string& path) {
-  std::size_t best = 0;
-  const char* replacement = nullptr;
-  for (const auto& [from, to] : kPathMap) {
-    const std::string prefix = from;
-    if (path.compare(0, prefix.size(), prefix) != 0) continue;
-    if (path.size() > prefix.size() && path[prefix.size()] != '.' && path[prefix.size()] != '[') continue;
-    if (prefix.size() >= best) {
-      best = prefix.size();
-      replacement = to;
-    }
-  }
-  if (replacement == nullptr) return path;
-  std::string rest = path.substr(best);
-  const std::string head = replacement;
-  if (head.empty() && !rest.empty() && rest[0] == '.') rest = rest.substr(1);
-  return head + rest;
-}
-
-// Every MissionConfig path in a Validate() message, as the file's path.
-std::string TranslateMessage(const std::string& message) {
-  std::string out;
-  std::size_t i = 0;
-  while (i < message.size()) {
-    const bool token_start = i == 0 || !IsPathChar(message[i - 1]);
-    if (token_start && message.compare(i, 7, "mission") == 0) {
-      std::size_t end = i;
-      while (end < message.size() && IsPathChar(message[end])) ++end;
-      out += TranslatePath(message.substr(i, end - i));
-      i = end;
-    } else {
-      out += message[i++];
-    }
-  }
-  return out;
-}
-
 // ---- readers ----
 
 // A rate or a ratio in a message: 6 significant digits ("333.333", not "333.3333333333333").
@@ -684,12 +591,12 @@ MissionConfig ReadMission(const Context& ctx, const YAML::Node& root, const std:
   return m;
 }
 
-// MissionConfig::Validate(), its message's paths made the file's, at the field it names.
+// MissionConfig::Validate() with the file's paths (its path ""), at the field it names.
 void ValidateMission(const Context& ctx, const MissionConfig& m) {
   try {
-    m.Validate("mission");
+    m.Validate("");
   } catch (const std::invalid_argument& e) {
-    const std::string message = TranslateMessage(e.what());
+    const std::string message = e.what();
     const std::string field = Context::LeadingFieldPath(message);
     ctx.Fail(ctx.MarkOf(field, YAML::Mark::null_mark()), field, message);
   }

@@ -1,5 +1,6 @@
 #include "src/mission/mission_loader.h"
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -633,6 +634,73 @@ TEST(LoadMission, LawSectionsAreRefusedUnlessTheSelectedLawsOwn) {
       EXPECT_NE(message.find(expected), std::string::npos)
           << c.name << "\n  message:  " << message << "\n  expected: " << expected;
     }
+  }
+}
+
+// MissionConfig::Validate() names the fields as the mission file does, for a mission built in
+// code too; the loader passes "" and points at the field.
+TEST(MissionConfigValidate, NamesTheFieldsAsTheMissionFileDoes) {
+  const auto message = [](const MissionConfig& m) {
+    try {
+      m.Validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  MissionConfig base;
+  base.world_file = "w.yaml";
+  EXPECT_EQ(message(base), "(no error)");
+  MissionConfig m = base;
+  m.stack.vehicle.mass = -1;
+  EXPECT_EQ(message(m), "mission.vehicle.mass = -1: must be finite and > 0");
+  m = base;
+  m.stack.log_interval = 1e-4;
+  EXPECT_EQ(message(m).rfind("mission.timing.log_interval = 0.0001: must be >= dt", 0), 0u) << message(m);
+  m = base;
+  m.validation.shape.radius = 0;
+  EXPECT_EQ(message(m), "mission.vehicle.shape.radius = 0: must be finite and > 0");
+  m = base;
+  m.avoidance.chi.d_star = 0;
+  EXPECT_EQ(message(m), "mission.avoidance.d_star = 0: must be finite and > 0");
+  m = base;
+  m.avoidance.sigma.kappa = -2;
+  EXPECT_EQ(message(m), "mission.avoidance.kappa = -2: must be finite and > 0");
+  m = base;
+  m.avoidance.stop_margin = -1;
+  EXPECT_EQ(message(m), "mission.avoidance.braking.stop_margin = -1: must be finite and >= 0");
+  m = base;
+  m.avoidance.law = "";
+  EXPECT_EQ(message(m), "mission.avoidance.law: must name a law");
+  m = base;
+  m.perception.lidar.pattern.elevations_deg = {0, 95};
+  EXPECT_EQ(message(m).rfind("mission.perception.lidar.elevations_deg[1] = 95", 0), 0u) << message(m);
+  m = base;
+  m.stack.wind_I.x() = std::nan("");
+  EXPECT_EQ(message(m).rfind("mission.wind[0] = nan", 0), 0u) << message(m);
+}
+
+// The fields whose part names them otherwise than the file (MissionConfig::Validate()) are
+// refused by the loader as it reads them, under the file's name.
+TEST(LoadMission, FieldsNamedOtherwiseInTheConfigAreCheckedAsRead) {
+  const std::string w = "world: world.yaml\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"vehicle: {inertia: [0.1, 0, 0.1]}", "vehicle.inertia[1] = 0: must be > 0"},
+      {"vehicle: {drag_area: -1}", "vehicle.drag_area = -1: must be >= 0"},
+      {"controller: {inertia: [0.1, 0.1, -1]}", "controller.inertia[2] = -1: must be > 0"},
+      {"controller: {observer_bandwidth: 0}", "controller.observer_bandwidth = 0: must be > 0"},
+      {"controller: {observer_mass: 0}", "controller.observer_mass = 0: must be > 0"},
+      {"controller: {prefilter_bandwidth: 0}", "controller.prefilter_bandwidth = 0: must be > 0"},
+      {"pilot: {goal: [0, .nan, 0]}", "pilot.goal[1] = .nan: must be a finite number"},
+      {"pilot: {kind: random, random: {theta: 0}}", "pilot.random.theta = 0: must be > 0"},
+      {"pilot: {kind: random, random: {max_speed: 0}}", "pilot.random.max_speed = 0: must be > 0"},
+      {"vehicle: {shape: {radius: 0}}", "vehicle.shape.radius = 0: must be > 0"},
+      {"avoidance: {braking: {velocity_loop_lag: -1}}",
+       "avoidance.braking.velocity_loop_lag = -1: must be >= 0"},
+  };
+  for (const auto& [yaml, expected] : cases) {
+    const std::string message = ParseError(w + yaml + "\n");
+    EXPECT_NE(message.find(expected), std::string::npos) << yaml << "\n  message: " << message;
   }
 }
 
