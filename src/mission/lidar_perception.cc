@@ -11,11 +11,6 @@ double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-PlaneExtractionParams WithThreshold(PlaneExtractionParams params, double d_star) {
-  params.d_star = d_star;
-  return params;
-}
-
 // An extracted plane from the local frame (origin o_I) back to the world, in double:
 // <p_L, n> - c_L = <p_I - o_I, n> - c_L, so c_I = c_L + <n, o_I>; points move by o_I.
 void ToWorld(const Eigen::Vector3d& o_I, ExtractedPlane* plane) {
@@ -35,7 +30,7 @@ LidarPerception::LidarPerception(const EmbreeScene& scene, const PerceptionConfi
     : scene_(scene),
       lidar_(config.lidar),
       map_(config.map),
-      extractor_(WithThreshold(config.planes, d_star)),
+      extractor_(config.PlanesFor(d_star)),
       tracker_(config.tracker),
       rng_(noise_seed) {}
 

@@ -31,8 +31,8 @@ namespace hoverguard {
 
 class LidarPerception {
  public:
-  // `planes.d_star` is replaced by d_star (the avoidance law's threshold). The scene must
-  // outlive this object.
+  // d_star is the avoidance law's threshold (the mission's one d*: avoidance.chi.d_star); the
+  // planes are extracted with config.PlanesFor(d_star). The scene must outlive this object.
   LidarPerception(const EmbreeScene& scene, const PerceptionConfig& config, double d_star,
                   std::uint64_t noise_seed);
 

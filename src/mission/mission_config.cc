@@ -37,14 +37,21 @@ LocalMapParams PerceptionConfig::MissionMap() {
 
 PlaneExtractionParams PerceptionConfig::MissionPlaneExtraction() {
   PlaneExtractionParams planes;
+  planes.d_star = std::numeric_limits<double>::quiet_NaN();
   planes.range_margin = 4.0;
   return planes;
 }
 
-void PerceptionConfig::Validate(const std::string& path) const {
+PlaneExtractionParams PerceptionConfig::PlanesFor(double d_star) const {
+  PlaneExtractionParams params = planes;
+  params.d_star = d_star;
+  return params;
+}
+
+void PerceptionConfig::Validate(const std::string& path, double d_star) const {
   lidar.Validate(path + ".lidar");
   map.Validate(path + ".map");
-  planes.Validate(path + ".planes");
+  PlanesFor(d_star).Validate(path + ".planes");
   tracker.Validate(path + ".tracker");
   oracle.Validate(path + ".oracle");
   RequireNonNegative(path + ".latency", latency);
@@ -113,9 +120,9 @@ void MissionConfig::Validate(const std::string& path) const {
   stack.reference_filter.Validate(p + "controller.prefilter");
   for (int i = 0; i < 3; ++i) RequireFinite(p + "wind[" + std::to_string(i) + "]", stack.wind_I[i]);
   stack.Validate(p + "timing");  // dt, the control decimation, log_interval (its parts: above)
-  perception.lidar.pattern.Validate(p + "perception.lidar");
-  perception.Validate(p + "perception");
   avoidance.Validate(p + "avoidance");
+  perception.lidar.pattern.Validate(p + "perception.lidar");
+  perception.Validate(p + "perception", avoidance.chi.d_star);
   pilot.Validate(p + "pilot");
   for (int i = 0; i < 3; ++i) {
     RequireFinite(p + "start.position[" + std::to_string(i) + "]", start.p_I[i]);
@@ -174,8 +181,12 @@ ReferenceBoundParams ResolveReferenceBound(const MissionConfig& mission) {
   return bound;
 }
 
+double PlaneReportRange(const MissionConfig& mission) {
+  return mission.avoidance.chi.d_star + mission.perception.planes.range_margin;
+}
+
 double SensingRange(const MissionConfig& mission) {
-  const double reported = mission.avoidance.chi.d_star + mission.perception.planes.range_margin;
+  const double reported = PlaneReportRange(mission);
   if (mission.perception.mode == PerceptionMode::kOracle) return reported;
   return std::min({mission.perception.lidar.max_range, mission.perception.map.max_range, reported});
 }

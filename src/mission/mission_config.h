@@ -39,20 +39,27 @@ struct PerceptionConfig {
   PerceptionMode mode = PerceptionMode::kLidar;
   LidarConfig lidar = MissionLidar();  // its rate_hz is the perception update rate in both modes
   LocalMapParams map = MissionMap();
-  // d_star is overwritten by the avoidance law's chi.d_star (one threshold); range_margin sets
-  // how far beyond d* planes are still reported (the braking envelope uses them).
+  // The plane extractor's parameters but d*: the mission's one d* is the law's
+  // (AvoidanceConfig::chi.d_star), which perception is given (PlanesFor); planes.d_star is NaN
+  // here, so an extractor built from these alone is refused rather than run with another d*.
+  // range_margin sets how far beyond d* planes are still reported (the braking envelope uses
+  // them): PlaneReportRange().
   PlaneExtractionParams planes = MissionPlaneExtraction();
   PlaneTrackerParams tracker;
   OracleParams oracle;  // oracle mode: how the true surfaces are grouped into planes
   double latency = 0.0;  // [s] >= 0: a scan's planes reach the controller this much later
   // A 16x1800 lidar with 2 cm range noise, 0.5-40 m, gyro-stabilised (the paper's option i).
   static LidarConfig MissionLidar();
-  // 0.1 m voxels within 9 m (the planes' crop radius d* + range_margin + fit_radius_max = 8 m,
-  // plus a voxel row), remembered within 14 m: the map's cost grows with the ground area in range.
+  // 0.1 m voxels within 9 m (beyond the planes' crop radius d* + range_margin + fit_radius_max,
+  // 7.5 m at the defaults), remembered within 14 m: the map's cost grows with the ground area in
+  // range.
   static LocalMapParams MissionMap();
-  // The sensing issue's defaults with range_margin = 4 m.
+  // The sensing issue's defaults with range_margin = 4 m (and d_star NaN: not the mission's).
   static PlaneExtractionParams MissionPlaneExtraction();
-  void Validate(const std::string& path) const;
+  // The extractor's parameters for the law's threshold d_star: `planes` with d_star set.
+  PlaneExtractionParams PlanesFor(double d_star) const;
+  // `d_star` is the law's (checked there), with which the planes are checked.
+  void Validate(const std::string& path, double d_star) const;
 };
 
 struct AvoidanceConfig {
@@ -201,8 +208,11 @@ BrakingEnvelopeParams ResolveBrakingEnvelope(const MissionConfig& mission);
 //               within the range the planes are known in,
 // each replaced by max_reference_speed_mps, max_reference_accel_mps2 when those are > 0.
 ReferenceBoundParams ResolveReferenceBound(const MissionConfig& mission);
+// [m] d* + perception.planes.range_margin (d* = avoidance.chi.d_star): perception reports the
+// planes within this distance, the lidar's extractor and the oracle alike.
+double PlaneReportRange(const MissionConfig& mission);
 // The range within which planes are known to the controller: min(lidar max range, map max
-// range, d* + planes.range_margin) in lidar mode, d* + range_margin in oracle mode.
+// range, PlaneReportRange()) in lidar mode, PlaneReportRange() in oracle mode.
 double SensingRange(const MissionConfig& mission);
 // The speed bound the run uses: failure.max_speed_mps, or when it is 0,
 //   3 (v_stick + |wind|) + 10 m/s,

@@ -10,6 +10,7 @@
 
 #include "control/avoidance_law.h"
 #include "sensing/beam_pattern.h"
+#include "sensing/plane_extraction.h"
 #include "src/world/world_loader.h"
 
 namespace hoverguard {
@@ -678,6 +679,21 @@ TEST(MissionConfigValidate, NamesTheFieldsAsTheMissionFileDoes) {
   m = base;
   m.stack.wind_I.x() = std::nan("");
   EXPECT_EQ(message(m).rfind("mission.wind[0] = nan", 0), 0u) << message(m);
+}
+
+// d* is stored once, as the law's: perception's copy of the extractor parameters has none (NaN,
+// refused by the extractor), and perception is given the law's d*.
+TEST(MissionConfigValidate, DStarIsTheLawsAndPerceptionIsGivenIt) {
+  const MissionConfig m = Parse("world: world.yaml\navoidance: {d_star: 3.5}\n"
+                                "perception: {planes: {range_margin: 2}}\n");
+  EXPECT_TRUE(std::isnan(m.perception.planes.d_star));
+  EXPECT_THROW(PlaneExtractor{m.perception.planes}, std::invalid_argument);
+  const PlaneExtractionParams planes = m.perception.PlanesFor(m.avoidance.chi.d_star);
+  EXPECT_DOUBLE_EQ(planes.d_star, 3.5);
+  EXPECT_DOUBLE_EQ(planes.range_margin, 2.0);
+  EXPECT_DOUBLE_EQ(PlaneExtractor(planes).CropRadius(), 3.5 + 2.0 + planes.fit_radius_max);
+  EXPECT_DOUBLE_EQ(PlaneReportRange(m), 5.5);
+  EXPECT_DOUBLE_EQ(SensingRange(m), 5.5);  // below the lidar's 40 m and the map's 9 m
 }
 
 // The fields whose part names them otherwise than the file (MissionConfig::Validate()) are
