@@ -205,59 +205,69 @@ void ReadController(MapReader& top, FlightStackConfig& stack) {
   });
 }
 
-// The keys of `avoidance:` that configure law hua (the multi-plane sigma law with its braking
-// envelope, read by ReadHuaFields): refused, as "a parameter of law hua", when another law is
-// selected. Every other law reads its own `avoidance.<law>:` section.
-const char* const kHuaKeys[] = {
-    "mode", "kappa", "xi", "omega0", "d_floor", "kappa_star", "d_star", "measure_d_dot",
-    "measure_d_ddot", "release_sigma", "merge", "bound_reference", "max_reference_speed_mps",
-    "max_reference_accel_mps2", "reference_bound_knee", "braking"};
-
-// Law hua's parameters: the fields of `avoidance:` itself (worlds/README.md).
-void ReadHuaFields(MapReader& r, AvoidanceConfig& a) {
-  a.sigma.mode = ParseEnum(r, "mode", a.sigma.mode, ParseSigmaMode);
-  a.sigma.kappa = Number(r, "kappa", a.sigma.kappa, Sign::kPositive);
-  a.sigma.xi = Number(r, "xi", a.sigma.xi, Sign::kPositive);
-  a.sigma.omega0 = Number(r, "omega0", a.sigma.omega0, Sign::kPositive);
-  a.sigma.d_floor = Number(r, "d_floor", a.sigma.d_floor, Sign::kPositive);
-  a.chi.kappa_star = Number(r, "kappa_star", a.chi.kappa_star, Sign::kPositive);
-  a.chi.d_star = Number(r, "d_star", a.chi.d_star, Sign::kPositive);
-  a.measure_d_dot = Bool(r, "measure_d_dot", a.measure_d_dot);
-  a.measure_d_ddot = Bool(r, "measure_d_ddot", a.measure_d_ddot);
-  a.release_sigma = Number(r, "release_sigma", a.release_sigma, Sign::kPositive);
-  Section(r, "merge", [&](MapReader& m) {
-    a.merge.enabled = Bool(m, "enabled", a.merge.enabled);
-    a.merge.angle_deg = Number(m, "angle_deg", a.merge.angle_deg, Sign::kNonNegative);
-    a.merge.offset = Number(m, "offset", a.merge.offset, Sign::kNonNegative);
-  });
-  a.bound_reference = Bool(r, "bound_reference", a.bound_reference);
-  a.max_reference_speed_mps =
-      Number(r, "max_reference_speed_mps", a.max_reference_speed_mps, Sign::kPositive);
-  a.max_reference_accel_mps2 =
-      Number(r, "max_reference_accel_mps2", a.max_reference_accel_mps2, Sign::kPositive);
-  a.reference_bound_knee = Number(r, "reference_bound_knee", a.reference_bound_knee, Sign::kPositive);
-  Section(r, "braking", [&](MapReader& b) {
-    a.braking.enabled = Bool(b, "enabled", a.braking.enabled);
-    a.derive_braking = Bool(b, "derive", a.derive_braking);
-    a.clamp_stick_speed = Bool(b, "clamp_stick_speed", a.clamp_stick_speed);
-    if (a.derive_braking) {
-      for (const char* key : {"deceleration", "latency", "stop_distance"}) {
-        Refuse(b, key, "derived from the vehicle and the perception when derive is true "
-                       "(set derive: false to give it)");
-      }
-      a.braking_safety_factor = Number(b, "safety_factor", a.braking_safety_factor, Sign::kPositive);
-      a.stop_margin = Number(b, "stop_margin", a.stop_margin, Sign::kNonNegative);
-      a.velocity_loop_lag = Number(b, "velocity_loop_lag", a.velocity_loop_lag, Sign::kNonNegative);
-    } else {
-      a.braking.deceleration = Number(b, "deceleration", a.braking.deceleration, Sign::kPositive);
-      a.braking.latency = Number(b, "latency", a.braking.latency, Sign::kNonNegative);
-      a.braking.stop_distance = Number(b, "stop_distance", a.braking.stop_distance, Sign::kNonNegative);
-      for (const char* key : {"safety_factor", "stop_margin", "velocity_loop_lag"}) {
-        Refuse(b, key, "only used when derive is true");
-      }
+void ReadBraking(MapReader& b, AvoidanceConfig& a) {
+  a.braking.enabled = Bool(b, "enabled", a.braking.enabled);
+  a.derive_braking = Bool(b, "derive", a.derive_braking);
+  a.clamp_stick_speed = Bool(b, "clamp_stick_speed", a.clamp_stick_speed);
+  if (a.derive_braking) {
+    for (const char* key : {"deceleration", "latency", "stop_distance"}) {
+      Refuse(b, key, "derived from the vehicle and the perception when derive is true "
+                     "(set derive: false to give it)");
     }
-  });
+    a.braking_safety_factor = Number(b, "safety_factor", a.braking_safety_factor, Sign::kPositive);
+    a.stop_margin = Number(b, "stop_margin", a.stop_margin, Sign::kNonNegative);
+    a.velocity_loop_lag = Number(b, "velocity_loop_lag", a.velocity_loop_lag, Sign::kNonNegative);
+  } else {
+    a.braking.deceleration = Number(b, "deceleration", a.braking.deceleration, Sign::kPositive);
+    a.braking.latency = Number(b, "latency", a.braking.latency, Sign::kNonNegative);
+    a.braking.stop_distance = Number(b, "stop_distance", a.braking.stop_distance, Sign::kNonNegative);
+    for (const char* key : {"safety_factor", "stop_margin", "velocity_loop_lag"}) {
+      Refuse(b, key, "only used when derive is true");
+    }
+  }
 }
+
+// Law hua's parameters: the keys of `avoidance:` besides `law` (worlds/README.md), each with its
+// reader. Read when hua is the law; refused, as "a parameter of law hua", under another law.
+using HuaReader = void (*)(MapReader& r, const char* key, AvoidanceConfig& a);
+const std::pair<const char*, HuaReader> kHuaFields[] = {
+    {"mode", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.sigma.mode = ParseEnum(r, k, a.sigma.mode, ParseSigmaMode); }},
+    {"kappa", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.sigma.kappa = Number(r, k, a.sigma.kappa, Sign::kPositive); }},
+    {"xi", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.sigma.xi = Number(r, k, a.sigma.xi, Sign::kPositive); }},
+    {"omega0", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.sigma.omega0 = Number(r, k, a.sigma.omega0, Sign::kPositive); }},
+    {"d_floor", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.sigma.d_floor = Number(r, k, a.sigma.d_floor, Sign::kPositive); }},
+    {"kappa_star", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.chi.kappa_star = Number(r, k, a.chi.kappa_star, Sign::kPositive); }},
+    {"d_star", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.chi.d_star = Number(r, k, a.chi.d_star, Sign::kPositive); }},
+    {"measure_d_dot", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.measure_d_dot = Bool(r, k, a.measure_d_dot); }},
+    {"measure_d_ddot", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.measure_d_ddot = Bool(r, k, a.measure_d_ddot); }},
+    {"release_sigma", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.release_sigma = Number(r, k, a.release_sigma, Sign::kPositive); }},
+    {"merge", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       Section(r, k, [&](MapReader& m) {
+         a.merge.enabled = Bool(m, "enabled", a.merge.enabled);
+         a.merge.angle_deg = Number(m, "angle_deg", a.merge.angle_deg, Sign::kNonNegative);
+         a.merge.offset = Number(m, "offset", a.merge.offset, Sign::kNonNegative);
+       }); }},
+    {"bound_reference", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.bound_reference = Bool(r, k, a.bound_reference); }},
+    {"max_reference_speed_mps", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.max_reference_speed_mps = Number(r, k, a.max_reference_speed_mps, Sign::kPositive); }},
+    {"max_reference_accel_mps2", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.max_reference_accel_mps2 = Number(r, k, a.max_reference_accel_mps2, Sign::kPositive); }},
+    {"reference_bound_knee", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.reference_bound_knee = Number(r, k, a.reference_bound_knee, Sign::kPositive); }},
+    {"braking", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       Section(r, k, [&](MapReader& b) { ReadBraking(b, a); }); }},
+};
 
 // `avoidance.<law>:`, the selected law's own parameters: a mapping of plain scalars, each kept as
 // written (the law reads and checks them: LawParameters, control/avoidance_law.h).
@@ -292,14 +302,14 @@ void ReadAvoidance(MapReader& top, AvoidanceConfig& a) {
     }
     const std::string selected = "(avoidance.law is " + a.law + ")";
     if (a.law == "hua") {
-      ReadHuaFields(r, a);
+      for (const auto& [key, read] : kHuaFields) read(r, key, a);
       Refuse(r, "hua", "law hua takes its parameters from the fields of avoidance itself, not "
                        "from a section");
     } else {
       if (const auto section = r.Take(a.law)) {
         a.law_parameters = ReadLawParameters(ctx, *section, r.Field(a.law));
       }
-      for (const char* key : kHuaKeys) Refuse(r, key, "a parameter of law hua " + selected);
+      for (const auto& [key, read] : kHuaFields) Refuse(r, key, "a parameter of law hua " + selected);
     }
     // What is left: unknown keys, and the sections of laws that are not selected.
     for (const auto& entry : r.node()) {

@@ -575,8 +575,8 @@ avoidance:
   EXPECT_TRUE(parameters.Flag("guidance", false));
 }
 
-// Every key kHuaKeys lists is read for hua (the everything-mission's avoidance section above and
-// the merge, bound fields here) and refused, as hua's, for another law.
+// Each of hua's fields (the keys of avoidance: besides law, worlds/README.md) is read for hua and
+// refused, as hua's, with its position and value, under another law.
 TEST(LoadMission, HuasFieldsAreRefusedForAnotherLaw) {
   const std::vector<std::pair<std::string, std::string>> hua_fields = {
       {"mode", "second_order"}, {"kappa", "6"}, {"xi", "2.5"}, {"omega0", "2.5"},
