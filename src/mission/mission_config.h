@@ -39,20 +39,27 @@ struct PerceptionConfig {
   PerceptionMode mode = PerceptionMode::kLidar;
   LidarConfig lidar = MissionLidar();  // its rate_hz is the perception update rate in both modes
   LocalMapParams map = MissionMap();
-  // d_star is overwritten by the avoidance law's chi.d_star (one threshold); range_margin sets
-  // how far beyond d* planes are still reported (the braking envelope uses them).
+  // The plane extractor's parameters but d*: the mission's one d* is the law's
+  // (AvoidanceConfig::chi.d_star), which perception is given (PlanesFor); planes.d_star is NaN
+  // here, so an extractor built from these alone is refused rather than run with another d*.
+  // range_margin sets how far beyond d* planes are still reported (the braking envelope uses
+  // them): PlaneReportRange().
   PlaneExtractionParams planes = MissionPlaneExtraction();
   PlaneTrackerParams tracker;
   OracleParams oracle;  // oracle mode: how the true surfaces are grouped into planes
   double latency = 0.0;  // [s] >= 0: a scan's planes reach the controller this much later
   // A 16x1800 lidar with 2 cm range noise, 0.5-40 m, gyro-stabilised (the paper's option i).
   static LidarConfig MissionLidar();
-  // 0.1 m voxels within 9 m (the planes' crop radius d* + range_margin + fit_radius_max = 8 m,
-  // plus a voxel row), remembered within 14 m: the map's cost grows with the ground area in range.
+  // 0.1 m voxels within 9 m (beyond the planes' crop radius d* + range_margin + fit_radius_max,
+  // 7.5 m at the defaults), remembered within 14 m: the map's cost grows with the ground area in
+  // range.
   static LocalMapParams MissionMap();
-  // The sensing issue's defaults with range_margin = 4 m.
+  // The sensing issue's defaults with range_margin = 4 m (and d_star NaN: not the mission's).
   static PlaneExtractionParams MissionPlaneExtraction();
-  void Validate(const std::string& path) const;
+  // The extractor's parameters for the law's threshold d_star: `planes` with d_star set.
+  PlaneExtractionParams PlanesFor(double d_star) const;
+  // `d_star` is the law's (checked there), with which the planes are checked.
+  void Validate(const std::string& path, double d_star) const;
 };
 
 struct AvoidanceConfig {
@@ -61,7 +68,7 @@ struct AvoidanceConfig {
   // parameters come from the mission file's `avoidance.<law>:` section (text values, read and
   // checked by that law: LawParameters).
   std::string law = "hua";
-  std::map<std::string, std::string> law_parameters;
+  std::map<std::string, std::string> law_parameters;  // `avoidance.<law>:` (empty for hua)
   SigmaFilterParams sigma;  // mode and kappa (eq. (15)); one filter per plane
   // Eq. (18). Missions fly among obstacles a few metres apart: d* = 2.5 m, kappa* = 24 puts
   // Lemma 1's equilibrium chi^{-1}(kappa eta) at 1.83 m for eta = 2 m/s and 1.17 m for 4 m/s.
@@ -90,6 +97,8 @@ struct AvoidanceConfig {
   double max_reference_speed_mps = 0.0;   // [m/s] >= 0: |x_dot_r| bound, 0: derived
   double max_reference_accel_mps2 = 0.0;  // [m/s^2] >= 0: |x_ddot_r| bound, 0: derived
   double reference_bound_knee = 0.7;      // in (0, 1): the bound acts above this share of it
+  // Names the fields as the mission file does (sigma's and chi's directly under `path`,
+  // path.braking.safety_factor, ...).
   void Validate(const std::string& path) const;
 };
 
@@ -175,9 +184,16 @@ struct MissionConfig {
 
   // Actuator limits on, controller at 500 Hz (decimation 2 of the 1 kHz dynamics), 50 Hz log.
   static FlightStackConfig MissionFlightStack();
-  // Throws std::invalid_argument naming the field path, e.g. "mission.duration = -1: ...".
+  // Throws std::invalid_argument naming the field by its path in the mission file under `path`
+  // ("mission.vehicle.mass = -1: ..."; "" gives the file's own path, "vehicle.mass").
   void Validate(const std::string& path = "mission") const;
 };
+
+// Flies the mission with `law` instead of its own (hoverguard run --law): when it differs from
+// avoidance.law, the mission's `avoidance.<law>:` parameters (law_parameters) are dropped, so
+// the new law starts from its defaults; hua's fields stay as the mission gave them (d* among
+// them, which perception's range also uses). The name is checked by the run, like the file's.
+void SelectLaw(AvoidanceConfig& avoidance, const std::string& law);
 
 // The braking envelope the run uses: `avoidance.braking` as given, or derived (derive_braking):
 //   a     = safety_factor * min(sqrt((T_max/m)^2 - g^2), alpha)       (braking_envelope.h)
@@ -192,8 +208,11 @@ BrakingEnvelopeParams ResolveBrakingEnvelope(const MissionConfig& mission);
 //               within the range the planes are known in,
 // each replaced by max_reference_speed_mps, max_reference_accel_mps2 when those are > 0.
 ReferenceBoundParams ResolveReferenceBound(const MissionConfig& mission);
+// [m] d* + perception.planes.range_margin (d* = avoidance.chi.d_star): perception reports the
+// planes within this distance, the lidar's extractor and the oracle alike.
+double PlaneReportRange(const MissionConfig& mission);
 // The range within which planes are known to the controller: min(lidar max range, map max
-// range, d* + planes.range_margin) in lidar mode, d* + range_margin in oracle mode.
+// range, PlaneReportRange()) in lidar mode, PlaneReportRange() in oracle mode.
 double SensingRange(const MissionConfig& mission);
 // The speed bound the run uses: failure.max_speed_mps, or when it is 0,
 //   3 (v_stick + |wind|) + 10 m/s,

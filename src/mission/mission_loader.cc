@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <system_error>
 #include <utility>
@@ -26,99 +27,6 @@ using namespace strict_yaml;  // Context, MapReader and the scalar readers (yaml
 constexpr std::uintmax_t kMaxMissionFileBytes = 1u << 20;
 constexpr double kDefaultControlRateHz = 500.0;  // MissionConfig::MissionFlightStack(): 2 x 1 ms
 constexpr double kPi = 3.14159265358979323846;
-
-// ---- Validate() paths (MissionConfig's fields) to the file's paths ----
-
-// A path of MissionConfig::Validate() ("mission.stack.vehicle.mass") starts with one of these;
-// the longest match is replaced by the file's path ("vehicle.mass"), the rest kept.
-const std::pair<const char*, const char*> kPathMap[] = {
-    {"mission", ""},
-    {"mission.world", "world"},
-    {"mission.duration", "duration"},
-    {"mission.start", "start"},
-    {"mission.goal", "goal"},
-    {"mission.stack", ""},
-    {"mission.stack.wind", "wind"},
-    {"mission.stack.dt", "timing.dt"},
-    {"mission.stack.control_decimation", "timing.control_rate_hz"},
-    {"mission.stack.log_interval", "timing.log_interval"},
-    {"mission.stack.vehicle", "vehicle"},
-    {"mission.stack.vehicle.inertia_diagonal", "vehicle.inertia"},
-    {"mission.stack.vehicle.aero", "vehicle"},
-    {"mission.stack.controller", "controller"},
-    {"mission.stack.inner_loop", "controller"},
-    {"mission.stack.inner_loop.inertia_diagonal", "controller.inertia"},
-    {"mission.stack.observer", "controller"},
-    {"mission.stack.observer.bandwidth", "controller.observer_bandwidth"},
-    {"mission.stack.observer.mass", "controller.observer_mass"},
-    {"mission.stack.reference_filter", "controller"},
-    {"mission.stack.reference_filter.bandwidth", "controller.prefilter_bandwidth"},
-    {"mission.perception", "perception"},
-    {"mission.perception.lidar.pattern", "perception.lidar"},
-    {"mission.perception.lidar.mount.R_BS", "perception.lidar.mount.rpy"},
-    {"mission.perception.lidar.mount.p_BS", "perception.lidar.mount.position"},
-    {"mission.avoidance", "avoidance"},
-    {"mission.avoidance.sigma", "avoidance"},
-    {"mission.avoidance.chi", "avoidance"},
-    {"mission.avoidance.braking_safety_factor", "avoidance.braking.safety_factor"},
-    {"mission.avoidance.stop_margin", "avoidance.braking.stop_margin"},
-    {"mission.avoidance.velocity_loop_lag", "avoidance.braking.velocity_loop_lag"},
-    {"mission.pilot", "pilot"},
-    {"mission.pilot.goal_I", "pilot.goal"},
-    {"mission.pilot.random_mean", "pilot.random.mean"},
-    {"mission.pilot.random_theta", "pilot.random.theta"},
-    {"mission.pilot.random_sigma", "pilot.random.sigma"},
-    {"mission.pilot.max_speed", "pilot.random.max_speed"},
-    {"mission.pilot.profile_t", "pilot.profile"},
-    {"mission.pilot.profile_v", "pilot.profile"},
-    {"mission.validation", "validation"},
-    {"mission.validation.shape", "vehicle.shape"},
-    {"mission.batch", "batch"},
-    {"mission.failure", "failure"},
-};
-
-bool IsPathChar(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-         c == '.' || c == '[' || c == ']';
-}
-
-// "mission.stack.vehicle.limits.thrust_max" -> "vehicle.limits.thrust_max".
-std::string TranslatePath(const std::string& path) {
-  std::size_t best = 0;
-  const char* replacement = nullptr;
-  for (const auto& [from, to] : kPathMap) {
-    const std::string prefix = from;
-    if (path.compare(0, prefix.size(), prefix) != 0) continue;
-    if (path.size() > prefix.size() && path[prefix.size()] != '.' && path[prefix.size()] != '[') continue;
-    if (prefix.size() >= best) {
-      best = prefix.size();
-      replacement = to;
-    }
-  }
-  if (replacement == nullptr) return path;
-  std::string rest = path.substr(best);
-  const std::string head = replacement;
-  if (head.empty() && !rest.empty() && rest[0] == '.') rest = rest.substr(1);
-  return head + rest;
-}
-
-// Every MissionConfig path in a Validate() message, as the file's path.
-std::string TranslateMessage(const std::string& message) {
-  std::string out;
-  std::size_t i = 0;
-  while (i < message.size()) {
-    const bool token_start = i == 0 || !IsPathChar(message[i - 1]);
-    if (token_start && message.compare(i, 7, "mission") == 0) {
-      std::size_t end = i;
-      while (end < message.size() && IsPathChar(message[end])) ++end;
-      out += TranslatePath(message.substr(i, end - i));
-      i = end;
-    } else {
-      out += message[i++];
-    }
-  }
-  return out;
-}
 
 // ---- readers ----
 
@@ -297,50 +205,121 @@ void ReadController(MapReader& top, FlightStackConfig& stack) {
   });
 }
 
+void ReadBraking(MapReader& b, AvoidanceConfig& a) {
+  a.braking.enabled = Bool(b, "enabled", a.braking.enabled);
+  a.derive_braking = Bool(b, "derive", a.derive_braking);
+  a.clamp_stick_speed = Bool(b, "clamp_stick_speed", a.clamp_stick_speed);
+  if (a.derive_braking) {
+    for (const char* key : {"deceleration", "latency", "stop_distance"}) {
+      Refuse(b, key, "derived from the vehicle and the perception when derive is true "
+                     "(set derive: false to give it)");
+    }
+    a.braking_safety_factor = Number(b, "safety_factor", a.braking_safety_factor, Sign::kPositive);
+    a.stop_margin = Number(b, "stop_margin", a.stop_margin, Sign::kNonNegative);
+    a.velocity_loop_lag = Number(b, "velocity_loop_lag", a.velocity_loop_lag, Sign::kNonNegative);
+  } else {
+    a.braking.deceleration = Number(b, "deceleration", a.braking.deceleration, Sign::kPositive);
+    a.braking.latency = Number(b, "latency", a.braking.latency, Sign::kNonNegative);
+    a.braking.stop_distance = Number(b, "stop_distance", a.braking.stop_distance, Sign::kNonNegative);
+    for (const char* key : {"safety_factor", "stop_margin", "velocity_loop_lag"}) {
+      Refuse(b, key, "only used when derive is true");
+    }
+  }
+}
+
+// Law hua's parameters: the keys of `avoidance:` besides `law` (worlds/README.md), each with its
+// reader. Read when hua is the law; refused, as "a parameter of law hua", under another law.
+using HuaReader = void (*)(MapReader& r, const char* key, AvoidanceConfig& a);
+const std::pair<const char*, HuaReader> kHuaFields[] = {
+    {"mode", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.sigma.mode = ParseEnum(r, k, a.sigma.mode, ParseSigmaMode); }},
+    {"kappa", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.sigma.kappa = Number(r, k, a.sigma.kappa, Sign::kPositive); }},
+    {"xi", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.sigma.xi = Number(r, k, a.sigma.xi, Sign::kPositive); }},
+    {"omega0", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.sigma.omega0 = Number(r, k, a.sigma.omega0, Sign::kPositive); }},
+    {"d_floor", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.sigma.d_floor = Number(r, k, a.sigma.d_floor, Sign::kPositive); }},
+    {"kappa_star", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.chi.kappa_star = Number(r, k, a.chi.kappa_star, Sign::kPositive); }},
+    {"d_star", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.chi.d_star = Number(r, k, a.chi.d_star, Sign::kPositive); }},
+    {"measure_d_dot", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.measure_d_dot = Bool(r, k, a.measure_d_dot); }},
+    {"measure_d_ddot", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.measure_d_ddot = Bool(r, k, a.measure_d_ddot); }},
+    {"release_sigma", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.release_sigma = Number(r, k, a.release_sigma, Sign::kPositive); }},
+    {"merge", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       Section(r, k, [&](MapReader& m) {
+         a.merge.enabled = Bool(m, "enabled", a.merge.enabled);
+         a.merge.angle_deg = Number(m, "angle_deg", a.merge.angle_deg, Sign::kNonNegative);
+         a.merge.offset = Number(m, "offset", a.merge.offset, Sign::kNonNegative);
+       }); }},
+    {"bound_reference", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.bound_reference = Bool(r, k, a.bound_reference); }},
+    {"max_reference_speed_mps", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.max_reference_speed_mps = Number(r, k, a.max_reference_speed_mps, Sign::kPositive); }},
+    {"max_reference_accel_mps2", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.max_reference_accel_mps2 = Number(r, k, a.max_reference_accel_mps2, Sign::kPositive); }},
+    {"reference_bound_knee", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       a.reference_bound_knee = Number(r, k, a.reference_bound_knee, Sign::kPositive); }},
+    {"braking", [](MapReader& r, const char* k, AvoidanceConfig& a) {
+       Section(r, k, [&](MapReader& b) { ReadBraking(b, a); }); }},
+};
+
+// `avoidance.<law>:`, the selected law's own parameters: a mapping of plain scalars, each kept as
+// written (the law reads and checks them: LawParameters, control/avoidance_law.h).
+std::map<std::string, std::string> ReadLawParameters(const Context& ctx, const YAML::Node& node,
+                                                     const std::string& field) {
+  MapReader section(ctx, node, field);  // a mapping, no duplicate keys
+  std::map<std::string, std::string> values;
+  for (const auto& entry : node) {
+    const std::string key = entry.first.Scalar();
+    const std::string key_field = section.Field(key);
+    const YAML::Node value = *section.Take(key);
+    if (!value.IsScalar() || IsStringScalar(value)) {
+      ctx.FailValue(value, key_field, "expected a number or true/false (a law's parameters are "
+                                      "plain scalars)");
+    }
+    values.emplace(key, value.Scalar());
+  }
+  section.Finish();
+  return values;
+}
+
+// `avoidance:` — `law` selects the avoidance law (its name is checked by the run, not here);
+// hua is configured by the other fields of `avoidance:`, any other law by `avoidance.<law>:`.
+// A section for a law that is not the selected one, and hua's fields under another law, are
+// refused.
 void ReadAvoidance(MapReader& top, AvoidanceConfig& a) {
   Section(top, "avoidance", [&](MapReader& r) {
-    a.sigma.mode = ParseEnum(r, "mode", a.sigma.mode, ParseSigmaMode);
-    a.sigma.kappa = Number(r, "kappa", a.sigma.kappa, Sign::kPositive);
-    a.sigma.xi = Number(r, "xi", a.sigma.xi, Sign::kPositive);
-    a.sigma.omega0 = Number(r, "omega0", a.sigma.omega0, Sign::kPositive);
-    a.sigma.d_floor = Number(r, "d_floor", a.sigma.d_floor, Sign::kPositive);
-    a.chi.kappa_star = Number(r, "kappa_star", a.chi.kappa_star, Sign::kPositive);
-    a.chi.d_star = Number(r, "d_star", a.chi.d_star, Sign::kPositive);
-    a.measure_d_dot = Bool(r, "measure_d_dot", a.measure_d_dot);
-    a.measure_d_ddot = Bool(r, "measure_d_ddot", a.measure_d_ddot);
-    a.release_sigma = Number(r, "release_sigma", a.release_sigma, Sign::kPositive);
-    Section(r, "merge", [&](MapReader& m) {
-      a.merge.enabled = Bool(m, "enabled", a.merge.enabled);
-      a.merge.angle_deg = Number(m, "angle_deg", a.merge.angle_deg, Sign::kNonNegative);
-      a.merge.offset = Number(m, "offset", a.merge.offset, Sign::kNonNegative);
-    });
-    a.bound_reference = Bool(r, "bound_reference", a.bound_reference);
-    a.max_reference_speed_mps =
-        Number(r, "max_reference_speed_mps", a.max_reference_speed_mps, Sign::kPositive);
-    a.max_reference_accel_mps2 =
-        Number(r, "max_reference_accel_mps2", a.max_reference_accel_mps2, Sign::kPositive);
-    a.reference_bound_knee = Number(r, "reference_bound_knee", a.reference_bound_knee, Sign::kPositive);
-    Section(r, "braking", [&](MapReader& b) {
-      a.braking.enabled = Bool(b, "enabled", a.braking.enabled);
-      a.derive_braking = Bool(b, "derive", a.derive_braking);
-      a.clamp_stick_speed = Bool(b, "clamp_stick_speed", a.clamp_stick_speed);
-      if (a.derive_braking) {
-        for (const char* key : {"deceleration", "latency", "stop_distance"}) {
-          Refuse(b, key, "derived from the vehicle and the perception when derive is true "
-                         "(set derive: false to give it)");
-        }
-        a.braking_safety_factor = Number(b, "safety_factor", a.braking_safety_factor, Sign::kPositive);
-        a.stop_margin = Number(b, "stop_margin", a.stop_margin, Sign::kNonNegative);
-        a.velocity_loop_lag = Number(b, "velocity_loop_lag", a.velocity_loop_lag, Sign::kNonNegative);
-      } else {
-        a.braking.deceleration = Number(b, "deceleration", a.braking.deceleration, Sign::kPositive);
-        a.braking.latency = Number(b, "latency", a.braking.latency, Sign::kNonNegative);
-        a.braking.stop_distance = Number(b, "stop_distance", a.braking.stop_distance, Sign::kNonNegative);
-        for (const char* key : {"safety_factor", "stop_margin", "velocity_loop_lag"}) {
-          Refuse(b, key, "only used when derive is true");
-        }
+    const Context& ctx = r.ctx();
+    if (const auto law = r.Take("law")) {
+      a.law = String(ctx, *law, r.Field("law"));
+      if (a.law.empty()) ctx.FailValue(*law, r.Field("law"), "must name a law (hua, none, ...)");
+    }
+    const std::string selected = "(avoidance.law is " + a.law + ")";
+    if (a.law == "hua") {
+      for (const auto& [key, read] : kHuaFields) read(r, key, a);
+      Refuse(r, "hua", "law hua takes its parameters from the fields of avoidance itself, not "
+                       "from a section");
+    } else {
+      if (const auto section = r.Take(a.law)) {
+        a.law_parameters = ReadLawParameters(ctx, *section, r.Field(a.law));
       }
-    });
+      for (const auto& [key, read] : kHuaFields) Refuse(r, key, "a parameter of law hua " + selected);
+    }
+    // What is left: unknown keys, and the sections of laws that are not selected.
+    for (const auto& entry : r.node()) {
+      const std::string key = entry.first.Scalar();
+      if (entry.second.IsMap() && key != "merge" && key != "braking" && key != a.law) {
+        ctx.FailValue(entry.second, r.Field(key),
+                      "not a key of avoidance; a law's parameters are given only for the selected "
+                      "law " + selected);
+      }
+    }
   });
 }
 
@@ -622,12 +601,12 @@ MissionConfig ReadMission(const Context& ctx, const YAML::Node& root, const std:
   return m;
 }
 
-// MissionConfig::Validate(), its message's paths made the file's, at the field it names.
+// MissionConfig::Validate() with the file's paths (its path ""), at the field it names.
 void ValidateMission(const Context& ctx, const MissionConfig& m) {
   try {
-    m.Validate("mission");
+    m.Validate("");
   } catch (const std::invalid_argument& e) {
-    const std::string message = TranslateMessage(e.what());
+    const std::string message = e.what();
     const std::string field = Context::LeadingFieldPath(message);
     ctx.Fail(ctx.MarkOf(field, YAML::Mark::null_mark()), field, message);
   }

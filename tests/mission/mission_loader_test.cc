@@ -1,12 +1,16 @@
 #include "src/mission/mission_loader.h"
 
+#include <cmath>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "control/avoidance_law.h"
 #include "sensing/beam_pattern.h"
+#include "sensing/plane_extraction.h"
 #include "src/world/world_loader.h"
 
 namespace hoverguard {
@@ -541,6 +545,188 @@ TEST(LoadMission, BadInputIsRefusedNamingFileLineFieldAndValue) {
           << c.name << "\n  message:  " << message << "\n  expected: " << expected;
     }
   }
+}
+
+TEST(LoadMission, TheLawIsHuaUnlessNamedAndAnotherLawReadsItsOwnSection) {
+  const MissionConfig hua = Parse("world: world.yaml\navoidance: {d_star: 3}\n");
+  EXPECT_EQ(hua.avoidance.law, "hua");
+  EXPECT_TRUE(hua.avoidance.law_parameters.empty());
+  EXPECT_DOUBLE_EQ(hua.avoidance.chi.d_star, 3.0);
+
+  const MissionConfig none = Parse("world: world.yaml\navoidance: {law: none}\n");
+  EXPECT_EQ(none.avoidance.law, "none");
+  EXPECT_TRUE(none.avoidance.law_parameters.empty());
+  // hua's fields keep their defaults (d* is also perception's range: SensingRange).
+  EXPECT_DOUBLE_EQ(none.avoidance.chi.d_star, AvoidanceConfig().chi.d_star);
+
+  // Each value is kept as its scalar text; the law reads and checks it.
+  const MissionConfig other = Parse(R"(
+world: world.yaml
+avoidance:
+  law: px4
+  px4: {min_distance: 1.5e0, max_accel: 3, guidance: true, mode: gentle}
+)");
+  EXPECT_EQ(other.avoidance.law, "px4");
+  const std::map<std::string, std::string> expected = {
+      {"min_distance", "1.5e0"}, {"max_accel", "3"}, {"guidance", "true"}, {"mode", "gentle"}};
+  EXPECT_EQ(other.avoidance.law_parameters, expected);
+  const LawParameters parameters("avoidance.px4", other.avoidance.law_parameters);
+  EXPECT_DOUBLE_EQ(parameters.Number("min_distance", 0.0), 1.5);
+  EXPECT_TRUE(parameters.Flag("guidance", false));
+}
+
+// Each of hua's fields (the keys of avoidance: besides law, worlds/README.md) is read for hua and
+// refused, as hua's, with its position and value, under another law.
+TEST(LoadMission, HuasFieldsAreRefusedForAnotherLaw) {
+  const std::vector<std::pair<std::string, std::string>> hua_fields = {
+      {"mode", "second_order"}, {"kappa", "6"}, {"xi", "2.5"}, {"omega0", "2.5"},
+      {"d_floor", "0.01"}, {"kappa_star", "20"}, {"d_star", "4"}, {"measure_d_dot", "false"},
+      {"measure_d_ddot", "false"}, {"release_sigma", "0.001"}, {"merge", "{enabled: false}"},
+      {"bound_reference", "false"}, {"max_reference_speed_mps", "5"},
+      {"max_reference_accel_mps2", "4"}, {"reference_bound_knee", "0.5"},
+      {"braking", "{enabled: false}"}};
+  for (const auto& [key, value] : hua_fields) {
+    SCOPED_TRACE(key);
+    const std::string field = "\n  " + key + ": " + value + "\n";
+    EXPECT_NO_THROW(Parse("world: world.yaml\navoidance:" + field));
+    const std::string message = ParseError("world: world.yaml\navoidance:\n  law: none" + field);
+    EXPECT_NE(message.find("inline.yaml:4:" + std::to_string(5 + key.size()) + ": avoidance." +
+                           key + " = "),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find(": a parameter of law hua (avoidance.law is none)"), std::string::npos)
+        << message;
+  }
+}
+
+TEST(LoadMission, LawSectionsAreRefusedUnlessTheSelectedLawsOwn) {
+  const std::string w = "world: world.yaml\n";  // line 1
+  const std::vector<BadCase> cases = {
+      {"another law's section", w + "avoidance:\n  law: none\n  px4: {max_accel: 3}\n",
+       {"inline.yaml:4:8: avoidance.px4 = a mapping: not a key of avoidance; a law's parameters "
+        "are given only for the selected law (avoidance.law is none)"}},
+      {"another law's section under hua", w + "avoidance:\n  px4: {max_accel: 3}\n",
+       {"inline.yaml:3:8: avoidance.px4 = a mapping: ", "(avoidance.law is hua)"}},
+      {"a section for hua", w + "avoidance:\n  hua: {kappa: 3}\n",
+       {"inline.yaml:3:8: avoidance.hua = a mapping: law hua takes its parameters from the fields "
+        "of avoidance itself"}},
+      {"a nested value", w + "avoidance:\n  law: px4\n  px4: {limits: {accel: 3}}\n",
+       {"inline.yaml:4:17: avoidance.px4.limits = a mapping: expected a number or true/false"}},
+      {"a list value", w + "avoidance:\n  law: px4\n  px4: {gains: [1, 2]}\n",
+       {"inline.yaml:4:16: avoidance.px4.gains = a sequence: expected a number or true/false"}},
+      {"a quoted value", w + "avoidance:\n  law: px4\n  px4: {max_accel: \"3\"}\n",
+       {"inline.yaml:4:20: avoidance.px4.max_accel = \"3\": expected a number or true/false"}},
+      {"an empty value", w + "avoidance:\n  law: px4\n  px4: {max_accel: }\n",
+       {"avoidance.px4.max_accel = null: expected a number or true/false"}},
+      {"a duplicate parameter", w + "avoidance:\n  law: px4\n  px4: {a: 1, a: 2}\n",
+       {"inline.yaml:4:15: avoidance.px4.a: duplicate key"}},
+      {"the section not a mapping", w + "avoidance:\n  law: px4\n  px4: 3\n",
+       {"inline.yaml:4:8: avoidance.px4 = 3: expected a mapping"}},
+      {"an empty law name", w + "avoidance: {law: \"\"}\n",
+       {"inline.yaml:2:18: avoidance.law = \"\": must name a law"}},
+      {"a law name that is a mapping", w + "avoidance: {law: {name: px4}}\n",
+       {"inline.yaml:2:18: avoidance.law = a mapping: expected a string"}},
+      {"an unknown scalar key", w + "avoidance: {law: none, speed: 3}\n",
+       {"inline.yaml:2:24: avoidance.speed: unknown key"}},
+  };
+  for (const BadCase& c : cases) {
+    const std::string message = ParseError(c.yaml);
+    for (const std::string& expected : c.expected) {
+      EXPECT_NE(message.find(expected), std::string::npos)
+          << c.name << "\n  message:  " << message << "\n  expected: " << expected;
+    }
+  }
+}
+
+// MissionConfig::Validate() names the fields as the mission file does, for a mission built in
+// code too; the loader passes "" and points at the field.
+TEST(MissionConfigValidate, NamesTheFieldsAsTheMissionFileDoes) {
+  const auto message = [](const MissionConfig& m) {
+    try {
+      m.Validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  MissionConfig base;
+  base.world_file = "w.yaml";
+  EXPECT_EQ(message(base), "(no error)");
+  MissionConfig m = base;
+  m.stack.vehicle.mass = -1;
+  EXPECT_EQ(message(m), "mission.vehicle.mass = -1: must be finite and > 0");
+  m = base;
+  m.stack.log_interval = 1e-4;
+  EXPECT_EQ(message(m).rfind("mission.timing.log_interval = 0.0001: must be >= dt", 0), 0u) << message(m);
+  m = base;
+  m.validation.shape.radius = 0;
+  EXPECT_EQ(message(m), "mission.vehicle.shape.radius = 0: must be finite and > 0");
+  m = base;
+  m.avoidance.chi.d_star = 0;
+  EXPECT_EQ(message(m), "mission.avoidance.d_star = 0: must be finite and > 0");
+  m = base;
+  m.avoidance.sigma.kappa = -2;
+  EXPECT_EQ(message(m), "mission.avoidance.kappa = -2: must be finite and > 0");
+  m = base;
+  m.avoidance.stop_margin = -1;
+  EXPECT_EQ(message(m), "mission.avoidance.braking.stop_margin = -1: must be finite and >= 0");
+  m = base;
+  m.avoidance.law = "";
+  EXPECT_EQ(message(m), "mission.avoidance.law: must name a law");
+  m = base;
+  m.perception.lidar.pattern.elevations_deg = {0, 95};
+  EXPECT_EQ(message(m).rfind("mission.perception.lidar.elevations_deg[1] = 95", 0), 0u) << message(m);
+  m = base;
+  m.stack.wind_I.x() = std::nan("");
+  EXPECT_EQ(message(m).rfind("mission.wind[0] = nan", 0), 0u) << message(m);
+}
+
+// d* is stored once, as the law's: perception's copy of the extractor parameters has none (NaN,
+// refused by the extractor), and perception is given the law's d*.
+TEST(MissionConfigValidate, DStarIsTheLawsAndPerceptionIsGivenIt) {
+  const MissionConfig m = Parse("world: world.yaml\navoidance: {d_star: 3.5}\n"
+                                "perception: {planes: {range_margin: 2}}\n");
+  EXPECT_TRUE(std::isnan(m.perception.planes.d_star));
+  EXPECT_THROW(PlaneExtractor{m.perception.planes}, std::invalid_argument);
+  const PlaneExtractionParams planes = m.perception.PlanesFor(m.avoidance.chi.d_star);
+  EXPECT_DOUBLE_EQ(planes.d_star, 3.5);
+  EXPECT_DOUBLE_EQ(planes.range_margin, 2.0);
+  EXPECT_DOUBLE_EQ(PlaneExtractor(planes).CropRadius(), 3.5 + 2.0 + planes.fit_radius_max);
+  EXPECT_DOUBLE_EQ(PlaneReportRange(m), 5.5);
+  EXPECT_DOUBLE_EQ(SensingRange(m), 5.5);  // below the lidar's 40 m and the map's 9 m
+}
+
+// The fields whose part names them otherwise than the file (MissionConfig::Validate()) are
+// refused by the loader as it reads them, under the file's name.
+TEST(LoadMission, FieldsNamedOtherwiseInTheConfigAreCheckedAsRead) {
+  const std::string w = "world: world.yaml\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"vehicle: {inertia: [0.1, 0, 0.1]}", "vehicle.inertia[1] = 0: must be > 0"},
+      {"vehicle: {drag_area: -1}", "vehicle.drag_area = -1: must be >= 0"},
+      {"controller: {inertia: [0.1, 0.1, -1]}", "controller.inertia[2] = -1: must be > 0"},
+      {"controller: {observer_bandwidth: 0}", "controller.observer_bandwidth = 0: must be > 0"},
+      {"controller: {observer_mass: 0}", "controller.observer_mass = 0: must be > 0"},
+      {"controller: {prefilter_bandwidth: 0}", "controller.prefilter_bandwidth = 0: must be > 0"},
+      {"pilot: {goal: [0, .nan, 0]}", "pilot.goal[1] = .nan: must be a finite number"},
+      {"pilot: {kind: random, random: {theta: 0}}", "pilot.random.theta = 0: must be > 0"},
+      {"pilot: {kind: random, random: {max_speed: 0}}", "pilot.random.max_speed = 0: must be > 0"},
+      {"vehicle: {shape: {radius: 0}}", "vehicle.shape.radius = 0: must be > 0"},
+      {"avoidance: {braking: {velocity_loop_lag: -1}}",
+       "avoidance.braking.velocity_loop_lag = -1: must be >= 0"},
+  };
+  for (const auto& [yaml, expected] : cases) {
+    const std::string message = ParseError(w + yaml + "\n");
+    EXPECT_NE(message.find(expected), std::string::npos) << yaml << "\n  message: " << message;
+  }
+}
+
+TEST(SelectLaw, AnotherLawDropsTheMissionsLawParametersTheSameLawKeepsThem) {
+  MissionConfig m = Parse("world: world.yaml\navoidance: {law: px4, px4: {max_accel: 3}}\n");
+  SelectLaw(m.avoidance, "px4");
+  EXPECT_EQ(m.avoidance.law_parameters.size(), 1u);
+  SelectLaw(m.avoidance, "none");
+  EXPECT_EQ(m.avoidance.law, "none");
+  EXPECT_TRUE(m.avoidance.law_parameters.empty());
 }
 
 // Random bytes and truncations of a valid file: always a MissionLoadError, never a crash or hang.
