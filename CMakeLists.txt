@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.20)
 # C is enabled only because PCL's segmentation config runs find_package(VTK), which needs
 # MPI::MPI_C; with CXX alone the generate step fails. All of hoverguard is C++.
-project(hoverguard VERSION 0.1.0 LANGUAGES C CXX)
+project(hoverguard VERSION 0.2.0 LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -12,6 +12,10 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Every static target also goes into libhoverguard.so (cmake/HoverguardInstall.cmake), so all
+# code is position independent; -fno-semantic-interposition keeps the inlining PIE code gets.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 
 option(HOVERGUARD_BUILD_TESTS "Build the GoogleTest suite and benchmarks" ON)
 
@@ -29,3 +33,6 @@ if(HOVERGUARD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Install rules, the CMake package and the .deb (cmake/HoverguardInstall.cmake).
+include(cmake/HoverguardInstall.cmake)

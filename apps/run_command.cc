@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "apps/data_paths.h"
 #include "src/mission/mission_loader.h"
 #include "src/mission/mission_report.h"
 #include "src/mission/mission_runner.h"
@@ -17,7 +18,7 @@ namespace hoverguard {
 namespace {
 
 struct RunOptions {
-  std::string mission = HOVERGUARD_DEFAULT_MISSION;
+  std::string mission = DefaultMissionPath();
   std::string out_dir = "out/run";
   std::optional<std::uint64_t> seed;
   std::string perception;  // "" keeps the mission's
@@ -98,7 +99,8 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
       "collision under --assert-no-collision; 4 a failed run (diverged, bound_violated or "
       "exception: summary.failure), whose summary and telemetry up to the failure are written.");
   run->add_option("mission", options->mission,
-                  "the mission file (YAML, see worlds/README.md); default: the bundled forest");
+                  "the mission file (YAML, schema: " + SchemaPath() + "); default: " +
+                      DefaultMissionPath());
   run->add_option("--out", options->out_dir, "output directory (created if missing)");
   run->add_option("--seed", options->seed, "overrides the mission's seed");
   run->add_option("--perception", options->perception, "overrides the mission's: lidar or oracle");

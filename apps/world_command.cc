@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "apps/data_paths.h"
 #include "src/validation/ground_truth.h"
 #include "src/world/world_loader.h"
 
@@ -102,7 +103,7 @@ int RunWorld(const std::string& file) {
 void AddWorldCommand(CLI::App& app, int& exit_code) {
   auto file = std::make_shared<std::string>();
   CLI::App* world = app.add_subcommand("world", "Load a world file and print a summary of it");
-  world->add_option("file", *file, "the world file (YAML, see worlds/README.md)")->required();
+  world->add_option("file", *file, "the world file (YAML, schema: " + SchemaPath() + ")")->required();
   world->callback([file, &exit_code] { exit_code = RunWorld(*file); });
 }
 
