@@ -39,3 +39,8 @@ target_link_libraries(mission_benchmark PRIVATE hoverguard_mission_io benchmark:
 target_compile_definitions(mission_benchmark PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
 add_test(NAME mission_benchmark_runs
          COMMAND mission_benchmark --benchmark_min_time=0.001 --benchmark_filter=Oracle)
+
+#   ./build/tests/benchmarks/ac_avoid_benchmark              (ArduPilot simple avoidance: tick, full-scan Deliver)
+add_executable(ac_avoid_benchmark ac_avoid_benchmark.cc)
+target_link_libraries(ac_avoid_benchmark PRIVATE hoverguard_control benchmark::benchmark)
+add_test(NAME ac_avoid_benchmark_runs COMMAND ac_avoid_benchmark --benchmark_min_time=0.001)
