@@ -16,6 +16,7 @@ add_library(hoverguard_control
   braking_envelope.cc
   pilot.cc
   avoidance_law.cc
+  small_qp.cc cbf_law.cc cbf_composite_law.cc
 )
 target_include_directories(hoverguard_control PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_control PUBLIC Eigen3::Eigen)

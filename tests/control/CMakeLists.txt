@@ -4,3 +4,6 @@ foreach(name parameter_checks chi_function chi_properties sigma_filter reference
              reference_bound law_scenes)
   hoverguard_add_test(${name}_test ${name}_test.cc hoverguard_control)
 endforeach()
+foreach(name small_qp cbf_law cbf_composite_law)
+  hoverguard_add_test(${name}_test ${name}_test.cc hoverguard_control)
+endforeach()
