@@ -1,0 +1,2 @@
+#include "control/cbf_composite_law.h"
+#include <gtest/gtest.h>
