@@ -45,7 +45,6 @@ CbfCompositeLaw::CbfCompositeLaw(const LawPlatform& platform, const CbfComposite
 std::unique_ptr<AvoidanceLawState> CbfCompositeLaw::Initial(const LawVehicleState& vehicle) const {
   auto state = std::make_unique<CbfCompositeLawState>();
   state->stick.v = vehicle.xdot_I;
-  state->v_r = vehicle.xdot_I;
   state->planes_time = vehicle.t;
   return state;
 }
@@ -115,37 +114,52 @@ CompositeCbfTerms CbfCompositeLaw::Filter(const std::vector<Plane>& planes,
   return out;
 }
 
-LawOutput CbfCompositeLaw::Evaluate(const AvoidanceLawState& state_base,
-                                    const Eigen::Vector3d& /*stick_I*/,
-                                    const LawVehicleState& vehicle) const {
-  const auto& state = static_cast<const CbfCompositeLawState&>(state_base);
+CompositeCbfTerms CbfCompositeLaw::Current(const CbfCompositeLawState& state,
+                                           const LawVehicleState& vehicle, int* planes_used) const {
   static const std::vector<Plane> kNone;
   const bool fresh = vehicle.t - state.planes_time <= params_.obs_to;
   const std::vector<Plane>& planes = fresh ? state.planes : kNone;
-  // The stick reaches the law through the prefilter (its state advances in Step).
-  const Eigen::Vector3d a_nom = state.stick.a + params_.k_v * (state.stick.v - state.v_r);
-  const CompositeCbfTerms terms = Filter(planes, vehicle.p_I, state.v_r, a_nom);
+  *planes_used = static_cast<int>(planes.size());
+  const Eigen::Vector3d v_r = state.stick.v + state.e;
+  const Eigen::Vector3d a_nom = state.stick.a - params_.k_v * state.e;
+  return Filter(planes, vehicle.p_I, v_r, a_nom);
+}
+
+LawOutput CbfCompositeLaw::Evaluate(const AvoidanceLawState& state_base,
+                                    const Eigen::Vector3d& /*stick_I*/,
+                                    const LawVehicleState& vehicle) const {
+  // The stick reaches the law through the prefilter, whose state advances in Step.
+  const auto& state = static_cast<const CbfCompositeLawState&>(state_base);
   LawOutput out;
-  out.reference.xdot = state.v_r;
-  out.reference.xddot = state.a_f;
-  out.reference.x3 = (terms.a - state.a_f) / tau_;
-  out.limited_I = state.v_r;
-  out.correction_I = state.v_r - state.stick.v;
+  const CompositeCbfTerms terms = Current(state, vehicle, &out.planes);
+  const Eigen::Vector3d D = terms.a - (state.stick.a - params_.k_v * state.e);
+  const Eigen::Vector3d e_dot = -params_.k_v * state.e + state.D_f;
+  out.reference.xdot = state.stick.v + state.e;
+  out.reference.xddot = state.stick.a + e_dot;
+  out.reference.x3 = state.stick.jerk - params_.k_v * e_dot + (D - state.D_f) / tau_;
+  out.limited_I = out.reference.xdot;
+  out.correction_I = state.e;
   out.sigma_max = std::max(terms.eta, 0.0) * terms.Lg_h.norm();
   out.sigma_max_plane = out.sigma_max > 0.0 ? terms.heaviest_plane : -1;
-  out.planes = static_cast<int>(planes.size());
-  out.intervening = out.correction_I.norm() > 0.05;
+  out.intervening = state.e.norm() > 0.05;
   return out;
 }
 
 void CbfCompositeLaw::Step(AvoidanceLawState& state_base, const Eigen::Vector3d& stick_I,
-                           const LawVehicleState&, const LawOutput& output, double dt) const {
+                           const LawVehicleState& vehicle, const LawOutput&, double dt) const {
   auto& state = static_cast<CbfCompositeLawState&>(state_base);
-  // The filter output a Evaluate chose, held over dt: a = a_f + tau x_r^(3).
-  const Eigen::Vector3d a = output.reference.xddot + tau_ * output.reference.x3;
-  const double decay = std::exp(-dt / tau_);
-  state.v_r += a * dt + (state.a_f - a) * tau_ * (1.0 - decay);
-  state.a_f = a + (state.a_f - a) * decay;
+  int planes_used = 0;
+  const CompositeCbfTerms terms = Current(state, vehicle, &planes_used);
+  const Eigen::Vector3d D = terms.a - (state.stick.a - params_.k_v * state.e);
+  // Exact solution over dt of D_f_dot = (D - D_f) / tau, e_dot = -k e + D_f, D held:
+  //   D_f(t) = D + (D_f0 - D) E_l,  e(t) = e0 E_k + D (1 - E_k) / k + (D_f0 - D) (E_l - E_k) / (k - l),
+  // E_k = exp(-k t), E_l = exp(-l t), l = 1 / tau ((E_l - E_k) / (k - l) -> t E_k when k = l).
+  const double k = params_.k_v, l = 1.0 / tau_;
+  const double E_k = std::exp(-k * dt), E_l = std::exp(-l * dt);
+  const double cross = std::abs(k - l) > 1e-9 * l ? (E_l - E_k) / (k - l) : dt * E_k;
+  const Eigen::Vector3d D_f0 = state.D_f;
+  state.e = state.e * E_k + D * (1.0 - E_k) / k + (D_f0 - D) * cross;
+  state.D_f = D + (D_f0 - D) * E_l;
   state.stick = prefilter_.Step(state.stick, stick_I, dt);
 }
 

@@ -21,24 +21,28 @@
 // and the closed-form QP solution (the source's: Molnar & Ames' single-constraint QP)
 //   eta = -(L_f h + L_g h^T a_nom + alpha h) / |L_g h|^2  (0 when |L_g h|^2 <= 1e-5),
 //   a = clamp(a_nom + max(eta, 0) L_g h)   per axis, |a_x|, |a_y| <= clamp_xy, |a_z| <= clamp_z,
-// (no planes: a = a_nom, unclamped, as the source passes its input through), then the source's
-// output low-pass (gain lp_gain_out per tick at ctrl_freq) as its continuous equivalent, the
-// first-order lag a_f_dot = (a - a_f) / tau, tau = -1 / (ctrl_freq ln(1 - lp_gain_out)) (10.9 ms).
+// (no planes: a = a_nom, unclamped, as the source passes its input through).
 // The obstacle timeout (obs_to) clears planes not refreshed for obs_to seconds.
 //
 // The nominal acceleration (hoverguard's choice; the source takes an acceleration command):
-// a_nom = x_ddot_xi + k_v (x_dot_xi - v_r), x_xi the pilot's stick through the joystick prefilter
-// (control/reference_filter.h, platform.prefilter; it replaces the source's input low-pass
-// lp_gain_in), v_r the law's own reference velocity: with no obstacle v_r = x_dot_xi exactly.
+// the pilot's stick through the joystick prefilter (control/reference_filter.h,
+// platform.prefilter; it replaces the source's input low-pass lp_gain_in) gives x_xi, and
+//   v_r = x_dot_xi + e,   a_nom = x_ddot_xi - k_v e,
+// e the law's velocity correction, pulled back to 0 at rate k_v. The filter's acceleration
+// correction D = a - a_nom passes through the source's output low-pass (gain lp_gain_out per tick
+// at ctrl_freq) in its continuous form, D_f_dot = (D - D_f) / tau, tau = -1 / (ctrl_freq
+// ln(1 - lp_gain_out)) = 10.9 ms, and drives e_dot = -k_v e + D_f. The source low-passes its
+// whole output; here the prefilter already smooths the nominal part, so only the correction is
+// low-passed: with no obstacle (D = 0) the reference is the prefiltered stick exactly.
 // The barrier's state is (vehicle position, v_r): v_r is what the law integrates and controller
 // (8) tracks (the source reads odometry velocity, its acceleration going to the vehicle directly).
 //
-// Output (the law's own integration): x_dot_r = v_r, x_ddot_r = a_f, x_r^(3) = (a - a_f) / tau,
-// with v_r and a_f advanced exactly over dt for a held a: bounded (|a_f| within the clamp,
-// |x_r^(3)| <= 2 sqrt(2 clamp_xy^2 + clamp_z^2) / tau) and consistent.
-// Diagnostics: limited_I = v_r, correction_I = v_r - x_dot_xi, sigma_max = max(eta, 0) |L_g h|
-// [m/s^2, the acceleration correction], sigma_max_plane = the plane of the largest weight w_i,
-// intervening = |correction_I| > 0.05 m/s.
+// Output (the law's own integration, exact over dt for a held D):
+//   x_dot_r = x_dot_xi + e,  x_ddot_r = x_ddot_xi + e_dot,  x_r^(3) = x_xi^(3) - k_v e_dot + D_dot_f,
+// bounded (|D_f| within the clamp plus |a_nom|) and consistent.
+// Diagnostics: limited_I = v_r, correction_I = e, sigma_max = max(eta, 0) |L_g h| [m/s^2, the
+// acceleration correction before the clamp], sigma_max_plane = the plane of the largest weight w_i,
+// intervening = |e| > 0.05 m/s.
 
 #include <memory>
 #include <string>
@@ -73,8 +77,8 @@ struct CbfCompositeLawState : AvoidanceLawState {
   std::vector<Plane> planes;  // the last update's planes (world frame)
   double planes_time = 0.0;   // [s] when they were delivered (vehicle clock)
   ReferenceFilterState stick;  // the prefiltered stick x_xi
-  Eigen::Vector3d v_r = Eigen::Vector3d::Zero();  // [m/s] reference velocity
-  Eigen::Vector3d a_f = Eigen::Vector3d::Zero();  // [m/s^2] low-passed filter output
+  Eigen::Vector3d e = Eigen::Vector3d::Zero();    // [m/s] velocity correction: v_r = x_dot_xi + e
+  Eigen::Vector3d D_f = Eigen::Vector3d::Zero();  // [m/s^2] low-passed acceleration correction
   std::unique_ptr<AvoidanceLawState> Clone() const override {
     return std::make_unique<CbfCompositeLawState>(*this);
   }
@@ -112,6 +116,10 @@ class CbfCompositeLaw : public AvoidanceLaw {
   const CbfCompositeLawParams& params() const { return params_; }
 
  private:
+  // The filter at this tick for the state's v_r and a_nom (planes past obs_to dropped).
+  CompositeCbfTerms Current(const CbfCompositeLawState& state, const LawVehicleState& vehicle,
+                            int* planes_used) const;
+
   LawPlatform platform_;
   CbfCompositeLawParams params_;
   ReferenceFilter prefilter_;
