@@ -24,8 +24,11 @@
 // Output: u* is the input of the joystick prefilter (ReferenceFilter with platform.prefilter,
 // control/reference_filter.h), whose state (v, v_dot, v_ddot) is the reference
 // (x_dot_r, x_ddot_r, x_r^(3)) controller (8) tracks: bounded and consistent derivatives, at the
-// cost of the prefilter's lag (mean delay 3 / bandwidth = 0.3 s at 10 rad/s) behind u*. The
-// margin in d_s's default covers that lag's overshoot (measured in tests/control/cbf_law_test.cc).
+// cost of the prefilter's lag (mean delay 3 / bandwidth = 0.3 s at 10 rad/s) behind u*; at
+// alpha = 1/s that lag costs no clearance (tests/control/cbf_law_test.cc: the kinematic flights
+// stop at d_s to 1 mm). d_s's default margin (0.5 m beyond the vehicle radius) is for what those
+// flights do not have: the real loop's tracking error and plane-fit error from a noisy lidar
+// (a stale tangent plane of a convex obstacle stays a supporting plane: conservative).
 // Diagnostics: limited_I = u*, correction_I = reference - the prefiltered stick alone,
 // sigma_max = the largest plane multiplier lambda_i [m/s], intervening = |u* - stick| > 0.05 m/s.
 

@@ -39,3 +39,8 @@ target_link_libraries(mission_benchmark PRIVATE hoverguard_mission_io benchmark:
 target_compile_definitions(mission_benchmark PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
 add_test(NAME mission_benchmark_runs
          COMMAND mission_benchmark --benchmark_min_time=0.001 --benchmark_filter=Oracle)
+
+#   ./build/tests/benchmarks/cbf_benchmark                   (cbf, cbf_composite: tick with 50 planes, QP, Deliver)
+add_executable(cbf_benchmark cbf_benchmark.cc)
+target_link_libraries(cbf_benchmark PRIVATE hoverguard_control benchmark::benchmark)
+add_test(NAME cbf_benchmark_runs COMMAND cbf_benchmark --benchmark_min_time=0.001)
