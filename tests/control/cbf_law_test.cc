@@ -114,12 +114,12 @@ TEST(CbfLaw, TwoPlanesNeedTheQpNotTheSumOfCorrections) {
     EXPECT_NEAR(c.n2.dot(s.u), -alpha * h, 1e-12);
     EXPECT_NEAR(s.u.z(), 0.0, 1e-12);
     if (k == 0) {
-      // Hand values: sum = (0.317, -0.183), u* = (1, 0.577): 0.75 m/s more intrusive.
+      // Hand values: sum = (0.317, -0.183), u* = (1, 0.577): 0.89 m/s more intrusive.
       EXPECT_GE(std::min(n1.dot(sum), c.n2.dot(sum)), -alpha * h - 1e-12);
       EXPECT_NEAR((s.u - Eigen::Vector3d(1.0, 1.0 / std::sqrt(3.0), 0.0)).norm(), 0.0, 1e-12);
-      EXPECT_GT((sum - c.stick).norm() - (s.u - c.stick).norm(), 0.7);
+      EXPECT_NEAR((sum - c.stick).norm() - (s.u - c.stick).norm(), 0.888, 1e-3);
     } else {
-      EXPECT_LT(c.n2.dot(sum), -alpha * h - 0.2);  // 0.21 m/s beyond the barrier
+      EXPECT_NEAR(c.n2.dot(sum), -alpha * h - 0.232, 1e-3);  // 0.23 m/s beyond the barrier
     }
   }
 }
