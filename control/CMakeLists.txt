@@ -22,6 +22,7 @@ add_library(hoverguard_control
   pilot.cc
   avoidance_law.cc
   ac_avoid_math.cc ac_avoid_boundary.cc ac_avoid_velocity.cc ac_avoid_law.cc
+  small_qp.cc cbf_law.cc cbf_composite_law.cc
 )
 target_include_directories(hoverguard_control PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_control PUBLIC hoverguard_parameter_checks Eigen3::Eigen)

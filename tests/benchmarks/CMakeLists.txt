@@ -44,3 +44,7 @@ add_test(NAME mission_benchmark_runs
 add_executable(ac_avoid_benchmark ac_avoid_benchmark.cc)
 target_link_libraries(ac_avoid_benchmark PRIVATE hoverguard_control benchmark::benchmark)
 add_test(NAME ac_avoid_benchmark_runs COMMAND ac_avoid_benchmark --benchmark_min_time=0.001)
+#   ./build/tests/benchmarks/cbf_benchmark                   (cbf, cbf_composite: tick with 50 planes, QP, Deliver)
+add_executable(cbf_benchmark cbf_benchmark.cc)
+target_link_libraries(cbf_benchmark PRIVATE hoverguard_control benchmark::benchmark)
+add_test(NAME cbf_benchmark_runs COMMAND cbf_benchmark --benchmark_min_time=0.001)
