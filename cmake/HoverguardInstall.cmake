@@ -15,7 +15,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 set(hoverguard_shared_members
-  hoverguard_control hoverguard_world hoverguard_sensing hoverguard_validation hoverguard_vehicle
+  hoverguard_parameter_checks hoverguard_control hoverguard_world hoverguard_sensing hoverguard_validation hoverguard_vehicle
   hoverguard_output hoverguard_paper hoverguard_mission hoverguard_mission_io
   hoverguard_batch_support hoverguard_batch)
 foreach(member IN LISTS hoverguard_shared_members)
@@ -49,17 +49,19 @@ set_target_properties(hoverguard_sensing_component PROPERTIES EXPORT_NAME sensin
 add_library(hoverguard_sim_component INTERFACE)
 target_link_libraries(hoverguard_sim_component INTERFACE hoverguard_shared)
 set_target_properties(hoverguard_sim_component PROPERTIES EXPORT_NAME sim)
-set_target_properties(hoverguard_control PROPERTIES
-  EXPORT_NAME control
-  INTERFACE_INCLUDE_DIRECTORIES
+foreach(target hoverguard_parameter_checks hoverguard_control)
+  set_target_properties(${target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES
     "$<BUILD_INTERFACE:${HOVERGUARD_ROOT}>;$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hoverguard>")
+endforeach()
+set_target_properties(hoverguard_control PROPERTIES EXPORT_NAME control)
+set_target_properties(hoverguard_parameter_checks PROPERTIES EXPORT_NAME parameter_checks)
 set_target_properties(hoverguard PROPERTIES EXPORT_NAME hoverguard)
 
 # Data the executable finds relative to itself (apps/data_paths.h): <prefix>/share/hoverguard.
 set(HOVERGUARD_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/hoverguard)
 set(HOVERGUARD_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hoverguard)
 
-install(TARGETS hoverguard_control EXPORT hoverguard-control-targets
+install(TARGETS hoverguard_parameter_checks hoverguard_control EXPORT hoverguard-control-targets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS hoverguard_shared hoverguard_sensing_component hoverguard_sim_component
   EXPORT hoverguard-sim-targets
