@@ -16,6 +16,7 @@ add_library(hoverguard_control
   braking_envelope.cc
   pilot.cc
   avoidance_law.cc
+  px4_params.cc px4_obstacle_map.cc px4_collision_prevention.cc px4_collision_prevention_velocity.cc px4_stick_acceleration.cc px4_cp_law.cc px4_cp_velocity_law.cc
 )
 target_include_directories(hoverguard_control PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_control PUBLIC Eigen3::Eigen)

@@ -4,3 +4,6 @@ foreach(name parameter_checks chi_function chi_properties sigma_filter reference
              reference_bound law_scenes)
   hoverguard_add_test(${name}_test ${name}_test.cc hoverguard_control)
 endforeach()
+hoverguard_add_test(px4_formulas_test px4_formulas_test.cc hoverguard_control)
+hoverguard_add_test(px4_cp_test px4_cp_test.cc hoverguard_control)
+hoverguard_add_test(px4_cp_velocity_test px4_cp_velocity_test.cc hoverguard_control)
