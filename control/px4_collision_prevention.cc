@@ -38,11 +38,12 @@ Px4CpResult Px4ModifyAccelerationSetpoint(const Px4Params& params, const Px4Obst
   if (r.guided_bin != r.stick_bin) dir = Px4BinDirection(r.guided_bin, yaw);
 
   // 2. Braking (_getVelocityCompensationAcceleration).
+  const double cos_yaw = std::cos(yaw), sin_yaw = std::sin(yaw);
   double c = std::numeric_limits<double>::infinity();
   for (int i = 0; i < kPx4BinCount; ++i) {
     const double d = view.distance[i];
     if (!(d > map.min_distance) || d == Px4ObstacleMap::kEmpty) continue;
-    const Eigen::Vector2d n = Px4BinDirection(i, yaw);
+    const Eigen::Vector2d n = Px4BinDirection(i, cos_yaw, sin_yaw);
     const double vp = std::max(0.0, velocity_sp.dot(n));
     double delay_distance = vp * params.cp_delay;
     if (d < map.max_range[i]) delay_distance += vp * (t - map.timestamp[i]);
@@ -66,7 +67,7 @@ Px4CpResult Px4ModifyAccelerationSetpoint(const Px4Params& params, const Px4Obst
   r.feasible = view.distance[k] != Px4ObstacleMap::kEmpty || (params.cp_go_no_data && !map.fov[k]);
   Eigen::Vector2d stick_term = Eigen::Vector2d::Zero();
   if (r.feasible) {
-    const Eigen::Vector2d n_c = Px4BinDirection(view.closest_bin, yaw);
+    const Eigen::Vector2d n_c = Px4BinDirection(view.closest_bin, cos_yaw, sin_yaw);
     if (n_c.dot(dir) > 0.0) {
       const Eigen::Vector2d normal = n_c * dir.dot(n_c);
       const Eigen::Vector2d tangential = dir - normal;

@@ -27,12 +27,13 @@ Px4CpVelocityResult Px4ConstrainVelocitySetpoint(const Px4Params& params, const 
   r.guided_bin = Px4GuidedIndex(view, r.stick_bin, params.cp_dist, params.cp_guide_ang);
   if (r.guided_bin != r.stick_bin) dir = Px4BinDirection(r.guided_bin, yaw);
 
+  const double cos_yaw = std::cos(yaw), sin_yaw = std::sin(yaw);
   double vel_max = length;
   int fov_bins = 0;
   for (int i = 0; i < kPx4BinCount; ++i) {
     const double d = view.distance[i];
     if (d != Px4ObstacleMap::kEmpty) ++fov_bins;
-    const Eigen::Vector2d n = Px4BinDirection(i, yaw);
+    const Eigen::Vector2d n = Px4BinDirection(i, cos_yaw, sin_yaw);
     if (d > map.min_distance && d != Px4ObstacleMap::kEmpty) {
       const double projection = n.dot(dir);
       if (!(projection > 0.0)) continue;

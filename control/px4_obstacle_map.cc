@@ -28,8 +28,20 @@ double Px4Yaw(const Eigen::Quaterniond& q_IB) {
 }
 
 Eigen::Vector2d Px4BinDirection(int bin, double yaw) {
-  const double a = yaw + bin * kPx4BinSizeDeg / kDegPerRad;
-  return {std::cos(a), std::sin(a)};
+  return Px4BinDirection(bin, std::cos(yaw), std::sin(yaw));
+}
+
+Eigen::Vector2d Px4BinDirection(int bin, double cos_yaw, double sin_yaw) {
+  static const std::array<Eigen::Vector2d, kPx4BinCount> body = [] {
+    std::array<Eigen::Vector2d, kPx4BinCount> u;
+    for (int i = 0; i < kPx4BinCount; ++i) {
+      const double a = i * kPx4BinSizeDeg / kDegPerRad;
+      u[i] = Eigen::Vector2d(std::cos(a), std::sin(a));
+    }
+    return u;
+  }();
+  const Eigen::Vector2d& u = body[Px4WrapBin(bin)];
+  return {cos_yaw * u.x() - sin_yaw * u.y(), sin_yaw * u.x() + cos_yaw * u.y()};
 }
 
 int Px4BinAtDirection(const Eigen::Vector2d& direction, double yaw) {
@@ -48,9 +60,10 @@ void AddPx4Returns(const RangeReturns& returns, double time, double yaw, double 
   const float band = static_cast<float>(band_half_height);
   for (const Eigen::Vector3f& p : returns.points_L) {
     if (std::abs(p.z()) > band) continue;
-    const double horizontal = std::hypot(double(p.x()), double(p.y()));
+    const double x = p.x(), y = p.y();
+    const double horizontal = std::sqrt(x * x + y * y);
     if (horizontal <= 0.0) continue;  // straight up or down: no azimuth
-    const int bin = BinAtAngle((std::atan2(double(p.y()), double(p.x())) - yaw) * kDegPerRad);
+    const int bin = BinAtAngle((std::atan2(y, x) - yaw) * kDegPerRad);
     nearest[bin] = std::min(nearest[bin], horizontal);
   }
   for (int i = 0; i < kPx4BinCount; ++i) {

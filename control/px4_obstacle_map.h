@@ -69,8 +69,10 @@ Px4MapView ViewPx4Map(const Px4ObstacleMap& map, double t);
 
 // The vehicle's yaw [rad] (NED, clockwise from north seen from above).
 double Px4Yaw(const Eigen::Quaterniond& q_IB);
-// Bin i's direction in the world (north, east) for the vehicle at `yaw`.
+// Bin i's direction in the world (north, east) for the vehicle at `yaw`; the second form takes
+// cos(yaw), sin(yaw) and a table of the bins' body directions (no trigonometry per bin).
 Eigen::Vector2d Px4BinDirection(int bin, double yaw);
+Eigen::Vector2d Px4BinDirection(int bin, double cos_yaw, double sin_yaw);
 // ObstacleMath::wrap_bin.
 int Px4WrapBin(int bin);
 // The bin a world direction falls in: rounded (ObstacleMath::get_bin_at_angle, used for returns

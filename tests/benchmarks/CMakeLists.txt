@@ -39,3 +39,8 @@ target_link_libraries(mission_benchmark PRIVATE hoverguard_mission_io benchmark:
 target_compile_definitions(mission_benchmark PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
 add_test(NAME mission_benchmark_runs
          COMMAND mission_benchmark --benchmark_min_time=0.001 --benchmark_filter=Oracle)
+
+#   ./build/tests/benchmarks/px4_cp_benchmark                (px4_cp, px4_cp_velocity: a control tick, Deliver of a full scan)
+add_executable(px4_cp_benchmark px4_cp_benchmark.cc)
+target_link_libraries(px4_cp_benchmark PRIVATE hoverguard_control benchmark::benchmark)
+add_test(NAME px4_cp_benchmark_runs COMMAND px4_cp_benchmark --benchmark_min_time=0.001)
