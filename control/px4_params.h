@@ -3,9 +3,8 @@
 // control/px4_cp_velocity_law.h) read, with PX4's defaults (collisionprevention_params.c and the
 // multicopter position-control parameters of PX4-Autopilot main). Mission keys are the PX4 names
 // in lower case (avoidance.px4_cp.cp_dist, ...). One exception: CP_DIST is -1 (off) upstream;
-// a law that is off is no law, so it defaults to 2 m here (the distance PX4's documentation uses
-// in its examples is a few metres; 2 m is AC_Avoid's AVOID_MARGIN default, so both stacks keep the
-// same distance unless a mission says otherwise).
+// a law that is off is no law, so it defaults to 2 m here, ArduPilot's AVOID_MARGIN default, so
+// that both stacks keep the same distance unless a mission says otherwise.
 
 #include <string>
 
