@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <stdexcept>
+
+#include "control/parameter_checks.h"
 
 namespace hoverguard {
 
@@ -55,14 +58,20 @@ int Px4SetpointIndex(const Eigen::Vector2d& direction, double yaw) {
 
 void AddPx4Returns(const RangeReturns& returns, double time, double yaw, double band_half_height,
                    Px4ObstacleMap* map) {
+  if (!(returns.min_range >= 0.0) || !(returns.max_range > returns.min_range) ||
+      !std::isfinite(returns.max_range)) {
+    throw std::invalid_argument("returns: min_range = " + FormatValue(returns.min_range) +
+                                ", max_range = " + FormatValue(returns.max_range) +
+                                ": need 0 <= min_range < max_range < inf");
+  }
   std::array<double, kPx4BinCount> nearest;
   nearest.fill(returns.max_range);  // a bin without a return in the band is free to max range
   const float band = static_cast<float>(band_half_height);
   for (const Eigen::Vector3f& p : returns.points_L) {
-    if (std::abs(p.z()) > band) continue;
+    if (!(std::abs(p.z()) <= band)) continue;  // outside the band (or NaN)
     const double x = p.x(), y = p.y();
     const double horizontal = std::sqrt(x * x + y * y);
-    if (horizontal <= 0.0) continue;  // straight up or down: no azimuth
+    if (!(horizontal > 0.0) || !std::isfinite(horizontal)) continue;  // no azimuth, or not finite
     const int bin = BinAtAngle((std::atan2(y, x) - yaw) * kDegPerRad);
     nearest[bin] = std::min(nearest[bin], horizontal);
   }

@@ -54,6 +54,8 @@ struct Px4ObstacleMap {
 };
 
 // Enters one scan taken at `time` (returns.valid must be true) with the vehicle at `yaw` [rad].
+// Non-finite points are skipped; ranges that are not 0 <= min_range < max_range < inf throw
+// std::invalid_argument naming both.
 void AddPx4Returns(const RangeReturns& returns, double time, double yaw, double band_half_height,
                    Px4ObstacleMap* map);
 

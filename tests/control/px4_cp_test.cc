@@ -103,6 +103,40 @@ TEST(Px4CpLaw, EvaluateKeepsTheStateAndCloneCopiesIt) {
   EXPECT_GT(a.reference.xdot.z(), 0.0);  // the vertical stick through the prefilter
 }
 
+TEST(Px4CpLaw, YawDoesNotChangeWhatTheLawDoesInTheWorld) {
+  // Bins are body-relative (the yaw at delivery) and read with the yaw at the tick: a vehicle
+  // yawed 90 deg or 200 deg gets the same world reference as one facing north, when the yaw holds.
+  const auto law = Law();
+  auto run = [&](double yaw) {
+    LawVehicleState vehicle;
+    vehicle.p_I = {6.0, 0.0, -2.0};
+    vehicle.q_IB = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    auto state = law->Initial(vehicle);
+    PerceivedObstacles o;
+    o.returns = law_scenes::InsideCorner().Scan(vehicle.p_I, 0.5, 40.0);
+    law->Deliver(*state, o, vehicle);
+    dynamic_cast<Px4CpLawState&>(*state).xy.velocity = {3.0, 1.5};  // flying at the walls
+    const Eigen::Vector3d stick(8.0, 4.0, 0.0);
+    LawOutput out;
+    for (int k = 0; k < 50; ++k) {  // 0.1 s, braking toward the wall 4 m ahead
+      vehicle.t = k * 2e-3;
+      out = law->Evaluate(*state, stick, vehicle);
+      law->Step(*state, stick, vehicle, out, 2e-3);
+    }
+    return out;
+  };
+  const LawOutput north = run(0.0);
+  EXPECT_TRUE(north.intervening);
+  ASSERT_GE(north.sigma_max_plane, 0);
+  for (double yaw : {M_PI / 2.0, 200.0 * M_PI / 180.0}) {
+    const LawOutput yawed = run(yaw);
+    EXPECT_NEAR((yawed.reference.xdot - north.reference.xdot).norm(), 0.0, 1e-9) << yaw;
+    EXPECT_EQ(yawed.sigma_max_plane, Px4WrapBin(north.sigma_max_plane -
+                                                static_cast<int>(std::lround(yaw * 180.0 / M_PI / 5.0))))
+        << yaw;
+  }
+}
+
 TEST(Px4CpLaw, ReferenceDerivativesAreConsistentAndJerkLimited) {
   const Flight f = FlyScene(law_scenes::WallHeadOn(), {10.0, 0.0, 0.0}, 6.0);
   const double dt = 2e-3;

@@ -118,6 +118,21 @@ TEST(Px4ObstacleMap, TheBandKeepsReturnsNearTheSensorsHeightAndProjectsThem) {
   EXPECT_NEAR(map.distance[54], 3.0, 1e-6);
   EXPECT_DOUBLE_EQ(map.distance[10], 30.0);
   EXPECT_DOUBLE_EQ(map.distance[12], 30.0);
+  // Non-finite points are skipped.
+  r.points_L.push_back({std::nanf(""), 1.0f, 0.0f});
+  r.points_L.push_back({1.0f, 0.0f, std::nanf("")});
+  AddPx4Returns(r, 2.0, 0.0, 1.0, &map);
+  EXPECT_NEAR(map.distance[0], 7.0, 1e-6);
+  // Ranges that make no sensor are refused.
+  RangeReturns bad = r;
+  bad.max_range = 0.4;
+  try {
+    AddPx4Returns(bad, 2.0, 0.0, 1.0, &map);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "returns: min_range = 0.5, max_range = 0.4: need 0 <= min_range < max_range < inf");
+  }
   // A wider band takes the point above too.
   AddPx4Returns(r, 2.1, 0.0, 2.0, &map);
   EXPECT_NEAR(map.distance[0], 5.0, 1e-6);
