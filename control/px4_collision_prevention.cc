@@ -52,7 +52,9 @@ Px4CpResult Px4ModifyAccelerationSetpoint(const Px4Params& params, const Px4Obst
         stop_distance >= 0.0
             ? params.mpc_xy_vel_p_acc *
                   std::min(Px4MaxSpeedFromDistance(params.mpc_jerk_max, params.mpc_acc_hor,
-                                                   stop_distance) - vp, 0.0)
+                                                   stop_distance) -
+                               vp,
+                           0.0)
             : -params.mpc_xy_vel_p_acc * vp;
     if (ci < c) {
       c = ci;
@@ -76,7 +78,8 @@ Px4CpResult Px4ModifyAccelerationSetpoint(const Px4Params& params, const Px4Obst
                              ? view.distance[Px4BinAtDirection(tangential, yaw)]
                              : 0.0;
       stick_term = (tangential * Px4StickScale(params, keep, d_t) +
-                    normal * Px4StickScale(params, keep, view.closest_distance)) * length;
+                    normal * Px4StickScale(params, keep, view.closest_distance)) *
+                   length;
     } else {
       stick_term = dir * length;
     }

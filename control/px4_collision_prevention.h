@@ -6,8 +6,8 @@
 //   - no data (_updateObstacleData): a = 0;
 //   - stick released (|a| <= 0.001 m/s^2): a unchanged (PX4 acts only on a deflected stick);
 //   - else, with keep = max(sensor min range, CP_DIST):
-//     1. guidance (_transformSetpoint, _adaptSetpointDirection): the stick's bin k = floor(angle/5),
-//        turned toward the best bin within CP_GUIDE_ANG (magnitude kept);
+//     1. guidance (_transformSetpoint, _adaptSetpointDirection): the stick's bin
+//        k = floor(angle/5), turned toward the best bin within CP_GUIDE_ANG (magnitude kept);
 //     2. braking (_getVelocityCompensationAcceleration): for every bin with data beyond the min
 //        range (free bins at max range included): vp = max(0, v.n_b),
 //        s = d - keep - vp (CP_DELAY + age) (age only below max range),
@@ -33,11 +33,11 @@ struct Px4CpResult {
   Eigen::Vector2d acceleration = Eigen::Vector2d::Zero();  // [m/s^2] the constrained setpoint
   bool data_present = false;
   bool stick_deflected = false;
-  bool feasible = false;          // the stick term was kept
-  int stick_bin = -1;             // k, the stick's own bin
-  int guided_bin = -1;            // after guidance
-  double constraint = 0.0;        // [m/s^2] c (<= 0)
-  int constraint_bin = -1;        // its bin, -1 when none
+  bool feasible = false;    // the stick term was kept
+  int stick_bin = -1;       // k, the stick's own bin
+  int guided_bin = -1;      // after guidance
+  double constraint = 0.0;  // [m/s^2] c (<= 0)
+  int constraint_bin = -1;  // its bin, -1 when none
   Eigen::Vector2d constraint_dir = Eigen::Vector2d::Zero();
 };
 

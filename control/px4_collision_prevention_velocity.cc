@@ -43,9 +43,10 @@ Px4CpVelocityResult Px4ConstrainVelocitySetpoint(const Px4Params& params, const 
       const double s = std::max(0.0, d - keep - delay_distance);
       double vel_max_bin = vel_max;
       if (projection > 0.01) {
-        vel_max_bin = std::min(params.mpc_xy_p * s,
-                               Px4MaxSpeedFromDistance(params.mpc_jerk_max, params.mpc_acc_hor, s)) /
-                      projection;
+        vel_max_bin =
+            std::min(params.mpc_xy_p * s,
+                     Px4MaxSpeedFromDistance(params.mpc_jerk_max, params.mpc_acc_hor, s)) /
+            projection;
       }
       if (vel_max_bin >= 0.0 && vel_max_bin < vel_max) {
         vel_max = vel_max_bin;

@@ -22,10 +22,10 @@ namespace hoverguard {
 
 struct Px4CpVelocityResult {
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // [m/s] the constrained setpoint
-  bool data_present = false;  // fresh scan
+  bool data_present = false;                           // fresh scan
   int stick_bin = -1, guided_bin = -1;
-  double speed_limit = 0.0;   // [m/s] min over bins (|w| when no bin limits)
-  int limiting_bin = -1;      // the bin giving it, -1 when none
+  double speed_limit = 0.0;  // [m/s] min over bins (|w| when no bin limits)
+  int limiting_bin = -1;     // the bin giving it, -1 when none
 };
 
 Px4CpVelocityResult Px4ConstrainVelocitySetpoint(const Px4Params& params, const Px4ObstacleMap& map,

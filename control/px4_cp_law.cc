@@ -97,7 +97,8 @@ void Px4CpLaw::Step(AvoidanceLawState& state, const Eigen::Vector3d& stick_I,
   s = Compute(s, stick_I, vehicle, dt).next;
 }
 
-std::unique_ptr<AvoidanceLaw> MakePx4CpLaw(const LawPlatform& platform, const LawParameters& params) {
+std::unique_ptr<AvoidanceLaw> MakePx4CpLaw(const LawPlatform& platform,
+                                           const LawParameters& params) {
   Px4Params p;
   p.cp_dist = params.Number("cp_dist", p.cp_dist);
   p.cp_delay = params.Number("cp_delay", p.cp_delay);

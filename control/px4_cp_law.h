@@ -76,6 +76,7 @@ class Px4CpLaw : public AvoidanceLaw {
 };
 
 // Reads every key above through `params` (defaults: Px4Params), validates, refuses unknown keys.
-std::unique_ptr<AvoidanceLaw> MakePx4CpLaw(const LawPlatform& platform, const LawParameters& params);
+std::unique_ptr<AvoidanceLaw> MakePx4CpLaw(const LawPlatform& platform,
+                                           const LawParameters& params);
 
 }  // namespace hoverguard

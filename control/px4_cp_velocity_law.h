@@ -10,9 +10,9 @@
 // that smoothing, the same for every law that outputs a velocity setpoint).
 // No data for 5 s: Hold, latched (as in control/px4_cp_law.h): the setpoint is 0.
 // Diagnostics: limited_I is the constrained setpoint; correction_I the reference minus the
-// prefiltered stick; sigma_max the speed taken off the stick (|stick| - limit) with the limiting bin
-// as sigma_max_plane; planes the bins holding an obstacle; intervening when the setpoint differs
-// from the stick by more than 0.05 m/s.
+// prefiltered stick; sigma_max the speed taken off the stick (|stick| - limit) with the limiting
+// bin as sigma_max_plane; planes the bins holding an obstacle; intervening when the setpoint
+// differs from the stick by more than 0.05 m/s.
 //
 // Parameters (avoidance.px4_cp_velocity.<key>): cp_dist, cp_delay, cp_guide_ang, cp_go_no_data,
 // mpc_xy_p, mpc_acc_hor, mpc_jerk_max, mpc_vel_manual, band_half_height (control/px4_params.h).
@@ -30,10 +30,10 @@ namespace hoverguard {
 
 struct Px4CpVelocityLawState : AvoidanceLawState {
   Px4ObstacleMap map;
-  ReferenceFilterState filter;  // the constrained setpoint, prefiltered
-  ReferenceFilterState shadow;  // the stick, prefiltered
-  double activated = 0.0;       // [s]
-  double last_warning = -1e300; // [s]
+  ReferenceFilterState filter;   // the constrained setpoint, prefiltered
+  ReferenceFilterState shadow;   // the stick, prefiltered
+  double activated = 0.0;        // [s]
+  double last_warning = -1e300;  // [s]
   bool hold = false;
   std::unique_ptr<AvoidanceLawState> Clone() const override {
     return std::make_unique<Px4CpVelocityLawState>(*this);

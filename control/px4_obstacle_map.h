@@ -1,9 +1,9 @@
 #pragma once
-// PX4 Collision Prevention's obstacle map (src/lib/collision_prevention/CollisionPrevention.cpp
-// and ObstacleMath.cpp, PX4-Autopilot main): 72 bins of 5 deg in the body frame, bin i centred on
-// i * 5 deg clockwise from the nose (NED: direction (cos(yaw + a), sin(yaw + a))), each with a
-// horizontal distance, the time it was measured, the sensor's max range and whether it was ever
-// in the sensor's field of view.
+// PX4 Collision Prevention's obstacle map (PX4-Autopilot main:
+// src/lib/collision_prevention/CollisionPrevention.cpp and ObstacleMath.cpp): 72 bins of 5 deg in
+// the body frame, bin i centred on i * 5 deg clockwise from the nose (NED: direction (cos(yaw + a),
+// sin(yaw + a))), each with a horizontal distance, the time it was measured, the sensor's max range
+// and whether it was ever in the sensor's field of view.
 //
 // Filling it from a lidar scan (PX4 takes distance_sensor and obstacle_distance messages; a 3D
 // lidar reaches it through a companion computer, so this step is ours):
@@ -18,15 +18,14 @@
 // Yaw: our returns are in world axes; a bin's body angle is the return's azimuth minus the
 // vehicle's yaw at delivery, and a bin's direction is read with the yaw at the control tick, as
 // PX4 does (between scans a yawing vehicle turns its map with it).
-// Ageing (RANGE_STREAM_TIMEOUT_US, 0.5 s): a bin older than that is empty; with no bin holding data,
-// or the newest scan older than that, there is no data.
-
-#include <array>
-#include <limits>
-#include <string>
+// Ageing (RANGE_STREAM_TIMEOUT_US, 0.5 s): a bin older than that is empty; with no bin holding
+// data, or the newest scan older than that, there is no data.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
+#include <limits>
+#include <string>
 
 #include "control/perceived_obstacles.h"
 

@@ -44,7 +44,8 @@ Px4StickAccelerationState Px4IntegrateStickAcceleration(const Px4Params& params,
       2.0 * params.mpc_acc_hor / params.mpc_vel_manual * next.brake_boost;
   const Eigen::Vector2d& v = state.velocity;
   const Eigen::Vector2d v_sqrt = UnitOrZero(v) * SqrtLinear(v.norm());
-  const double brake_scale = std::clamp(next.brake_boost - 1.0, 0.0, 1.0);  // interpolate(1..2 -> 0..1)
+  const double brake_scale =
+      std::clamp(next.brake_boost - 1.0, 0.0, 1.0);  // interpolate(1..2 -> 0..1)
   Eigen::Vector2d drag = drag_coefficient * (brake_scale * v_sqrt + (1.0 - brake_scale) * v);
   if ((a.squaredNorm() < kFltEpsilon || Sign(state.acceleration.x()) != Sign(a.x()) ||
        Sign(state.acceleration.y()) != Sign(a.y())) &&

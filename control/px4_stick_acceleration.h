@@ -1,9 +1,11 @@
 #pragma once
-// PX4's StickAccelerationXY (src/modules/flight_mode_manager/tasks/Utility/StickAccelerationXY.cpp,
-// PX4-Autopilot main; Position mode with MPC_POS_MODE 4), horizontal, per control tick:
+// PX4's StickAccelerationXY (PX4-Autopilot main:
+// src/modules/flight_mode_manager/tasks/Utility/StickAccelerationXY.cpp; Position mode with
+// MPC_POS_MODE 4), horizontal, per control tick:
 //   1. stick -> acceleration: a = stick * 2 MPC_ACC_HOR (the stick of unit length at most;
 //      "because of drag the average acceleration is half");  [Px4StickToAcceleration]
-//   (Collision Prevention modifies a here, from the velocity setpoint v: control/px4_collision_prevention.h)
+//   (Collision Prevention modifies a here, from the velocity setpoint v:
+//   control/px4_collision_prevention.h)
 //   2. drag: a -= (2 MPC_ACC_HOR / MPC_VEL_MANUAL) * boost * v_mix, where the brake boost is a
 //      first-order filter (time constant 0.8 s) toward max(2, sqrt(MPC_VEL_MANUAL)) with the stick
 //      released and toward 1 otherwise, and v_mix blends v with unit(v) sqrt_linear(|v|) by

@@ -1,7 +1,7 @@
 #pragma once
-// PX4's math::trajectory::computeMaxSpeedFromDistance (src/lib/mathlib/math/TrajMath.hpp): the
-// largest speed from which a jerk-limited stop fits in `distance`, assuming the braking
-// acceleration `accel` is reached after a delay of 2 accel / jerk:
+// PX4's math::trajectory::computeMaxSpeedFromDistance (PX4-Autopilot:
+// src/lib/mathlib/math/TrajMath.hpp): the largest speed from which a jerk-limited stop fits in
+// `distance`, assuming the braking acceleration `accel` is reached after a delay of 2 accel / jerk:
 //   v_final^2 = v^2 - 2 accel (distance - 2 v accel / jerk)  solved for v,
 //   v = (-b + sqrt(b^2 + 8 accel distance + 4 v_final^2)) / 2,   b = 4 accel^2 / jerk.
 

@@ -1,9 +1,9 @@
 // Speed of the PX4 Collision Prevention laws (issue 16: <= 20 us per control tick with a full
 // 16 x 1800 scan's bins): one control tick (Evaluate + Step) of px4_cp and px4_cp_velocity with
 // all 72 bins filled from a scan, and Deliver() of a full scan (28 800 returns) into the bins.
-#include <memory>
-
 #include <benchmark/benchmark.h>
+
+#include <memory>
 
 #include "control/px4_cp_law.h"
 #include "control/px4_cp_velocity_law.h"

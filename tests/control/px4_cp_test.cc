@@ -2,13 +2,12 @@
 // the 16 x 1800 scan's returns every 0.1 s, the kinematic vehicle, PX4's defaults and CP_DIST 2 m.
 // Each test states what the law does, with the numbers measured; PX4's known complaints
 // (docs/laws/px4_cp.md) appear as facts.
-#include "control/px4_cp_law.h"
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include <gtest/gtest.h>
-
+#include "control/px4_cp_law.h"
 #include "control/px4_traj_math.h"
 #include "tests/control/law_scenes.h"
 
@@ -31,8 +30,8 @@ std::unique_ptr<AvoidanceLaw> Law(std::map<std::string, std::string> values = {}
   return MakePx4CpLaw(Platform(), LawParameters("avoidance.px4_cp", std::move(values)));
 }
 
-Flight FlyScene(const law_scenes::Scene& scene, const Eigen::Vector3d& stick, double duration = 15.0,
-                bool returns = true, double max_range = 40.0) {
+Flight FlyScene(const law_scenes::Scene& scene, const Eigen::Vector3d& stick,
+                double duration = 15.0, bool returns = true, double max_range = 40.0) {
   FlightOptions o;
   o.returns = returns;
   o.max_range = max_range;
@@ -131,8 +130,9 @@ TEST(Px4CpLaw, YawDoesNotChangeWhatTheLawDoesInTheWorld) {
   for (double yaw : {M_PI / 2.0, 200.0 * M_PI / 180.0}) {
     const LawOutput yawed = run(yaw);
     EXPECT_NEAR((yawed.reference.xdot - north.reference.xdot).norm(), 0.0, 1e-9) << yaw;
-    EXPECT_EQ(yawed.sigma_max_plane, Px4WrapBin(north.sigma_max_plane -
-                                                static_cast<int>(std::lround(yaw * 180.0 / M_PI / 5.0))))
+    EXPECT_EQ(
+        yawed.sigma_max_plane,
+        Px4WrapBin(north.sigma_max_plane - static_cast<int>(std::lround(yaw * 180.0 / M_PI / 5.0))))
         << yaw;
   }
 }
@@ -144,7 +144,8 @@ TEST(Px4CpLaw, ReferenceDerivativesAreConsistentAndJerkLimited) {
   for (std::size_t k = 1; k < f.outputs.size(); ++k) {
     const VelocityReference& r = f.outputs[k].reference;
     const VelocityReference& q = f.outputs[k - 1].reference;
-    // x_dot_r(k) = x_dot_r(k-1) + x_ddot_r(k) dt and x_r^(3)(k) = (x_ddot_r(k) - x_ddot_r(k-1)) / dt.
+    // x_dot_r(k) = x_dot_r(k-1) + x_ddot_r(k) dt and x_r^(3)(k) = (x_ddot_r(k) - x_ddot_r(k-1)) /
+    // dt.
     ASSERT_NEAR((r.xdot - q.xdot - r.xddot * dt).head<2>().norm(), 0.0, 1e-12) << k;
     ASSERT_NEAR((r.x3 - (r.xddot - q.xddot) / dt).head<2>().norm(), 0.0, 1e-8) << k;
     max_jerk = std::max(max_jerk, r.x3.norm());
@@ -183,7 +184,8 @@ TEST(Px4CpLaw, WallHeadOnStopsAtTheKeepDistanceFastButCreepsWhenSlow) {
   Flight f = FlyScene(law_scenes::WallHeadOn(), {10.0, 0.0, 0.0});
   EXPECT_NEAR(f.min_distance, 2.0, 0.02);
   EXPECT_LT(f.v.back().norm(), 0.01);
-  EXPECT_NEAR(MaxSpeed(f), 2.59, 0.03);  // the stick term is scaled by S(10 m) = 0.58 from the start
+  EXPECT_NEAR(MaxSpeed(f), 2.59,
+              0.03);  // the stick term is scaled by S(10 m) = 0.58 from the start
   // 5 m/s: S(d) falls to 0 quadratically at keep: after 15 s it is still 2.58 m away, creeping.
   f = FlyScene(law_scenes::WallHeadOn(), {5.0, 0.0, 0.0});
   EXPECT_NEAR(f.min_distance, 2.58, 0.03);

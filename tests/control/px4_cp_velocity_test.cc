@@ -2,13 +2,12 @@
 // canonical scenes of law_scenes.h, with the 16 x 1800 scan's returns every 0.1 s, the kinematic
 // vehicle, PX4's defaults and CP_DIST 2 m. Each test states what the law does, with the numbers
 // measured; the known complaints (docs/laws/px4_cp.md) appear as facts.
-#include "control/px4_cp_velocity_law.h"
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include <gtest/gtest.h>
-
+#include "control/px4_cp_velocity_law.h"
 #include "tests/control/law_scenes.h"
 
 namespace hoverguard {
@@ -31,8 +30,8 @@ std::unique_ptr<AvoidanceLaw> Law(std::map<std::string, std::string> values = {}
                               LawParameters("avoidance.px4_cp_velocity", std::move(values)));
 }
 
-Flight FlyScene(const law_scenes::Scene& scene, const Eigen::Vector3d& stick, double duration = 15.0,
-                bool returns = true, double max_range = 40.0,
+Flight FlyScene(const law_scenes::Scene& scene, const Eigen::Vector3d& stick,
+                double duration = 15.0, bool returns = true, double max_range = 40.0,
                 std::map<std::string, std::string> values = {}) {
   FlightOptions o;
   o.returns = returns;
@@ -120,8 +119,8 @@ TEST(Px4CpVelocityLaw, WallAt45StopsWithoutSliding) {
   EXPECT_LT(f.v.back().norm(), 0.03);
   EXPECT_NEAR(std::atan2(f.p_end.y(), f.p_end.x()) * 180.0 / M_PI, -30.0, 0.1);
   // Without guidance the stop is straight ahead, 2 sqrt 2 m short of the wall along x.
-  const Flight g = FlyScene(law_scenes::WallAt45(), {5.0, 0.0, 0.0}, 15.0, true, 40.0,
-                            {{"cp_guide_ang", "0"}});
+  const Flight g =
+      FlyScene(law_scenes::WallAt45(), {5.0, 0.0, 0.0}, 15.0, true, 40.0, {{"cp_guide_ang", "0"}});
   EXPECT_NEAR(g.p_end.y(), 0.0, 1e-6);
   EXPECT_NEAR(g.p_end.x(), 10.0 - 2.0 * std::sqrt(2.0), 0.02);
 }

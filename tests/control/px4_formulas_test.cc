@@ -2,9 +2,9 @@
 // scale S(d), the 72-bin map from known scans (bins, projection, band, yaw, ageing), the guidance
 // cost, the braking constraint c n, the stick term, the no-data rules, StickAccelerationXY's
 // integration and the legacy velocity limit.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "control/px4_collision_prevention.h"
 #include "control/px4_collision_prevention_velocity.h"
@@ -130,8 +130,9 @@ TEST(Px4ObstacleMap, TheBandKeepsReturnsNearTheSensorsHeightAndProjectsThem) {
     AddPx4Returns(bad, 2.0, 0.0, 1.0, &map);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(),
-                 "returns: min_range = 0.5, max_range = 0.4: need 0 <= min_range < max_range < inf");
+    EXPECT_STREQ(
+        e.what(),
+        "returns: min_range = 0.5, max_range = 0.4: need 0 <= min_range < max_range < inf");
   }
   // A wider band takes the point above too.
   AddPx4Returns(r, 2.1, 0.0, 2.0, &map);
@@ -144,7 +145,8 @@ TEST(Px4ObstacleMap, BinsOlderThanHalfASecondAreEmptyAndThenThereIsNoData) {
   EXPECT_TRUE(v.data_present);
   EXPECT_EQ(v.closest_bin, 0);
   EXPECT_DOUBLE_EQ(v.closest_distance, 6.0);
-  // At exactly 0.5 s PX4 keeps the bin (stale is > 0.5 s) but no longer counts it as data (< 0.5 s).
+  // At exactly 0.5 s PX4 keeps the bin (stale is > 0.5 s) but no longer counts it as data (< 0.5
+  // s).
   v = ViewPx4Map(map, 0.5);
   EXPECT_FALSE(v.data_present);
   EXPECT_DOUBLE_EQ(v.distance[0], 6.0);
@@ -169,7 +171,8 @@ TEST(Px4ObstacleMap, GuidanceTakesTheCheapestBinWithinTheGuidanceAngle) {
   // An obstacle at 5 m over bins -3..3, free (40 m) elsewhere; stick at 0 deg (bin 0), CP_DIST 2:
   // cost(i) = |i| - mean(d[i-1..i+1]) - d[i]: i = +-5: 5 - 40 - 40 = -75 (best, -5 found first),
   // i = +-6: -74, i = +-4: 4 - 28.33 - 40 = -64.3, i = 0: -10.
-  Px4ObstacleMap map = FreeMap({{69, 5.0}, {70, 5.0}, {71, 5.0}, {0, 5.0}, {1, 5.0}, {2, 5.0}, {3, 5.0}});
+  Px4ObstacleMap map =
+      FreeMap({{69, 5.0}, {70, 5.0}, {71, 5.0}, {0, 5.0}, {1, 5.0}, {2, 5.0}, {3, 5.0}});
   const Px4MapView v = ViewPx4Map(map, 0.0);
   EXPECT_EQ(Px4GuidedIndex(v, 0, 2.0, 30.0), 67);
   // A guidance angle of 20 deg (4 bins) reaches only i = -4 (4 - 28.33 - 40).
@@ -238,15 +241,16 @@ TEST(Px4CollisionPrevention, StickTermIsGuidedAndScaledTowardTheClosestBin) {
       Px4ModifyAccelerationSetpoint(p, map, 0.0, 0.0, {-6.0, 0.0}, Eigen::Vector2d::Zero());
   EXPECT_NEAR((away.acceleration - Eigen::Vector2d(-6.0, 0.0)).norm(), 0.0, 1e-12);
   // A released stick passes unchanged (PX4 acts only on a deflected stick).
-  const Px4CpResult released = Px4ModifyAccelerationSetpoint(p, FreeMap({{0, 1.0}}), 0.0, 0.0,
-                                                             {0.0005, 0.0}, {3.0, 0.0});
+  const Px4CpResult released =
+      Px4ModifyAccelerationSetpoint(p, FreeMap({{0, 1.0}}), 0.0, 0.0, {0.0005, 0.0}, {3.0, 0.0});
   EXPECT_DOUBLE_EQ(released.acceleration.x(), 0.0005);
 }
 
 TEST(Px4CollisionPrevention, NoDataStopsAndUnseenBinsDropTheStick) {
   Px4Params p;
   // No data at all: acceleration 0 whatever the stick.
-  Px4CpResult r = Px4ModifyAccelerationSetpoint(p, Px4ObstacleMap(), 3.0, 0.0, {6.0, 0.0}, {2.0, 0.0});
+  Px4CpResult r =
+      Px4ModifyAccelerationSetpoint(p, Px4ObstacleMap(), 3.0, 0.0, {6.0, 0.0}, {2.0, 0.0});
   EXPECT_FALSE(r.data_present);
   EXPECT_EQ(r.acceleration, Eigen::Vector2d::Zero());
   // Data behind only (bins 18..54, a sensor facing back), never seen ahead.
@@ -306,7 +310,8 @@ TEST(Px4StickAcceleration, DragSettlesAtTheStickSpeedWithJerkAndTiltLimits) {
   EXPECT_GT(t_stop, 0.0);
   EXPECT_EQ(s.velocity, zero);
   EXPECT_NEAR(s.brake_boost, std::sqrt(10.0), 1e-3);  // max(2, sqrt(MPC_VEL_MANUAL)) after 10 s
-  // Measured: from 5 m/s the release stops in 2.55 s (the drag alone, 1.67 s time constant, never would).
+  // Measured: from 5 m/s the release stops in 2.55 s (the drag alone, 1.67 s time constant, never
+  // would).
   EXPECT_NEAR(t_stop, 2.55, 0.02);
   // Tilt limit: tan(45 deg) g.
   Px4StickAccelerationState fast;
@@ -331,7 +336,8 @@ TEST(Px4CollisionPreventionVelocity, LimitsTheSpeedAlongTheGuidedStick) {
   EXPECT_NEAR(std::atan2(r.velocity.y(), r.velocity.x()), -10.0 * kDeg, 1e-9);
   // Inside keep: 0 (s clamps at 0).
   EXPECT_DOUBLE_EQ(
-      Px4ConstrainVelocitySetpoint(p, FreeMap({{0, 1.9}}), 0.0, 0.0, {5.0, 0.0}, {0.0, 0.0}).speed_limit,
+      Px4ConstrainVelocitySetpoint(p, FreeMap({{0, 1.9}}), 0.0, 0.0, {5.0, 0.0}, {0.0, 0.0})
+          .speed_limit,
       0.0);
   // Nothing ahead within reach: the stick passes (bins at 40 m allow more than 5 m/s).
   const Px4CpVelocityResult free =
