@@ -48,3 +48,7 @@ add_test(NAME ac_avoid_benchmark_runs COMMAND ac_avoid_benchmark --benchmark_min
 add_executable(cbf_benchmark cbf_benchmark.cc)
 target_link_libraries(cbf_benchmark PRIVATE hoverguard_control benchmark::benchmark)
 add_test(NAME cbf_benchmark_runs COMMAND cbf_benchmark --benchmark_min_time=0.001)
+#   ./build/tests/benchmarks/px4_cp_benchmark                (px4_cp, px4_cp_velocity: a control tick, Deliver of a full scan)
+add_executable(px4_cp_benchmark px4_cp_benchmark.cc)
+target_link_libraries(px4_cp_benchmark PRIVATE hoverguard_control benchmark::benchmark)
+add_test(NAME px4_cp_benchmark_runs COMMAND px4_cp_benchmark --benchmark_min_time=0.001)

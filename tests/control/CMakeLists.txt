@@ -11,3 +11,6 @@ hoverguard_add_test(ac_avoid_velocity_test ac_avoid_velocity_test.cc hoverguard_
 foreach(name small_qp cbf_law cbf_composite_law)
   hoverguard_add_test(${name}_test ${name}_test.cc hoverguard_control)
 endforeach()
+hoverguard_add_test(px4_formulas_test px4_formulas_test.cc hoverguard_control)
+hoverguard_add_test(px4_cp_test px4_cp_test.cc hoverguard_control)
+hoverguard_add_test(px4_cp_velocity_test px4_cp_velocity_test.cc hoverguard_control)
