@@ -11,7 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "src/batch/batch_merge.h"
+#include "src/batch/batch_report.h"
 #include "src/batch/batch_runner.h"
+#include "src/batch/batch_summary.h"
 #include "src/batch/junit_writer.h"
 
 namespace hoverguard {
@@ -58,15 +60,6 @@ class ProgressPrinter {
   long start_done_ = 0, last_bucket_ = -1;
 };
 
-// "diverged at t = 0.2 s: the state is not finite: ..." from a failed run's runs.jsonl line.
-std::string FailureText(const std::string& line) {
-  const nlohmann::json run = nlohmann::json::parse(line);
-  const auto it = run.find("failure");
-  if (it == run.end() || !it->is_object()) return "not completed";
-  return it->value("kind", std::string("?")) + " at t = " +
-         it->value("time_s", nlohmann::json()).dump() + " s: " + it->value("message", std::string());
-}
-
 int RunBatchCommand(BatchCommandOptions& o) {
   BatchResult result;
   try {
@@ -97,37 +90,11 @@ int RunBatchCommand(BatchCommandOptions& o) {
               all["failure_rate"]["ci95_lower"].get<double>(),
               all["failure_rate"]["ci95_upper"].get<double>(),
               all["min_clearance_m"]["min"].dump().c_str(), result.wall_s, result.peak_rss_mb);
-  for (long index : result.collided) {
-    std::printf("collided: run %ld; replay: %s\n", index, ReplayCommand(o.batch, index).c_str());
-  }
-  for (const BatchRun& run : result.runs) {
-    if (!run.failed) continue;
-    std::printf("failed: run %ld (%s); replay: %s\n", run.index, FailureText(run.line).c_str(),
-                ReplayCommand(o.batch, run.index).c_str());
-  }
+  std::printf("%s%s", ByLawTable(result.summary_json).c_str(),
+              CollidedAndFailedLines(o.batch, result).c_str());
   if (!o.junit.empty()) {
-    std::vector<JUnitCase> cases;
-    for (const BatchRun& run : result.runs) {
-      const nlohmann::json j = nlohmann::json::parse(run.line);
-      JUnitCase c;
-      c.name = "run " + std::to_string(run.index);
-      c.classname = j.value("mission", std::string("mission"));
-      c.time_s = j["timing"].value("wall_ms", 0.0) / 1000.0;
-      if (run.collided) {
-        const nlohmann::json& col = j["collision"];
-        c.failure = "collision with " + col.value("obstacle", std::string("?")) + " at t = " +
-                    col["time_s"].dump() + " s";
-      }
-      if (run.failed) {
-        c.failure += std::string(c.failure.empty() ? "" : "; ") + "run failed: " + FailureText(run.line);
-      }
-      if (run.collided || run.failed) c.failure_detail = "replay: " + ReplayCommand(o.batch, run.index);
-      c.system_out = "seed " + std::to_string(run.seed) + ", min clearance " +
-                     j["min_clearance_m"].dump() + " m";
-      cases.push_back(std::move(c));
-    }
     try {
-      WriteJUnit(o.junit, "hoverguard batch " + o.batch.mission_path, cases);
+      WriteJUnit(o.junit, "hoverguard batch " + o.batch.mission_path, BatchJUnitCases(o.batch, result));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
       return 2;

@@ -21,6 +21,7 @@ struct RunOptions {
   std::string out_dir = "out/run";
   std::optional<std::uint64_t> seed;
   std::string perception;  // "" keeps the mission's
+  std::string law;         // "" keeps the mission's avoidance.law
   bool assert_no_collision = false;
   std::optional<std::uint64_t> batch_seed;  // with run_index: replay run i of a batch
   std::optional<long> run_index;
@@ -52,6 +53,7 @@ int Run(const RunOptions& options) {
       throw std::invalid_argument("--seed cannot be combined with --batch-seed: the run's seed derives from it");
     }
     if (options.batch_seed) mission = MissionForRun(mission, *options.batch_seed, *options.run_index);
+    if (!options.law.empty()) mission.avoidance.law = options.law;
     if (options.seed) mission.seed = *options.seed;
     if (!options.perception.empty()) {
       mission.perception.mode = ParsePerceptionMode("--perception", options.perception);
@@ -102,6 +104,7 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
   run->add_option("--out", options->out_dir, "output directory (created if missing)");
   run->add_option("--seed", options->seed, "overrides the mission's seed");
   run->add_option("--perception", options->perception, "overrides the mission's: lidar or oracle");
+  run->add_option("--law", options->law, "overrides the mission's avoidance.law (a batch's replay names it)");
   run->add_option("--batch-seed", options->batch_seed,
                   "with --run-index: replay run i of `hoverguard batch --seed S` bit for bit");
   run->add_option("--run-index", options->run_index, "the run of the batch to replay (0-based)")

@@ -10,13 +10,16 @@ add_library(hoverguard_batch_support
 target_include_directories(hoverguard_batch_support PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_batch_support PRIVATE nlohmann_json::nlohmann_json)
 
-# hoverguard_batch: the batch runner (TBB), its manifest and summary, and shard merging.
+# hoverguard_batch: the batch runner (TBB), its manifest and summary, shard merging, the run
+# measures from telemetry (stuck, jerk) and the batch's JUnit cases.
 find_package(TBB REQUIRED)
 add_library(hoverguard_batch
   batch_manifest.cc
   batch_summary.cc
   batch_runner.cc
   batch_merge.cc
+  batch_report.cc
+  run_metrics.cc
 )
 target_include_directories(hoverguard_batch PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_batch

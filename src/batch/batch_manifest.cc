@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/batch/runs_journal.h"
 #include "src/output/atomic_file.h"
 
 namespace hoverguard {
@@ -17,6 +18,7 @@ std::string BatchManifest::ToJson() const {
   j["mission_hash"] = mission_hash;
   j["seed"] = seed;
   j["runs"] = runs;
+  j["laws"] = laws;
   j["shard"] = {{"index", shard_index}, {"count", shard_count}};
   return j.dump(2);
 }
@@ -28,6 +30,14 @@ std::string BatchManifest::Difference(const BatchManifest& o) const {
   }
   if (seed != o.seed) return "seed " + std::to_string(seed) + " vs " + std::to_string(o.seed);
   if (runs != o.runs) return "runs " + std::to_string(runs) + " vs " + std::to_string(o.runs);
+  if (laws != o.laws) {
+    const auto list = [](const std::vector<std::string>& names) {
+      std::string text;
+      for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+      return "[" + text + "]";
+    };
+    return "laws " + list(laws) + " vs " + list(o.laws);
+  }
   if (shard_count != o.shard_count) {
     return "shard count " + std::to_string(shard_count) + " vs " + std::to_string(o.shard_count);
   }
@@ -70,6 +80,9 @@ BatchManifest ReadManifest(const std::string& path) {
     m.mission_hash = field("mission_hash").get<std::string>();
     m.seed = field("seed").get<std::uint64_t>();
     m.runs = field("runs").get<long>();
+    m.laws = j.contains("laws") ? j["laws"].get<std::vector<std::string>>()
+                                : std::vector<std::string>{kLawOfLinesWithoutLaw};
+    if (m.laws.empty()) throw std::runtime_error(path + ": bad field: laws: empty");
     m.shard_index = field("shard").at("index").get<int>();
     m.shard_count = field("shard").at("count").get<int>();
   } catch (const nlohmann::json::exception& e) {

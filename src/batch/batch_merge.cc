@@ -41,7 +41,7 @@ MergeResult MergeShards(const std::vector<std::string>& shard_dirs, const std::s
                                std::to_string(first.shard_count) + " is missing");
     }
   }
-  std::map<long, std::string> runs;
+  std::map<RunKey, std::string> runs;
   BatchTiming timing;
   for (std::size_t i = 0; i < shard_dirs.size(); ++i) {
     const std::string journal = (fs::path(shard_dirs[i]) / "runs.jsonl").string();
@@ -49,17 +49,20 @@ MergeResult MergeShards(const std::vector<std::string>& shard_dirs, const std::s
     const BatchManifest& m = manifests[i];
     long expected = 0;
     for (long r = m.shard_index - 1; r < m.runs; r += m.shard_count) {
-      ++expected;
-      if (!load.lines.count(r)) {
-        throw std::runtime_error("merge: " + journal + " lacks run " + std::to_string(r) +
-                                 (load.torn_tail ? " (its last line is torn)" : "") +
-                                 ": finish the shard with --resume");
+      for (const std::string& law : m.laws) {
+        ++expected;
+        if (!load.lines.count({r, law})) {
+          throw std::runtime_error("merge: " + journal + " lacks run " + std::to_string(r) +
+                                   " with law " + law +
+                                   (load.torn_tail ? " (its last line is torn)" : "") +
+                                   ": finish the shard with --resume");
+        }
       }
     }
     if (static_cast<long>(load.lines.size()) != expected) {
-      throw std::runtime_error("merge: " + journal + " holds runs of other shards");
+      throw std::runtime_error("merge: " + journal + " holds runs of other shards or laws");
     }
-    for (const auto& [index, line] : load.lines) runs[index] = line;
+    for (const auto& [key, line] : load.lines) runs[key] = line;
     // The shards' own timing, summed.
     std::ifstream summary((fs::path(shard_dirs[i]) / "summary.json").string());
     if (summary) {
@@ -81,17 +84,22 @@ MergeResult MergeShards(const std::vector<std::string>& shard_dirs, const std::s
   fs::create_directories(out_dir, error);
   if (error) throw std::runtime_error("merge: --out " + out_dir + ": " + error.message());
 
-  std::vector<std::string> lines;
-  std::string text;
-  for (const auto& [index, line] : runs) {
-    lines.push_back(line);
-    text += line + "\n";
+  std::vector<std::string> lines;  // by index, then law in the batch's order (as a batch writes
+  std::string text;                // its summary; the journal's own order is the finishing order)
+  for (long r = 0; r < first.runs; ++r) {
+    for (const std::string& law : first.laws) {
+      const std::string& line = runs.at({r, law});
+      lines.push_back(line);
+      text += line + "\n";
+    }
   }
   BatchManifest merged = first;
   merged.shard_index = merged.shard_count = 1;
   MergeResult result;
   result.runs = static_cast<long>(lines.size());
-  result.summary_json = BatchSummaryJson(lines, first.mission_path, first.seed, first.runs, timing);
+  result.summary_json = BatchSummaryJson(lines, first.mission_path, first.seed,
+                                         first.runs * static_cast<long>(first.laws.size()),
+                                         first.laws, timing);
   for (const std::string& line : lines) {
     const nlohmann::json run = nlohmann::json::parse(line);
     result.collisions += run["collided"].get<bool>();

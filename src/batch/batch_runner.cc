@@ -2,7 +2,9 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <limits>
@@ -17,6 +19,7 @@
 #include <tbb/task_arena.h>
 
 #include "src/batch/batch_manifest.h"
+#include "src/batch/run_metrics.h"
 #include "src/batch/batch_summary.h"
 #include "src/batch/runs_journal.h"
 #include "src/mission/mission_loader.h"
@@ -54,9 +57,22 @@ void ParseShard(const std::string& text, int* index, int* count) {
   if (*count < 1 || *index < 1 || *index > *count) throw bad();
 }
 
-std::string ReplayCommand(const BatchOptions& options, long index) {
-  return options.hoverguard_binary + " " + ReplayArguments(options.mission_path, options.seed, index) +
-         " --out " + options.out_dir + "/replay_" + std::to_string(index);
+std::string ReplayCommand(const BatchOptions& options, const RunKey& run, bool several_laws) {
+  return options.hoverguard_binary + " " +
+         ReplayArguments(options.mission_path, options.seed, run.index, run.law) + " --out " +
+         options.out_dir + "/replay_" + std::to_string(run.index) +
+         (several_laws ? "_" + run.law : "");
+}
+
+std::vector<std::string> BatchLaws(const MissionConfig& base) {
+  return base.batch.laws.empty() ? std::vector<std::string>{base.avoidance.law} : base.batch.laws;
+}
+
+MissionConfig MissionForBatchRun(const MissionConfig& base, std::uint64_t batch_seed, long index,
+                                 const std::string& law) {
+  MissionConfig mission = MissionForRun(base, batch_seed, index);
+  mission.avoidance.law = law;
+  return mission;
 }
 
 namespace {
@@ -98,41 +114,82 @@ void PrepareDirectory(const BatchOptions& options, const BatchManifest& manifest
   WriteManifest((dir / "batch.json").string(), manifest);
 }
 
+nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// What run (index, law) flew with: every value the batch may vary, drawn or not (issue 12).
+nlohmann::json DrawnValues(const MissionConfig& m) {
+  return {{"seed", m.seed},
+          {"world_seed", m.world_seed ? nlohmann::json(*m.world_seed) : nlohmann::json(nullptr)},
+          {"start_position_m", Vector(m.start.p_I)},
+          {"start_yaw_deg", m.start.yaw_deg},
+          {"goal_position_m", Vector(m.goal.p_I)},
+          {"pilot_speed_mps", m.pilot.speed},
+          {"wind_mps", Vector(m.stack.wind_I)},
+          {"lidar_range_sigma_m", m.perception.lidar.noise.range_sigma},
+          {"lidar_dropout_probability", m.perception.lidar.noise.dropout_probability},
+          {"perception_mode", PerceptionModeName(m.perception.mode)},
+          {"law", m.avoidance.law}};
+}
+
+nlohmann::json Finite(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
 // One run: its mission, its world (shared unless the batch varies the world's seed), the flight.
 // A run that cannot be set up (its varied mission or its world refused) is a failed run, so one
 // bad draw does not end the batch.
-std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, long index,
-                   const WorldModel* shared_world, bool* collided, bool* failed) {
+std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, const RunKey& run,
+                   const WorldModel* shared_world, const FlyFunction& fly, bool* collided,
+                   bool* failed) {
   MissionConfig mission = base;
+  mission.avoidance.law = run.law;
   MissionResult result;
   try {
-    mission = MissionForRun(base, batch_seed, index);
+    mission = MissionForBatchRun(base, batch_seed, run.index, run.law);
     if (shared_world != nullptr) {
-      result = RunMission(mission, *shared_world);
+      result = fly(mission, *shared_world);
     } else {
       WorldLoadReport report;
       const WorldModel world = LoadWorld(mission.world_file, report, mission.world_seed);
-      result = RunMission(mission, world);
+      result = fly(mission, world);
     }
   } catch (const std::exception& e) {
     result = MissionResult{};
     result.mission = mission.name;
     result.world = mission.world_file;
-    result.seed = BatchRunSeed(batch_seed, index);
+    result.seed = BatchRunSeed(batch_seed, run.index);
     result.perception = PerceptionModeName(mission.perception.mode);
     result.goal_enabled = mission.goal.enabled;
     result.min_clearance_m = std::numeric_limits<double>::quiet_NaN();  // nothing was measured
     result.completed = false;
     result.failure = {FailureKind::kException, 0.0, std::string("setup: ") + e.what()};
   }
+  // The telemetry measures (run_metrics.h), before the telemetry is dropped.
+  nlohmann::json stuck = nullptr, stuck_time = nullptr;
+  double rms_jerk = std::numeric_limits<double>::quiet_NaN();
+  try {
+    if (mission.goal.enabled) {
+      const StuckResult s = DetectStuck(result.telemetry, mission.goal.p_I, mission.goal.radius);
+      stuck = s.stuck;
+      if (s.stuck) stuck_time = s.time_s;
+    }
+    rms_jerk = RmsJerk(result.telemetry);
+  } catch (const std::invalid_argument&) {
+    // telemetry times that do not increase (a failed run's last row): not measured
+  }
   result.telemetry.clear();
   *collided = result.collided;
   *failed = !result.completed;
   nlohmann::json line = nlohmann::json::parse(MissionSummaryJson(result, -1));
   nlohmann::json out;
-  out["index"] = index;
+  out["index"] = run.index;
+  out["law"] = run.law;
   for (auto it = line.begin(); it != line.end(); ++it) out[it.key()] = it.value();
   out["world_seed"] = mission.world_seed ? nlohmann::json(*mission.world_seed) : nlohmann::json(nullptr);
+  out["drawn"] = DrawnValues(mission);
+  out["stuck"] = stuck;
+  out["stuck_time_s"] = stuck_time;
+  out["rms_jerk_mps3"] = Finite(rms_jerk);
   return out.dump();
 }
 
@@ -149,11 +206,15 @@ BatchResult RunBatch(const BatchOptions& options,
   options.Validate();
   // The mission and its variation, checked on run 0 before anything is written.
   const MissionConfig base = LoadMission(options.mission_path);
+  const std::vector<std::string> laws = BatchLaws(base);
   try {
-    CheckMissionRunnable(MissionForRun(base, options.seed, 0));
+    for (const std::string& law : laws) {
+      CheckMissionRunnable(MissionForBatchRun(base, options.seed, 0, law));
+    }
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(options.mission_path + ": " + e.what());
   }
+  const FlyFunction fly = options.fly ? options.fly : FlyFunction(RunMission);
   std::unique_ptr<WorldModel> shared_world;
   if (!base.batch.world_seed) {
     WorldLoadReport report;
@@ -165,31 +226,39 @@ BatchResult RunBatch(const BatchOptions& options,
   manifest.mission_hash = HashFile(options.mission_path);
   manifest.seed = options.seed;
   manifest.runs = options.runs;
+  manifest.laws = laws;
   manifest.shard_index = options.shard_index;
   manifest.shard_count = options.shard_count;
   PrepareDirectory(options, manifest);
 
   RunsJournal journal((fs::path(options.out_dir) / "runs.jsonl").string(), options.resume);
   BatchResult result;
+  result.laws = laws;
   result.torn_lines = journal.loaded().torn_tail ? 1 : 0;
-  std::map<long, BatchRun> finished;
-  for (const auto& [index, line] : journal.loaded().lines) {
+  std::map<RunKey, BatchRun> finished;
+  for (const auto& [key, line] : journal.loaded().lines) {
     const nlohmann::json j = nlohmann::json::parse(line);
-    if (index < 0 || index >= options.runs ||
-        index % options.shard_count != options.shard_index - 1) {
-      throw std::runtime_error(journal.path() + ": run " + std::to_string(index) +
+    if (key.index < 0 || key.index >= options.runs ||
+        key.index % options.shard_count != options.shard_index - 1) {
+      throw std::runtime_error(journal.path() + ": run " + std::to_string(key.index) +
                                " does not belong to this batch shard");
     }
-    finished[index] = BatchRun{index, j.value("seed", std::uint64_t{0}), j["collided"].get<bool>(),
-                               LineFailed(j), line};
+    if (std::find(laws.begin(), laws.end(), key.law) == laws.end()) {
+      throw std::runtime_error(journal.path() + ": run " + std::to_string(key.index) + " flew law \"" +
+                               key.law + "\", which this batch does not fly");
+    }
+    finished[key] = BatchRun{key.index, key.law, j.value("seed", std::uint64_t{0}),
+                             j["collided"].get<bool>(), LineFailed(j), line};
   }
   result.resumed = static_cast<long>(finished.size());
 
-  std::vector<long> todo;
+  std::vector<RunKey> todo;
   long total = 0;
   for (long i = options.shard_index - 1; i < options.runs; i += options.shard_count) {
-    ++total;
-    if (!finished.count(i)) todo.push_back(i);
+    for (const std::string& law : laws) {
+      ++total;
+      if (!finished.count({i, law})) todo.push_back({i, law});
+    }
   }
 
   const auto start = std::chrono::steady_clock::now();
@@ -211,14 +280,15 @@ BatchResult RunBatch(const BatchOptions& options,
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                          const long index = todo[k];
+                          const RunKey& run = todo[k];
                           bool collided = false, failed = false;
-                          const std::string line = FlyRun(base, options.seed, index,
-                                                          shared_world.get(), &collided, &failed);
+                          const std::string line = FlyRun(base, options.seed, run, shared_world.get(),
+                                                          fly, &collided, &failed);
                           journal.Append(line);
                           std::lock_guard<std::mutex> lock(mutex);
-                          finished[index] = BatchRun{index, BatchRunSeed(options.seed, index),
-                                                     collided, failed, line};
+                          finished[run] = BatchRun{run.index, run.law,
+                                                   BatchRunSeed(options.seed, run.index), collided,
+                                                   failed, line};
                           ++state.done;
                           state.collisions += collided;
                           state.failures += failed;
@@ -234,14 +304,18 @@ BatchResult RunBatch(const BatchOptions& options,
   result.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   result.peak_rss_mb = PeakRssMb();
   std::vector<std::string> lines;
-  for (const auto& [index, run] : finished) {
-    result.runs.push_back(run);
-    lines.push_back(run.line);
-    if (run.collided) result.collided.push_back(index);
-    if (run.failed) result.failed.push_back(index);
+  for (long i = options.shard_index - 1; i < options.runs; i += options.shard_count) {
+    for (const std::string& law : laws) {
+      const BatchRun& run = finished.at({i, law});
+      result.runs.push_back(run);
+      lines.push_back(run.line);
+      if (run.collided) result.collided.push_back({i, law});
+      if (run.failed) result.failed.push_back({i, law});
+    }
   }
   BatchTiming timing{result.wall_s, result.cpu_s, static_cast<long>(todo.size()), result.peak_rss_mb};
-  result.summary_json = BatchSummaryJson(lines, options.mission_path, options.seed, total, timing);
+  result.summary_json =
+      BatchSummaryJson(lines, options.mission_path, options.seed, total, laws, timing);
   WriteFileAtomically((fs::path(options.out_dir) / "summary.json").string(),
                       result.summary_json + "\n");
   return result;

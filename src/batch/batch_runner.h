@@ -1,14 +1,25 @@
 #pragma once
 // `hoverguard batch`: N runs of one mission, varied as its `batch:` section says
 // (src/mission/mission_variation.h), in parallel on a TBB arena of J threads, one run per task,
-// each run single-threaded. Run i's numbers depend on (mission, batch seed, i) only — never on J
-// or on the sharding — so a batch split into shards and merged equals the batch run at once.
+// each run single-threaded. Run i's numbers depend on (mission, batch seed, i, law) only — never
+// on J or on the sharding — so a batch split into shards and merged equals the batch run at once.
+//
+// Paired comparison of laws: with `batch.laws: [A, B, ...]` every run index i is flown once per
+// law, each from MissionForBatchRun(mission, S, i, law): MissionForRun's draws (seed, world seed,
+// start, goal, stick, wind, noise, perception mode) depend on (S, i) only, so the runs of index i
+// differ only in avoidance.law. Without batch.laws the one law is the mission's avoidance.law.
+// A shard holds every law of its indices (pairs are never split across shards).
 //
 // The output directory holds
-//   batch.json    the manifest: mission file and its content hash, seed, runs, shard K/M;
-//   runs.jsonl    one line per finished run (index, seed, then the run's summary fields of
-//                 `hoverguard run`), appended, flushed and fsynced as each run finishes, so a killed
-//                 batch loses no finished run; --resume redoes only the missing (or torn) runs.
+//   batch.json    the manifest: mission file and its content hash, seed, runs, laws, shard K/M;
+//   runs.jsonl    one line per finished run: "index", "law", then the run's summary fields of
+//                 `hoverguard run`, then "world_seed", "drawn" (the values run i flew with:
+//                 seed, world_seed, start_position_m, start_yaw_deg, goal_position_m,
+//                 pilot_speed_mps, wind_mps, lidar_range_sigma_m, lidar_dropout_probability,
+//                 perception_mode, law), and the telemetry measures of run_metrics.h ("stuck",
+//                 "stuck_time_s", null without a goal; "rms_jerk_mps3"); appended, flushed and
+//                 fsynced as each run finishes, so a killed batch loses no finished run; --resume
+//                 redoes only the missing (or torn) runs, keyed by (index, law).
 //                 A failed run (diverged, bound_violated, exception; also a run whose mission or
 //                 world could not be set up: kind "exception", message "setup: ...") is a line
 //                 like any other, with its `failure`: the batch goes on;
@@ -20,7 +31,15 @@
 #include <string>
 #include <vector>
 
+#include "src/batch/runs_journal.h"
+#include "src/mission/mission_config.h"
+#include "src/mission/mission_runner.h"
+#include "src/world/world_model.h"
+
 namespace hoverguard {
+
+// How a batch flies one run; RunMission unless BatchOptions::fly replaces it.
+using FlyFunction = std::function<MissionResult(const MissionConfig&, const WorldModel&)>;
 
 struct BatchOptions {
   std::string mission_path;
@@ -32,6 +51,7 @@ struct BatchOptions {
   int shard_index = 1;        // K in [1, M]: this shard runs the i with i % M == K - 1
   int shard_count = 1;        // M >= 1
   std::string hoverguard_binary = "hoverguard";  // for the printed replay commands
+  FlyFunction fly;  // empty: RunMission. Tests inject a fake (laws not registered yet, chosen outcomes)
   // Throws std::invalid_argument naming the option ("--runs = 0: must be >= 1").
   void Validate() const;
 };
@@ -39,8 +59,17 @@ struct BatchOptions {
 // Parses "K/M" (1 <= K <= M); throws std::invalid_argument naming --shard and the text.
 void ParseShard(const std::string& text, int* index, int* count);
 
+// The laws a batch flies every index with, in order: base.batch.laws, or {base.avoidance.law}.
+std::vector<std::string> BatchLaws(const MissionConfig& base);
+
+// Run `index` of the batch flown with `law`: MissionForRun(base, batch_seed, index) with
+// avoidance.law = law, nothing else changed. Throws as MissionForRun.
+MissionConfig MissionForBatchRun(const MissionConfig& base, std::uint64_t batch_seed, long index,
+                                 const std::string& law);
+
 struct BatchRun {
   long index = 0;
+  std::string law;
   std::uint64_t seed = 0;
   bool collided = false;
   bool failed = false;  // the run failed (its line's "failure" is not null; mission_runner.h)
@@ -53,9 +82,10 @@ struct BatchProgress {
 };
 
 struct BatchResult {
-  std::vector<BatchRun> runs;     // every run of this shard, by index
-  std::vector<long> collided;     // indices
-  std::vector<long> failed;       // indices of the failed runs
+  std::vector<std::string> laws;  // BatchLaws(mission)
+  std::vector<BatchRun> runs;     // every run of this shard, by index, then law in `laws` order
+  std::vector<RunKey> collided;   // (index, law) of the collided runs, in the order of `runs`
+  std::vector<RunKey> failed;     // of the failed runs
   long resumed = 0;               // runs taken from an existing runs.jsonl
   long torn_lines = 0;            // a torn last line found (and its run redone)
   std::string summary_json;       // what summary.json holds
@@ -63,8 +93,9 @@ struct BatchResult {
   double peak_rss_mb = 0.0;
 };
 
-// The command that replays run `index` alone, bit for bit.
-std::string ReplayCommand(const BatchOptions& options, long index);
+// The command that replays run (index, law) alone, bit for bit, into DIR/replay_<index>, or
+// DIR/replay_<index>_<law> when the batch flies several laws.
+std::string ReplayCommand(const BatchOptions& options, const RunKey& run, bool several_laws = false);
 
 // Runs the batch. `progress` (may be empty) is called after every finished run, from one thread
 // at a time. Throws std::invalid_argument for bad options or a bad mission (nothing written),

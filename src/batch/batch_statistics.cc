@@ -56,6 +56,28 @@ ProportionInterval WilsonInterval(long k, long n, double z) {
   return interval;
 }
 
+double McNemarExactP(long b, long c) {
+  if (b < 0 || c < 0) {
+    std::ostringstream message;
+    message << "McNemarExactP: b = " << b << ", c = " << c << ": must be >= 0";
+    throw std::invalid_argument(message.str());
+  }
+  const long n = b + c, k = std::min(b, c);
+  if (n == 0) return 1.0;
+  const double nd = static_cast<double>(n);
+  // log(C(n, k) / 2^n), then the tail sum_{i <= k} C(n, i) / C(n, k), the ratios <= 1 shrinking
+  // geometrically below n/2: stop once a term no longer changes the sum.
+  const double log_term_k = std::lgamma(nd + 1.0) - std::lgamma(static_cast<double>(k) + 1.0) -
+                            std::lgamma(nd - static_cast<double>(k) + 1.0) - nd * std::log(2.0);
+  double ratio = 1.0, sum = 1.0;
+  for (long i = k; i > 0; --i) {
+    ratio *= static_cast<double>(i) / static_cast<double>(n - i + 1);
+    if (ratio < 1e-17 * sum) break;
+    sum += ratio;
+  }
+  return std::min(1.0, 2.0 * std::exp(log_term_k) * sum);
+}
+
 double Percentile(std::vector<double> values, double p) {
   if (!(p >= 0.0 && p <= 100.0)) {
     std::ostringstream message;

@@ -20,6 +20,17 @@ struct ProportionInterval {
 // Throws std::invalid_argument when n < 0, k < 0, k > n, or z is not finite and >= 0.
 ProportionInterval WilsonInterval(long k, long n, double z = 1.959963984540054);
 
+// Exact two-sided McNemar test (McNemar, Psychometrika 12 (1947); its exact, binomial form) for
+// paired binary outcomes: b pairs where only A had the event, c where only B had it. Under the
+// null hypothesis (both laws equally likely to collide) each of the n = b + c discordant pairs
+// falls either way with probability 1/2, so
+//   p = min(1, 2 sum_{i=0}^{min(b,c)} C(n, i) / 2^n),
+// the doubled smaller binomial tail; n = 0 gives 1. The terms are summed from i = min(b, c) down,
+// each from the previous by C(n, i-1) = C(n, i) i / (n - i + 1), the first from lgamma, so no
+// n overflows or underflows (relative error: lgamma's rounding, ~1e-13 at n = 1e3, ~1e-9 at 1e6).
+// Throws std::invalid_argument when b < 0 or c < 0.
+double McNemarExactP(long b, long c);
+
 // Percentile p in [0, 100] of `values`, interpolating linearly between the closest ranks: with the
 // values sorted ascending as v_0..v_{n-1} and h = (n - 1) p / 100, v_floor(h) + (h - floor(h))
 // (v_floor(h)+1 - v_floor(h)); NumPy's default method ("linear", Hyndman & Fan type 7). NaN for an

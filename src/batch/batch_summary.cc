@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "src/batch/batch_statistics.h"
+#include "src/batch/runs_journal.h"
 
 namespace hoverguard {
 namespace {
@@ -47,8 +49,9 @@ bool Failed(const nlohmann::json& run) {
 // The statistics of one group of runs (all of them, or one perception mode).
 nlohmann::json Group(const std::vector<const nlohmann::json*>& runs) {
   long collisions = 0, goals = 0, failures = 0;
-  long plane_samples = 0, false_planes = 0;
+  long plane_samples = 0, false_planes = 0, stuck = 0, stuck_measured = 0;
   std::vector<double> clearance, intent, intervention, time_to_goal, tilt, sigma_max, xdot_r_max;
+  std::vector<double> jerk;
   std::vector<double> angle_p95, distance_p95, false_plane_error;
   for (const nlohmann::json* r : runs) {
     collisions += (*r)["collided"].get<bool>();
@@ -59,9 +62,14 @@ nlohmann::json Group(const std::vector<const nlohmann::json*>& runs) {
     }
     const double c = Get(*r, "min_clearance_m");
     if (std::isfinite(c)) clearance.push_back(c);
+    if (const auto it = r->find("stuck"); it != r->end() && it->is_boolean()) {
+      ++stuck_measured;  // null: the run had no goal (or no telemetry to judge)
+      stuck += it->get<bool>();
+    }
     for (auto [key, out] : {std::pair{"intent_rms_mps", &intent},
                             std::pair{"intervention_fraction", &intervention},
-                            std::pair{"max_tilt_deg", &tilt}}) {
+                            std::pair{"max_tilt_deg", &tilt},
+                            std::pair{"rms_jerk_mps3", &jerk}}) {
       const double value = Get(*r, key);
       if (std::isfinite(value)) out->push_back(value);  // null: not measured in that run
     }
@@ -103,6 +111,9 @@ nlohmann::json Group(const std::vector<const nlohmann::json*>& runs) {
   g["intervention_fraction"] = Stats(intervention);
   g["max_tilt_deg"] = Stats(tilt);
   g["time_to_goal_s"] = Stats(time_to_goal);
+  g["rms_jerk_mps3"] = Stats(jerk);
+  g["stuck"] = {{"runs", stuck}, {"runs_measured", stuck_measured},
+                {"rate", Rate(stuck, stuck_measured)}};
   g["sigma_max_mps"] = Stats(sigma_max);
   g["xdot_r_max_mps"] = Stats(xdot_r_max);
   g["perception"] = {{"samples", plane_samples},
@@ -115,13 +126,52 @@ nlohmann::json Group(const std::vector<const nlohmann::json*>& runs) {
 
 }  // namespace
 
-std::string ReplayArguments(const std::string& mission, std::uint64_t seed, long index) {
-  return "run " + mission + " --batch-seed " + std::to_string(seed) + " --run-index " +
-         std::to_string(index);
+std::string ReplayArguments(const std::string& mission, std::uint64_t seed, long index,
+                            const std::string& law) {
+  return "run " + mission + " --law " + law + " --batch-seed " + std::to_string(seed) +
+         " --run-index " + std::to_string(index);
 }
 
+namespace {
+
+std::string LawOf(const nlohmann::json& run) {
+  const auto it = run.find("law");
+  return it != run.end() && it->is_string() ? it->get<std::string>() : kLawOfLinesWithoutLaw;
+}
+
+// The paired comparison of law `other` with the reference law over the indices flown with both.
+nlohmann::json Paired(const std::string& reference, const std::map<long, bool>& reference_collided,
+                      const std::map<long, bool>& other_collided) {
+  long pairs = 0, both = 0, neither = 0, only_reference = 0, only_this = 0;
+  for (const auto& [index, a] : reference_collided) {
+    const auto it = other_collided.find(index);
+    if (it == other_collided.end()) continue;
+    const bool b = it->second;
+    ++pairs;
+    both += a && b;
+    neither += !a && !b;
+    only_reference += a && !b;
+    only_this += !a && b;
+  }
+  return {{"reference", reference},
+          {"pairs", pairs},
+          {"both_collided", both},
+          {"neither_collided", neither},
+          {"only_reference_collided", only_reference},
+          {"only_this_collided", only_this},
+          {"collision_rate_difference",
+           Number(pairs > 0 ? static_cast<double>(only_this - only_reference) / pairs : NAN)},
+          {"mcnemar_exact_p", McNemarExactP(only_reference, only_this)}};
+}
+
+}  // namespace
+
 std::string BatchSummaryJson(const std::vector<std::string>& run_lines, const std::string& mission,
-                             std::uint64_t seed, long runs_expected, const BatchTiming& timing) {
+                             std::uint64_t seed, long runs_expected,
+                             const std::vector<std::string>& laws, const BatchTiming& timing) {
+  if (laws.empty()) throw std::invalid_argument("BatchSummaryJson: no law");
+  std::map<std::string, std::size_t> law_order;
+  for (std::size_t k = 0; k < laws.size(); ++k) law_order.emplace(laws[k], k);
   std::vector<nlohmann::json> runs;
   runs.reserve(run_lines.size());
   for (const std::string& line : run_lines) {
@@ -130,25 +180,35 @@ std::string BatchSummaryJson(const std::vector<std::string>& run_lines, const st
         !j.contains("goal_reached")) {
       throw std::runtime_error("not a run summary: " + line.substr(0, 80));
     }
+    if (!law_order.count(LawOf(j))) {
+      throw std::runtime_error("run " + j["index"].dump() + " flew law \"" + LawOf(j) +
+                               "\", which is not one of the batch's laws");
+    }
     runs.push_back(std::move(j));
   }
-  std::sort(runs.begin(), runs.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
-    return a["index"].get<long>() < b["index"].get<long>();
+  std::sort(runs.begin(), runs.end(), [&](const nlohmann::json& a, const nlohmann::json& b) {
+    const long ia = a["index"].get<long>(), ib = b["index"].get<long>();
+    if (ia != ib) return ia < ib;
+    return law_order.at(LawOf(a)) < law_order.at(LawOf(b));
   });
   std::vector<const nlohmann::json*> all;
-  std::map<std::string, std::vector<const nlohmann::json*>> by_mode;
+  std::map<std::string, std::vector<const nlohmann::json*>> by_mode, by_law;
+  std::map<std::string, std::map<long, bool>> collided_by_law;
   nlohmann::json collided = nlohmann::json::array(), failed = nlohmann::json::array();
   for (const nlohmann::json& r : runs) {
     all.push_back(&r);
     by_mode[r.value("perception_mode", "unknown")].push_back(&r);
+    const std::string law = LawOf(r);
+    by_law[law].push_back(&r);
     const long index = r["index"].get<long>();
-    const std::string replay = "hoverguard " + ReplayArguments(mission, seed, index);
+    collided_by_law[law][index] = r["collided"].get<bool>();
+    const std::string replay = "hoverguard " + ReplayArguments(mission, seed, index, law);
     if (r["collided"].get<bool>()) {
-      collided.push_back({{"index", index}, {"seed", r["seed"]}, {"collision", r["collision"]},
-                          {"replay", replay}});
+      collided.push_back({{"index", index}, {"law", law}, {"seed", r["seed"]},
+                          {"collision", r["collision"]}, {"replay", replay}});
     }
     if (Failed(r)) {
-      failed.push_back({{"index", index}, {"seed", r["seed"]},
+      failed.push_back({{"index", index}, {"law", law}, {"seed", r["seed"]},
                         {"failure", r.value("failure", nlohmann::json(nullptr))},
                         {"replay", replay}});
     }
@@ -156,12 +216,22 @@ std::string BatchSummaryJson(const std::vector<std::string>& run_lines, const st
   nlohmann::json s;
   s["mission"] = mission;
   s["seed"] = seed;
+  s["laws"] = laws;
   s["runs_expected"] = runs_expected;
   s["complete"] = static_cast<long>(runs.size()) == runs_expected;
   s["all"] = Group(all);
   nlohmann::json modes = nlohmann::json::object();
   for (const auto& [mode, group] : by_mode) modes[mode] = Group(group);
   s["by_perception_mode"] = modes;
+  nlohmann::json law_table = nlohmann::json::object();
+  for (const std::string& law : laws) {
+    nlohmann::json g = Group(by_law[law]);
+    g["paired"] = law == laws.front()
+                      ? nlohmann::json(nullptr)
+                      : Paired(laws.front(), collided_by_law[laws.front()], collided_by_law[law]);
+    law_table[law] = std::move(g);
+  }
+  s["by_law"] = law_table;
   s["collided_runs"] = collided;
   s["failed_runs"] = failed;
   s["timing"] = {{"wall_s", Number(timing.wall_s)},
@@ -170,6 +240,56 @@ std::string BatchSummaryJson(const std::vector<std::string>& run_lines, const st
                  {"runs_per_s", Number(timing.wall_s > 0 ? timing.runs_run / timing.wall_s : NAN)},
                  {"peak_rss_mb", Number(timing.peak_rss_mb)}};
   return s.dump(2);
+}
+
+namespace {
+
+// A JSON number with `decimals` decimals, "-" for null.
+std::string Cell(const nlohmann::json& value, int decimals) {
+  if (!value.is_number()) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value.get<double>());
+  return text;
+}
+
+}  // namespace
+
+std::string ByLawTable(const std::string& summary_json) {
+  const nlohmann::json s = nlohmann::json::parse(summary_json);
+  std::string out;
+  char row[512];
+  std::snprintf(row, sizeof row,
+                "%-16s %6s %6s %-22s %6s %13s %6s %8s %7s %7s %8s %7s %7s  %s\n", "law", "runs",
+                "coll", "collision rate [95%]", "fail", "clear p5/p50", "goal", "t_goal", "intent",
+                "interv", "jerk", "tilt", "stuck", "vs first law: only it / only this, p");
+  out += row;
+  for (const std::string& law : s["laws"].get<std::vector<std::string>>()) {
+    const nlohmann::json& g = s["by_law"][law];
+    const nlohmann::json& rate = g["collision_rate"];
+    const std::string interval = Cell(rate["estimate"], 3) + " [" + Cell(rate["ci95_lower"], 3) +
+                                 ", " + Cell(rate["ci95_upper"], 3) + "]";
+    const std::string clearance =
+        Cell(g["min_clearance_m"]["p5"], 2) + "/" + Cell(g["min_clearance_m"]["p50"], 2);
+    std::string paired = "(reference)";
+    if (g["paired"].is_object()) {
+      const nlohmann::json& p = g["paired"];
+      paired = std::to_string(p["only_reference_collided"].get<long>()) + " / " +
+               std::to_string(p["only_this_collided"].get<long>()) + ", p = " +
+               Cell(p["mcnemar_exact_p"], 4);
+    }
+    std::snprintf(row, sizeof row,
+                  "%-16s %6ld %6ld %-22s %6ld %13s %6s %8s %7s %7s %8s %7s %7s  %s\n", law.c_str(),
+                  g["runs"].get<long>(), g["collisions"].get<long>(), interval.c_str(),
+                  g["failures"].get<long>(), clearance.c_str(),
+                  Cell(g["goal_rate"]["estimate"], 3).c_str(),
+                  Cell(g["time_to_goal_s"]["p50"], 2).c_str(),
+                  Cell(g["intent_rms_mps"]["mean"], 3).c_str(),
+                  Cell(g["intervention_fraction"]["mean"], 3).c_str(),
+                  Cell(g["rms_jerk_mps3"]["mean"], 2).c_str(), Cell(g["max_tilt_deg"]["max"], 1).c_str(),
+                  Cell(g["stuck"]["rate"]["estimate"], 3).c_str(), paired.c_str());
+    out += row;
+  }
+  return out;
 }
 
 }  // namespace hoverguard

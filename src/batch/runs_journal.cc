@@ -18,9 +18,10 @@ namespace {
   throw std::runtime_error(path + ": " + what + ": " + std::strerror(error));
 }
 
-// The "index" of a journal line, or false when the line is not a JSON object with an integer
-// "index" that fits in a long. *why says what is wrong.
-bool ParseIndex(const std::string& line, long* index, std::string* why) {
+// The key of a journal line, or false when the line is not a JSON object with an integer "index"
+// that fits in a long and, when it has one, a string "law". *why says what is wrong.
+bool ParseKey(const std::string& line, RunKey* key, std::string* why) {
+  long* index = &key->index;
   const nlohmann::json json = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
   if (json.is_discarded()) {
     *why = "not valid JSON";
@@ -49,6 +50,15 @@ bool ParseIndex(const std::string& line, long* index, std::string* why) {
       return false;
     }
     *index = static_cast<long>(value);
+  }
+  const auto law = json.find("law");
+  if (law == json.end()) {
+    key->law = kLawOfLinesWithoutLaw;
+  } else if (!law->is_string() || law->get<std::string>().empty()) {
+    *why = "\"law\" is not a law's name";
+    return false;
+  } else {
+    key->law = law->get<std::string>();
   }
   return true;
 }
@@ -86,9 +96,9 @@ JournalLoad ParseJournal(const std::string& content, const std::string& path,
     const std::size_t end = complete ? newline : content.size();
     const bool last = !complete || end + 1 == content.size();
     const std::string line = content.substr(begin, end - begin);
-    long index = 0;
+    RunKey key;
     std::string why = "incomplete line (no newline)";
-    if (!complete || !ParseIndex(line, &index, &why)) {
+    if (!complete || !ParseKey(line, &key, &why)) {
       if (last) {
         load.torn_tail = true;
         return load;
@@ -96,7 +106,7 @@ JournalLoad ParseJournal(const std::string& content, const std::string& path,
       throw std::runtime_error(path + ":" + std::to_string(line_number) + ": " + why +
                                " (a bad line before the last one: the journal is corrupt)");
     }
-    if (!load.lines.emplace(index, line).second) ++load.duplicates;
+    if (!load.lines.emplace(key, line).second) ++load.duplicates;
     begin = end + 1;
     *good_end = begin;
   }
@@ -146,9 +156,9 @@ void RunsJournal::Append(const std::string& line) {
     throw std::invalid_argument("RunsJournal::Append(" + path_ +
                                 "): the line contains a newline: " + line.substr(0, 200));
   }
-  long index = 0;
+  RunKey key;
   std::string why;
-  if (!ParseIndex(line, &index, &why)) {
+  if (!ParseKey(line, &key, &why)) {
     throw std::invalid_argument("RunsJournal::Append(" + path_ + "): " + why + ": " +
                                 line.substr(0, 200));
   }

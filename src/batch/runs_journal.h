@@ -1,11 +1,16 @@
 #pragma once
 // runs.jsonl: the append-only journal of a batch. One JSON object per line, each with an integer
-// "index" (the run's sample index), written and fsynced as each run finishes, so a killed batch
-// loses no finished run and `hoverguard batch --resume` redoes only the missing ones.
+// "index" (the run's sample index) and a string "law" (the avoidance law it flew: a batch with
+// `batch.laws` flies every index once per law), written and fsynced as each run finishes, so a
+// killed batch loses no finished run and `hoverguard batch --resume` redoes only the missing ones.
+// A line is keyed by (index, law). Lines without "law" were written before laws existed, when
+// every run flew the paper's law: they read as law "hua" (kLawOfLinesWithoutLaw), so older
+// journals resume and merge as they are.
 //
 // Reading rules (RunsJournal with resume = true, and ReadJournal):
 //   - every complete line (ending in '\n') that parses as a JSON object with an integer "index"
-//     is kept, keyed by that index; an index seen again counts as a duplicate (the first is kept);
+//     (and a string "law" or none) is kept, keyed by (index, law); a key seen again counts as a
+//     duplicate (the first is kept);
 //   - the last line is torn when it has no '\n' or is not such an object: the process was killed
 //     while writing it (an empty last line, "...}\n\n", counts as torn too);
 //   - any other bad line means the file is corrupt, not torn: std::runtime_error "path:line: ...".
@@ -14,13 +19,25 @@
 #include <map>
 #include <mutex>
 #include <string>
+#include <tuple>
 
 namespace hoverguard {
 
+// The law of a journal line that has no "law" field (see above).
+inline constexpr const char* kLawOfLinesWithoutLaw = "hua";
+
+// What identifies a run of a batch: its index and the law it flew.
+struct RunKey {
+  long index = 0;
+  std::string law;
+  bool operator<(const RunKey& o) const { return std::tie(index, law) < std::tie(o.index, o.law); }
+  bool operator==(const RunKey& o) const { return index == o.index && law == o.law; }
+};
+
 struct JournalLoad {
-  std::map<long, std::string> lines;  // run index -> its line (without the newline), for every complete, valid line
+  std::map<RunKey, std::string> lines;  // (index, law) -> its line (without the newline), for every complete, valid line
   bool torn_tail = false;             // the last line was incomplete (no '\n') or not valid JSON: it was cut off
-  long duplicates = 0;                // indices found more than once (the first is kept)
+  long duplicates = 0;                // keys found more than once (the first is kept)
 };
 
 class RunsJournal {
@@ -42,7 +59,7 @@ class RunsJournal {
   // Appends `line` + '\n' in one write, then fsyncs, so the line survives the process being
   // killed (or the machine losing power) once Append returns. Thread-safe. Throws
   // std::invalid_argument when `line` contains '\n' or is not a JSON object with an integer
-  // "index" (it could not be read back), and std::runtime_error naming the path when the write or
+  // "index" and a string "law" (it could not be read back), and std::runtime_error naming the path when the write or
   // fsync fails; the file is then cut back to its previous end, so it holds no partial line.
   void Append(const std::string& line);
 

@@ -137,6 +137,10 @@ struct MissionVariation {
   UniformRange lidar_dropout_probability;  // in [0, 1]
   // Empty: the mission's mode for every run; else run i flies perception_modes[i % size].
   std::vector<PerceptionMode> perception_modes;
+  // Empty: every run flies the mission's avoidance.law. Else a paired comparison: every run index
+  // is flown once with each of these laws (registered names, control/avoidance_law.h), on the
+  // same world, start, stick and noise (the draws above do not depend on the law).
+  std::vector<std::string> laws;
   bool Any() const;
   // Throws std::invalid_argument naming "batch.<field>" for min > max or out-of-range values.
   void Validate(const std::string& path = "batch") const;

@@ -576,6 +576,20 @@ void ReadBatch(MapReader& top, MissionVariation& v) {
             r.ctx().Checked(item, [&] { return ParsePerceptionMode(item_field, text); }));
       }
     }
+    // batch.laws: the paired comparison's laws (MissionVariation::laws), checked by Validate().
+    if (const auto laws = r.Take("laws")) {
+      const std::string field = r.Field("laws");
+      if (!laws->IsSequence() || laws->size() == 0) {
+        r.ctx().FailValue(*laws, field, "expected a non-empty sequence of law names (hua, none, ...)");
+      }
+      for (std::size_t i = 0; i < laws->size(); ++i) {
+        const YAML::Node item = (*laws)[i];
+        v.laws.push_back(String(r.ctx(), item, field + "[" + std::to_string(i) + "]"));
+        MissionVariation names;  // the names so far alone: the item's own error, at its line
+        names.laws = v.laws;
+        r.ctx().Checked(item, [&] { names.Validate("batch"); return 0; });
+      }
+    }
   });
 }
 

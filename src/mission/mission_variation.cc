@@ -60,6 +60,20 @@ void MissionVariation::Validate(const std::string& path) const {
   CheckBox(path + ".wind", wind);
   CheckRange(path + ".lidar_range_sigma", lidar_range_sigma, 0.0, 1e6);
   CheckRange(path + ".lidar_dropout", lidar_dropout_probability, 0.0, 1.0);
+  for (std::size_t i = 0; i < laws.size(); ++i) {
+    const std::string field = path + ".laws[" + std::to_string(i) + "]";
+    if (laws[i].empty() || laws[i].find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") !=
+                               std::string::npos) {
+      throw std::invalid_argument(field + " = \"" + laws[i] +
+                                  "\": must be a law's name (lower-case letters, digits, _)");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (laws[j] == laws[i]) {
+        throw std::invalid_argument(field + " = \"" + laws[i] + "\": listed twice (also " + path +
+                                    ".laws[" + std::to_string(j) + "])");
+      }
+    }
+  }
 }
 
 std::uint64_t BatchRunSeed(std::uint64_t batch_seed, long index) {

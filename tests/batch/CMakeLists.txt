@@ -4,3 +4,5 @@ foreach(name batch_statistics junit_writer runs_journal)
 endforeach()
 hoverguard_add_test(batch_runner_test batch_runner_test.cc hoverguard_batch nlohmann_json::nlohmann_json)
 target_compile_definitions(batch_runner_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
+# The telemetry measures of the paired comparison (stuck, RMS jerk).
+hoverguard_add_test(run_metrics_test run_metrics_test.cc hoverguard_batch)

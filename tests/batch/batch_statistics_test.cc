@@ -1,7 +1,9 @@
 #include "src/batch/batch_statistics.h"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -180,6 +182,71 @@ TEST(Summarise, MeanDoesNotDependOnTheOrderOfTheValues) {
   const double mean = Summarise(values).mean;
   std::vector<double> reversed(values.rbegin(), values.rend());
   EXPECT_EQ(Summarise(reversed).mean, mean);
+}
+
+// The exact two-sided McNemar p-value by brute force: the binomial coefficients as exact 64-bit
+// integers (Pascal's triangle, exact up to n = 62), the tail summed term by term, doubled.
+double McNemarByPascal(int b, int c) {
+  const int n = b + c, k = std::min(b, c);
+  std::vector<std::uint64_t> row{1};
+  for (int m = 1; m <= n; ++m) {
+    std::vector<std::uint64_t> next(m + 1, 1);
+    for (int i = 1; i < m; ++i) next[i] = row[i - 1] + row[i];
+    row = next;
+  }
+  long double tail = 0;
+  for (int i = 0; i <= k; ++i) tail += static_cast<long double>(row[i]);
+  return static_cast<double>(std::min<long double>(1, 2 * tail / std::pow(2.0L, n)));
+}
+
+// The same for large n: every pmf term from C(n, 0) / 2^n = 2^-n upwards in long double (whose
+// range holds 2^-16000).
+double McNemarBySummingEveryTerm(long b, long c) {
+  const long n = b + c, k = std::min(b, c);
+  long double term = std::pow(2.0L, -static_cast<long double>(n)), tail = 0;
+  for (long i = 0; i <= k; ++i) {
+    tail += term;
+    term *= static_cast<long double>(n - i) / static_cast<long double>(i + 1);
+  }
+  return static_cast<double>(std::min<long double>(1, 2 * tail));
+}
+
+TEST(McNemarExactP, MatchesHandValues) {
+  // lgamma rounds in the last digits: 1e-14 relative.
+  const auto expect = [](long b, long c, double p) { EXPECT_NEAR(McNemarExactP(b, c), p, 1e-14 * p); };
+  expect(0, 0, 1.0);             // no discordant pair
+  expect(0, 6, 2.0 / 64);        // 2 (1/2)^6
+  expect(9, 1, 22.0 / 1024);     // 2 (1 + 10) / 2^10
+  expect(2, 5, 58.0 / 128);      // 2 (1 + 7 + 21) / 2^7
+  expect(3, 3, 1.0);             // a tie: capped at 1
+  expect(0, 1, 1.0);
+  expect(0, 10, 2.0 / 1024);
+}
+
+TEST(McNemarExactP, AgreesWithExactIntegerBinomialsForEveryPairUpToSixty) {
+  for (int b = 0; b <= 30; ++b) {
+    for (int c = 0; c <= 30; ++c) {
+      const double expected = McNemarByPascal(b, c), actual = McNemarExactP(b, c);
+      ASSERT_NEAR(actual, expected, 1e-12 * expected + 1e-300) << b << " " << c;
+      EXPECT_EQ(McNemarExactP(c, b), actual);  // symmetric
+    }
+  }
+}
+
+TEST(McNemarExactP, AgreesWithTermByTermSumsForThousandsOfPairs) {
+  for (auto [b, c] : {std::pair{400L, 480L}, std::pair{10L, 2000L}, std::pair{0L, 5000L},
+                      std::pair{4900L, 5100L}, std::pair{1234L, 1300L}}) {
+    const double expected = McNemarBySummingEveryTerm(b, c);
+    EXPECT_NEAR(McNemarExactP(b, c), expected, 1e-10 * expected) << b << " " << c;
+  }
+  // Far in the tail, still finite and positive (no underflow to 0 before ~1e-308).
+  EXPECT_GT(McNemarExactP(0, 1000), 0.0);
+  EXPECT_NEAR(std::log(McNemarExactP(0, 1000)), std::log(2.0) - 1000 * std::log(2.0), 1e-9);
+}
+
+TEST(McNemarExactP, RejectsNegativeCounts) {
+  EXPECT_THROW(McNemarExactP(-1, 3), std::invalid_argument);
+  EXPECT_THROW(McNemarExactP(3, -1), std::invalid_argument);
 }
 
 }  // namespace

@@ -38,6 +38,9 @@ std::string Line(long index, const std::string& outcome = "ok") {
   return "{\"index\":" + std::to_string(index) + ",\"outcome\":\"" + outcome + "\"}";
 }
 
+// A line without "law" is a run of the paper's law (journals written before laws existed).
+RunKey Key(long index, const std::string& law = kLawOfLinesWithoutLaw) { return {index, law}; }
+
 // what() of the runtime_error `f` throws, or "(no error)".
 template <typename F>
 std::string ErrorOf(F f) {
@@ -65,9 +68,9 @@ TEST(RunsJournal, AppendedLinesReloadByIndex) {
   EXPECT_FALSE(load.torn_tail);
   EXPECT_EQ(load.duplicates, 0);
   ASSERT_EQ(load.lines.size(), 3u);
-  EXPECT_EQ(load.lines.at(0), Line(0, "collision"));
-  EXPECT_EQ(load.lines.at(1), "{\"outcome\":\"ok\",\"index\":1,\"nested\":{\"index\":99}}");
-  EXPECT_EQ(load.lines.at(2), Line(2));
+  EXPECT_EQ(load.lines.at(Key(0)), Line(0, "collision"));
+  EXPECT_EQ(load.lines.at(Key(1)), "{\"outcome\":\"ok\",\"index\":1,\"nested\":{\"index\":99}}");
+  EXPECT_EQ(load.lines.at(Key(2)), Line(2));
 
   // Resuming sees the same and appends after them.
   {
@@ -95,15 +98,15 @@ TEST(RunsJournal, ResumeCutsATornLastLineAndKeepsTheGoodOnes) {
     RunsJournal journal(path, /*resume=*/true);
     EXPECT_TRUE(journal.loaded().torn_tail);
     ASSERT_EQ(journal.loaded().lines.size(), 2u);
-    EXPECT_EQ(journal.loaded().lines.at(0), Line(0));
-    EXPECT_EQ(journal.loaded().lines.at(1), Line(1));
+    EXPECT_EQ(journal.loaded().lines.at(Key(0)), Line(0));
+    EXPECT_EQ(journal.loaded().lines.at(Key(1)), Line(1));
     EXPECT_EQ(ReadFile(path), good);  // cut back to the end of the last good line
     journal.Append(Line(2, "redone"));
   }
   EXPECT_EQ(ReadFile(path), good + Line(2, "redone") + "\n");
   const JournalLoad after = ReadJournal(path);
   EXPECT_FALSE(after.torn_tail);
-  EXPECT_EQ(after.lines.at(2), Line(2, "redone"));
+  EXPECT_EQ(after.lines.at(Key(2)), Line(2, "redone"));
   std::remove(path.c_str());
 }
 
@@ -113,7 +116,7 @@ TEST(RunsJournal, ALastLineWithoutNewlineIsTornEvenIfItParses) {
   {
     RunsJournal journal(path, /*resume=*/true);
     EXPECT_TRUE(journal.loaded().torn_tail);
-    EXPECT_EQ(journal.loaded().lines.count(1), 0u);
+    EXPECT_EQ(journal.loaded().lines.count(Key(1)), 0u);
   }
   EXPECT_EQ(ReadFile(path), Line(0) + "\n");
   std::remove(path.c_str());
@@ -157,7 +160,35 @@ TEST(RunsJournal, DuplicateIndicesKeepTheFirstAndAreCounted) {
   const JournalLoad load = ReadJournal(path);
   EXPECT_EQ(load.duplicates, 2);
   EXPECT_EQ(load.lines.size(), 2u);
-  EXPECT_EQ(load.lines.at(0), Line(0, "first"));
+  EXPECT_EQ(load.lines.at(Key(0)), Line(0, "first"));
+  std::remove(path.c_str());
+}
+
+// A paired batch writes one line per (index, law): the same index under two laws is two runs, not
+// a duplicate; a line without "law" (an older journal) is the paper's law's; a "law" that is not
+// a name is a bad line.
+TEST(RunsJournal, LinesAreKeyedByIndexAndLaw) {
+  const std::string path = TempPath("laws");
+  const std::string a = "{\"index\":3,\"law\":\"px4_cp\"}", b = "{\"index\":3,\"law\":\"cbf\"}";
+  const std::string legacy = Line(3), hua = "{\"index\":3,\"law\":\"hua\",\"x\":2}";
+  {
+    RunsJournal journal(path, /*resume=*/false);
+    journal.Append(a);
+    journal.Append(b);
+    journal.Append(legacy);
+    journal.Append(hua);  // the same run as the legacy line: a duplicate
+    EXPECT_THROW(journal.Append("{\"index\":4,\"law\":7}"), std::invalid_argument);
+    EXPECT_THROW(journal.Append("{\"index\":4,\"law\":\"\"}"), std::invalid_argument);
+  }
+  const JournalLoad load = ReadJournal(path);
+  ASSERT_EQ(load.lines.size(), 3u);
+  EXPECT_EQ(load.duplicates, 1);
+  EXPECT_EQ(load.lines.at(Key(3, "px4_cp")), a);
+  EXPECT_EQ(load.lines.at(Key(3, "cbf")), b);
+  EXPECT_EQ(load.lines.at(Key(3, "hua")), legacy);
+  WriteFile(path, a + "\n{\"index\":4,\"law\":null}\n" + b + "\n");
+  const std::string error = ErrorOf([&] { ReadJournal(path); });
+  EXPECT_NE(error.find(path + ":2: \"law\" is not a law's name"), std::string::npos) << error;
   std::remove(path.c_str());
 }
 
@@ -205,7 +236,7 @@ TEST(RunsJournal, ConcurrentAppendsFromFourThreadsGiveIntactLines) {
   ASSERT_EQ(load.lines.size(), 400u);
   std::size_t bytes = 0;
   for (long index = 0; index < 400; ++index) {
-    EXPECT_EQ(load.lines.at(index), Line(index, payload));
+    EXPECT_EQ(load.lines.at(Key(index)), Line(index, payload));
     bytes += Line(index, payload).size() + 1;
   }
   EXPECT_EQ(ReadFile(path).size(), bytes);  // nothing but the 400 lines
