@@ -6,3 +6,6 @@ hoverguard_add_test(batch_runner_test batch_runner_test.cc hoverguard_batch nloh
 target_compile_definitions(batch_runner_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
 # The telemetry measures of the paired comparison (stuck, RMS jerk).
 hoverguard_add_test(run_metrics_test run_metrics_test.cc hoverguard_batch)
+# The paired comparison of laws (batch.laws): pairing, journal, resume, merge, by_law, JUnit.
+hoverguard_add_test(paired_laws_test paired_laws_test.cc hoverguard_batch nlohmann_json::nlohmann_json)
+target_compile_definitions(paired_laws_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")

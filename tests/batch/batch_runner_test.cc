@@ -85,12 +85,21 @@ TEST(BatchRunner, ARunReplaysAloneBitForBit) {
   nlohmann::json alone = nlohmann::json::parse(MissionSummaryJson(replay, -1));
   alone.erase("timing");
   nlohmann::json from_batch = Lines(dir)[3];
-  from_batch.erase("index");
-  from_batch.erase("world_seed");
+  // What a batch adds to `hoverguard run`'s summary: the key, the drawn values, the telemetry
+  // measures.
+  EXPECT_EQ(from_batch["law"], "hua");
+  for (const char* key : {"index", "law", "world_seed", "drawn", "stuck", "stuck_time_s",
+                          "rms_jerk_mps3"}) {
+    EXPECT_TRUE(from_batch.contains(key)) << key;
+    from_batch.erase(key);
+  }
   EXPECT_EQ(alone, from_batch);
-  EXPECT_EQ(ReplayCommand(Options(dir), 3),
-            "hoverguard run " + kMission + " --batch-seed 42 --run-index 3 --out " + dir +
+  EXPECT_EQ(ReplayCommand(Options(dir), {3, "hua"}),
+            "hoverguard run " + kMission + " --law hua --batch-seed 42 --run-index 3 --out " + dir +
                 "/replay_3");
+  EXPECT_EQ(ReplayCommand(Options(dir), {3, "cbf"}, /*several_laws=*/true),
+            "hoverguard run " + kMission + " --law cbf --batch-seed 42 --run-index 3 --out " + dir +
+                "/replay_3_cbf");
 }
 
 TEST(BatchRunner, MergedShardsEqualOneBatch) {
@@ -247,8 +256,9 @@ TEST(BatchRunner, CollisionsAreCountedWithAWilsonInterval) {
   EXPECT_EQ(collisions, static_cast<long>(r.collided.size()));
   EXPECT_GT(collisions, 0);
   EXPECT_LT(collisions, 10);
-  for (long index : r.collided) {
-    const nlohmann::json line = Lines(dir)[index];
+  for (const RunKey& run : r.collided) {
+    EXPECT_EQ(run.law, "hua");
+    const nlohmann::json line = Lines(dir)[run.index];
     EXPECT_TRUE(line["collided"].get<bool>());
     EXPECT_GT(line["max_speed_mps"].get<double>(), 2.0);
   }
@@ -319,8 +329,8 @@ TEST(BatchRunner, FailedRunsAreRecordedCountedAndTheBatchGoesOn) {
   for (const nlohmann::json& f : s["failed_runs"]) {
     const long index = f["index"].get<long>();
     EXPECT_EQ(f["failure"], lines.at(index)["failure"]);
-    EXPECT_EQ(f["replay"], "hoverguard run " + o.mission_path + " --batch-seed 42 --run-index " +
-                               std::to_string(index));
+    EXPECT_EQ(f["replay"], "hoverguard run " + o.mission_path +
+                               " --law hua --batch-seed 42 --run-index " + std::to_string(index));
   }
 
   // Resumed after a kill, and merged from shards: the same failures.
