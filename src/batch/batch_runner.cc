@@ -175,7 +175,8 @@ std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, const Ru
     }
     rms_jerk = RmsJerk(result.telemetry);
   } catch (const std::invalid_argument&) {
-    // telemetry times that do not increase (a failed run's last row): not measured
+    // Telemetry times that do not increase (the loop logs on control ticks, so never expected):
+    // the measures stay null (not measured) rather than ending the batch.
   }
   result.telemetry.clear();
   *collided = result.collided;
@@ -207,9 +208,14 @@ BatchResult RunBatch(const BatchOptions& options,
   // The mission and its variation, checked on run 0 before anything is written.
   const MissionConfig base = LoadMission(options.mission_path);
   const std::vector<std::string> laws = BatchLaws(base);
+  // Every law, in every perception mode the batch cycles through (runs 0 .. modes-1).
+  const long checked = std::min<long>(
+      options.runs, std::max<long>(1, static_cast<long>(base.batch.perception_modes.size())));
   try {
-    for (const std::string& law : laws) {
-      CheckMissionRunnable(MissionForBatchRun(base, options.seed, 0, law));
+    for (long i = 0; i < checked; ++i) {
+      for (const std::string& law : laws) {
+        CheckMissionRunnable(MissionForBatchRun(base, options.seed, i, law));
+      }
     }
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(options.mission_path + ": " + e.what());

@@ -98,7 +98,8 @@ struct BatchResult {
 std::string ReplayCommand(const BatchOptions& options, const RunKey& run, bool several_laws = false);
 
 // Runs the batch. `progress` (may be empty) is called after every finished run, from one thread
-// at a time. Throws std::invalid_argument for bad options or a bad mission (nothing written),
+// at a time. Throws std::invalid_argument for bad options or a bad mission — CheckMissionRunnable
+// of every law in every perception mode the batch cycles through (nothing written) —
 // std::runtime_error for an output directory that cannot be used. A run that fails is recorded,
 // never thrown.
 BatchResult RunBatch(const BatchOptions& options,
