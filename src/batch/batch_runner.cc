@@ -144,8 +144,10 @@ std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, const Ru
   MissionConfig mission = base;
   mission.avoidance.law = run.law;
   MissionResult result;
+  bool drawn = false;  // MissionForBatchRun succeeded: `mission` holds the run's values
   try {
     mission = MissionForBatchRun(base, batch_seed, run.index, run.law);
+    drawn = true;
     if (shared_world != nullptr) {
       result = fly(mission, *shared_world);
     } else {
@@ -187,7 +189,7 @@ std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, const Ru
   out["law"] = run.law;
   for (auto it = line.begin(); it != line.end(); ++it) out[it.key()] = it.value();
   out["world_seed"] = mission.world_seed ? nlohmann::json(*mission.world_seed) : nlohmann::json(nullptr);
-  out["drawn"] = DrawnValues(mission);
+  out["drawn"] = drawn ? DrawnValues(mission) : nlohmann::json(nullptr);  // null: refused draws
   out["stuck"] = stuck;
   out["stuck_time_s"] = stuck_time;
   out["rms_jerk_mps3"] = Finite(rms_jerk);

@@ -16,7 +16,8 @@
 //                 `hoverguard run`, then "world_seed", "drawn" (the values run i flew with:
 //                 seed, world_seed, start_position_m, start_yaw_deg, goal_position_m,
 //                 pilot_speed_mps, wind_mps, lidar_range_sigma_m, lidar_dropout_probability,
-//                 perception_mode, law), and the telemetry measures of run_metrics.h ("stuck",
+//                 perception_mode, law; null when the run's varied mission was refused), and
+//                 the telemetry measures of run_metrics.h ("stuck",
 //                 "stuck_time_s", null without a goal; "rms_jerk_mps3"); appended, flushed and
 //                 fsynced as each run finishes, so a killed batch loses no finished run; --resume
 //                 redoes only the missing (or torn) runs, keyed by (index, law).
