@@ -71,7 +71,7 @@ std::vector<std::string> BatchLaws(const MissionConfig& base) {
 MissionConfig MissionForBatchRun(const MissionConfig& base, std::uint64_t batch_seed, long index,
                                  const std::string& law) {
   MissionConfig mission = MissionForRun(base, batch_seed, index);
-  mission.avoidance.law = law;
+  SelectLaw(mission.avoidance, law);  // as `hoverguard run --law` does: the replay is this run
   return mission;
 }
 
