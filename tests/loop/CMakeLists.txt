@@ -1,0 +1,5 @@
+# The closed loop (src/loop) and its seams: regression against the tree before the split,
+# snapshot and restore, the law registry.
+hoverguard_add_test(regression_test regression_test.cc hoverguard_mission_io hoverguard_paper
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(regression_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
