@@ -16,6 +16,9 @@ add_library(hoverguard_control
   braking_envelope.cc
   pilot.cc
   avoidance_law.cc
+  hua_law.cc
+  no_avoidance_law.cc
+  wall_law.cc
 )
 target_include_directories(hoverguard_control PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_control PUBLIC Eigen3::Eigen)

@@ -5,6 +5,14 @@ add_library(hoverguard_mission
   collision_monitor.cc
   oracle_perception.cc
   lidar_perception.cc
+  scan_returns.cc
+  lidar_sensing.cc
+  oracle_sensing.cc
+  pilot_stick.cc
+  mission_judge.cc
+  telemetry_recorder.cc
+  plane_scoring_observer.cc
+  law_registry.cc
   mission_runner.cc
   plane_scoring.cc
   mission_report.cc
@@ -12,7 +20,7 @@ add_library(hoverguard_mission
 )
 target_include_directories(hoverguard_mission PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_mission
-  PUBLIC hoverguard_control hoverguard_vehicle hoverguard_sensing hoverguard_validation hoverguard_world
+  PUBLIC hoverguard_loop hoverguard_control hoverguard_vehicle hoverguard_sensing hoverguard_validation hoverguard_world
   PRIVATE hoverguard_output nlohmann_json::nlohmann_json)
 
 # Mission files: the YAML mission loader and the stick-profile CSV reader (schema in

@@ -39,6 +39,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "src/loop/run_judge.h"
 #include "src/mission/mission_config.h"
 #include "src/validation/ground_truth.h"
 #include "src/validation/skip_rule.h"
@@ -55,16 +56,7 @@ struct CollisionEvent {
   bool inside = false;      // no surface touched: the shape is inside a proven solid
 };
 
-// One dynamics step, as the runner knows it.
-struct StepMotion {
-  double t = 0.0;   // [s] time at the step's end
-  double dt = 0.0;  // [s] > 0, its length
-  Eigen::Vector3d p0_I = Eigen::Vector3d::Zero();  // centre at the start [m]
-  Eigen::Vector3d v0_I = Eigen::Vector3d::Zero();  // its velocity at the start [m/s]
-  Eigen::Vector3d p1_I = Eigen::Vector3d::Zero();  // centre at the end [m]
-  Eigen::Quaterniond q1_IB = Eigen::Quaterniond::Identity();  // attitude at the end
-  double thrust = 0.0;  // [N] the thrust applied over the step (ActuatorInput::thrust)
-};
+// StepMotion, one dynamics step as the loop knows it: src/loop/run_judge.h.
 
 struct CollisionMonitorState {
   double proof_clearance = 0.0;   // [m] bounding-sphere clearance at the last query

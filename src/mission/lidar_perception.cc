@@ -70,7 +70,7 @@ PerceptionUpdate LidarPerception::Update(double t, const Eigen::Vector3d& p_IB,
     }
     update.contacts_I.push_back(contact);
   }
-  update.returns = scan_.return_count;
+  update.return_count = scan_.return_count;
   update.map_rejected = map_stats_.rejected();
   update.lidar_ms = Ms(t0, t1);
   update.map_ms = Ms(t1, t2);

@@ -1,16 +1,20 @@
 #pragma once
-// One mission, headless: the multi-rate loop that ties the pilot, perception, the multi-plane
-// avoidance law and the flight stack to the rigid-body dynamics, validated against the ground
-// truth at every dynamics step.
+// One mission, headless: the closed loop (src/loop/closed_loop.h) wired for a mission. The seams
+// it is given: the pilot (pilot_stick.h), the perception (lidar_sensing.h: scan -> local map ->
+// planes -> tracker, or oracle_sensing.h: the true planes), the avoidance law named by
+// mission.avoidance.law (law_registry.h; "hua": speed clamp, braking envelope, prefilter and the
+// sum of sigma_i n_i over the tracked planes), the judge (mission_judge.h: goal, failure bounds,
+// the ground-truth collision monitor at every dynamics step), and the observers: the telemetry
+// (telemetry_recorder.h), in lidar mode the planes' scoring (plane_scoring_observer.h), and the
+// caller's.
 //
 // Rates, all on the dynamics clock (stack.dt, RK4):
 //   perception  every 1 / lidar.rate_hz (must be a whole number of steps): a scan (lidar mode) or
 //               the true planes (oracle mode) at the current pose; its planes reach the
 //               avoidance law `perception.latency` later (rounded up to a control tick);
-//   control     every stack.control_decimation steps: pilot stick -> speed clamp and braking
-//               envelope (control/braking_envelope.h) -> joystick prefilter -> sum of sigma_i n_i
-//               over the tracked planes (eq. (10)) -> controller (8) -> actuator limits;
-//   inner loop and dynamics every step; then the state's bounds (RunFailure, below), then the
+//   control     every stack.control_decimation steps: pilot stick -> the law's reference ->
+//               controller (8) -> actuator limits;
+//   inner loop and dynamics every step; then the state's bounds (RunFailure), then the
 //   collision monitor (collision_monitor.h), every step.
 // Between perception updates each plane's d_i = <x, n_i> - c_i follows the vehicle's true
 // position (docs/ARCHITECTURE.md: planes live in the world frame); a scan only refreshes n_i, c_i.
@@ -25,28 +29,18 @@
 #include <Eigen/Core>
 
 #include "control/braking_envelope.h"
+#include "src/loop/closed_loop.h"
+#include "src/loop/run_observer.h"
 #include "src/mission/collision_monitor.h"
 #include "src/mission/mission_config.h"
+#include "src/mission/mission_judge.h"
 #include "src/mission/plane_scoring.h"
+#include "src/mission/telemetry_sample.h"
 #include "src/world/world_model.h"
 
 namespace hoverguard {
 
-// One telemetry row (every stack.log_interval, on control ticks).
-struct TelemetrySample {
-  double t = 0.0;
-  Eigen::Vector3d p_I = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_I = Eigen::Vector3d::Zero();
-  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();   // roll, pitch, yaw (ZYX) [rad]
-  double thrust = 0.0;                             // [N] applied
-  Eigen::Vector3d stick_I = Eigen::Vector3d::Zero();    // the pilot's raw stick x_dot_xi
-  Eigen::Vector3d limited_I = Eigen::Vector3d::Zero();  // after the speed clamp and envelope
-  Eigen::Vector3d xdot_r_I = Eigen::Vector3d::Zero();   // modified reference, eq. (10)
-  int planes = 0;              // planes known to the avoidance law (present or decaying)
-  double sigma_sum = 0.0;      // [m/s] |sum_i sigma_i n_i|
-  double sigma_max = 0.0;      // [m/s] largest sigma_i
-  double clearance = 0.0;      // [m] ground-truth clearance of the shape (measured this tick)
-};
+// TelemetrySample: telemetry_sample.h.
 
 struct StageTiming {
   double dynamics_ms = 0, control_ms = 0, lidar_ms = 0, map_ms = 0, planes_ms = 0,
@@ -54,37 +48,14 @@ struct StageTiming {
   double real_time_factor = 0;  // simulated time / wall time
 };
 
-// Why a run is not a flight (MissionResult::completed = false). Checked after every dynamics
-// step, before the collision check, so a diverged state never counts as a collision:
-//   diverged        a non-finite position, velocity, attitude or body rate;
-//   bound_violated  |x_dot| above MaxSpeedBound(mission), or the vehicle more than
-//                   failure.max_distance_m outside the box of the world, start and goal;
-//   exception       something threw once the loop had started (perception, avoidance, judge).
-// A mission that is invalid before the loop starts throws instead (bad input).
-enum class FailureKind { kNone, kDiverged, kBoundViolated, kException };
-const char* FailureKindName(FailureKind kind);  // "none", "diverged", "bound_violated", "exception"
-
-struct RunFailure {
-  FailureKind kind = FailureKind::kNone;
-  double time = 0.0;     // [s] end of the step where it was found (or the step that threw)
-  std::string message;   // what was out of bounds, with its values, or the exception's what()
-};
-
-// The largest sigma_i and |x_dot_r| over the control ticks, when and on which plane (the plane
-// with the largest sigma_i at that tick; -1 when there was none).
-struct AvoidanceExtremes {
-  double sigma_max = 0.0;            // [m/s]
-  double sigma_max_time = NAN;       // [s] NaN when no sigma_i was ever > 0
-  int sigma_max_plane = -1;
-  double xdot_r_max = 0.0;           // [m/s] |x_dot_r|
-  double xdot_r_max_time = NAN;
-  int xdot_r_max_plane = -1;
-};
+// RunFailure (why a run is not a flight): mission_judge.h. AvoidanceExtremes (the largest sigma_i
+// and |x_dot_r|): src/loop/closed_loop.h.
 
 struct MissionResult {
   std::string mission, world;
   std::uint64_t seed = 0;
   std::string perception;       // "lidar" or "oracle"
+  std::string law;              // mission.avoidance.law
   double duration = 0.0;        // [s] simulated
   bool completed = true;        // false when the run failed (failure.kind != kNone)
   RunFailure failure;
@@ -128,9 +99,19 @@ struct MissionResult {
 // to it (telemetry, clearance, timing).
 MissionResult RunMission(const MissionConfig& mission, const WorldModel& world);
 
-// What RunMission refuses before flying, without a world: Validate() and a perception rate that
-// is not a whole number of dynamics steps (std::invalid_argument naming the field). For callers
-// that must refuse a bad mission before anything is written (batches).
+struct MissionRunOptions {
+  bool telemetry = true;                // record MissionResult::telemetry (batches need none)
+  std::vector<RunObserver*> observers;  // watch the run too (they only read)
+};
+MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
+                         const MissionRunOptions& options);
+
+// What RunMission refuses before flying, without a world (std::invalid_argument naming the field
+// and value): Validate(), a perception rate that is not a whole number of dynamics steps, and
+// the law (law_registry.h: an unknown mission.avoidance.law, a bad value or a parameter of
+// another law). Both perception modes deliver what every law needs (planes; returns: the scan's
+// in lidar mode, a noise-free scan of the true world in oracle mode). For callers that must
+// refuse a bad mission before anything is written (batches).
 void CheckMissionRunnable(const MissionConfig& mission);
 
 }  // namespace hoverguard

@@ -3,6 +3,9 @@
 // filter (eq. (10)) -> force observer -> controller (8) -> actuator limits -> inner loop ->
 // rigid-body dynamics (1)-(4), RK4 at a fixed step. Telemetry is exact (the paper's
 // measurements); the sensors see the plane only while d < detection_range.
+// Wired over the closed loop (src/loop/closed_loop.h): the single-wall law (control/wall_law.h),
+// the fixed wall (wall_sensing.h, given once at t = 0), the wall's judge (wall_judge.h: min d,
+// finiteness) and the trace (trace_recorder.h).
 
 #include <functional>
 #include <string>
@@ -13,6 +16,7 @@
 #include "control/chi_function.h"
 #include "control/plane.h"
 #include "control/sigma_filter.h"
+#include "src/loop/stick_source.h"
 #include "src/vehicle/flight_stack_config.h"
 
 namespace hoverguard {
@@ -58,7 +62,7 @@ struct WallSimulationResult {
   long thrust_saturated_steps = 0, rate_saturated_steps = 0;
 };
 
-using StickProfile = std::function<Eigen::Vector3d(double t)>;
+using StickProfile = StickFunction;  // src/loop/stick_source.h
 
 WallSimulationResult RunWallSimulation(const WallScenario& scenario,
                                        const FlightStackConfig& stack, const StickProfile& stick);

@@ -56,7 +56,7 @@ Agreement Compare(const FlightLog& near, const FlightLog& far, const Eigen::Vect
   for (std::size_t k = 0; k < near.updates.size(); ++k) {
     const PerceptionUpdate& a = near.updates[k];
     const PerceptionUpdate& b = far.updates[k];
-    EXPECT_EQ(a.returns, b.returns) << "update " << k;
+    EXPECT_EQ(a.return_count, b.return_count) << "update " << k;
     if (a.planes.size() != b.planes.size()) {
       ADD_FAILURE() << "update " << k << ": " << a.planes.size() << " planes near, " << b.planes.size() << " far";
       continue;

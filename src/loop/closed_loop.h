@@ -1,0 +1,139 @@
+#pragma once
+// The closed loop (docs/ARCHITECTURE.md, "one loop, three seams"), once for missions
+// (src/mission/mission_runner.h) and Section V (src/paper/wall_simulation.h). All rates are on
+// the dynamics clock (stack.dt, RK4); at dynamics step k (t = k dt):
+//   1. the judge may end the run (RunJudge::Before: a goal reached);
+//   2. every perception_every steps, a perception update at the current pose (Perception),
+//      shown to the observers and queued;
+//   3. every control_every steps (a control tick): the queued updates whose time + latency has
+//      come (to within 1e-12 s) are delivered to the law; the pilot's stick (StickSource), the
+//      law's reference (AvoidanceLaw::Evaluate), controller (8), the actuator limits; the
+//      observers' OnControl; every log_every steps the judge's clearance and the observers'
+//      OnLog; then (unless this is the last step) the force observer, the law, the controller's
+//      integrator and the pilot are stepped over the control interval, and the thrust and
+//      desired rates held until the next tick;
+//   4. the inner rate loop and one RK4 dynamics step, then the judge (RunJudge::After).
+// The run ends after step `steps` (at t = steps dt) or when the judge ends it. Exceptions pass
+// through (a mission makes them a failure: src/mission/mission_runner.h).
+//
+// The loop's whole state is LoopState: Run() from a copy (LoopState::Clone) continues exactly as
+// from the original, bit for bit (tests/loop/closed_loop_test.cc).
+
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "control/avoidance_law.h"
+#include "control/external_force_observer.h"
+#include "control/inner_rate_loop.h"
+#include "control/pilot.h"
+#include "control/velocity_controller.h"
+#include "src/loop/perception.h"
+#include "src/loop/run_judge.h"
+#include "src/loop/run_observer.h"
+#include "src/loop/stick_source.h"
+#include "src/vehicle/flight_stack_config.h"
+#include "src/vehicle/rigid_body_dynamics.h"
+
+namespace hoverguard {
+
+struct LoopConfig {
+  long steps = 0;             // dynamics steps: the run ends at t = steps dt
+  long perception_every = 1;  // > 0: dynamics steps between perception updates
+  long log_every = 1;         // > 0: a multiple of stack.control_decimation
+  double latency = 0.0;       // [s] >= 0: of a perception update
+  bool time_stages = true;    // measure LoopTiming (wall clock, a few calls per step)
+};
+
+// The largest sigma_i (LawOutput::sigma_max) and |x_dot_r| over the control ticks, when and
+// with which plane (LawOutput::sigma_max_plane at that tick; -1 when there was none).
+struct AvoidanceExtremes {
+  double sigma_max = 0.0;            // [m/s]
+  double sigma_max_time = NAN;       // [s] NaN when no sigma_i was ever > 0
+  int sigma_max_plane = -1;
+  double xdot_r_max = 0.0;           // [m/s] |x_dot_r|
+  double xdot_r_max_time = NAN;
+  int xdot_r_max_plane = -1;
+};
+
+// Counted by the loop over the run.
+struct LoopStatistics {
+  long steps = 0;                 // dynamics steps flown
+  long control_ticks = 0;
+  long perception_updates = 0;
+  long map_rejected = 0;          // summed PerceptionUpdate::map_rejected
+  double intent_sq = 0.0;         // sum over control ticks of |x_dot - raw stick|^2
+  double law_planes_sum = 0.0;    // sum over control ticks of LawOutput::planes
+  long intervention_ticks = 0;    // LawOutput::intervening
+  long thrust_saturated_ticks = 0, rate_saturated_ticks = 0;
+  long gamma_guard_ticks = 0, attitude_guard_ticks = 0;
+  double max_tilt_deg = 0.0;      // over control ticks
+  double max_speed = 0.0;         // [m/s] over step starts (and a failed step's end, if finite)
+  AvoidanceExtremes extremes;
+};
+
+struct LoopTiming {  // [ms] wall time per stage (LoopConfig::time_stages)
+  double dynamics_ms = 0, control_ms = 0, lidar_ms = 0, map_ms = 0, planes_ms = 0,
+         validation_ms = 0;
+};
+
+struct LoopState {
+  long k = 0;         // the next step's index (t = k dt)
+  bool done = false;  // the run has ended
+  RigidBodyState body;
+  ActuatorInput input;                      // thrust held between ticks, torque of the inner loop
+  Eigen::Vector3d omega_d_B = Eigen::Vector3d::Zero();  // desired rates held between ticks
+  VelocityControllerState controller;
+  ExternalForceObserverState observer;
+  std::unique_ptr<AvoidanceLawState> law;
+  PilotState pilot;
+  std::mt19937_64 pilot_rng;
+  std::deque<PerceptionUpdate> pending;     // taken, not yet delivered (latency)
+  std::unique_ptr<PerceptionState> perception;
+  std::unique_ptr<JudgeState> judge;
+  LoopStatistics statistics;
+  LoopTiming timing;
+
+  LoopState() = default;
+  LoopState(LoopState&&) = default;
+  LoopState& operator=(LoopState&&) = default;
+  LoopState Clone() const;  // a deep copy (throws where the perception state cannot be copied)
+};
+
+class ClosedLoop {
+ public:
+  // Validates the stack and the config (std::invalid_argument naming "loop.<field>"). Every
+  // part must outlive the loop.
+  ClosedLoop(const FlightStackConfig& stack, const LoopConfig& config, const StickSource& pilot,
+             const Perception& perception, const AvoidanceLaw& law, const RunJudge& judge);
+
+  // At rest at `start`, hovering (thrust m g, the observer's F_hat = m g e3), the pilot's
+  // generator seeded with pilot_seed; the judge's Initial (timed as validation).
+  LoopState Initial(const RigidBodyState& start, std::uint64_t pilot_seed) const;
+
+  // Flies from state.k until the run ends (state.done) or, with until >= 0, until state.k ==
+  // until (a snapshot point: Run again to continue).
+  void Run(LoopState& state, const std::vector<RunObserver*>& observers, long until = -1) const;
+
+  const LoopConfig& config() const { return config_; }
+  const FlightStackConfig& stack() const { return stack_; }
+
+ private:
+  const FlightStackConfig& stack_;
+  LoopConfig config_;
+  const StickSource& pilot_;
+  const Perception& perception_;
+  const AvoidanceLaw& law_;
+  const RunJudge& judge_;
+  RigidBodyDynamics dynamics_;
+  VelocityController controller_;
+  InnerRateLoop inner_loop_;
+  ExternalForceObserver observer_;
+};
+
+}  // namespace hoverguard

@@ -1,0 +1,57 @@
+#pragma once
+// The perception seam (docs/ARCHITECTURE.md, "one loop, three seams"): what the closed loop
+// asks at every perception update, at the vehicle's current pose. The loop queues each update
+// and delivers it to the avoidance law `latency` later; it never knows which perception it has.
+// Implementations live beside what they wrap: the lidar chain (src/mission/lidar_sensing.h),
+// the oracle (src/mission/oracle_sensing.h), Section V's fixed wall (src/paper/wall_sensing.h).
+//
+// A Perception is const after construction (its sensors, its world); everything an update
+// changes is in its PerceptionState, which the loop owns (LoopState) and copies for a snapshot.
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "control/perceived_obstacles.h"
+
+namespace hoverguard {
+
+struct LidarScan;  // sensing/lidar.h
+
+// One update: what the law gets (PerceivedObstacles: time, planes with unique ids, and the
+// scan's returns only when the law's needs() ask for them), plus what the run reports.
+struct PerceptionUpdate : PerceivedObstacles {
+  std::vector<Eigen::Vector3d> contacts_I;  // per plane, its estimated nearest surface point
+  double lidar_ms = 0.0, map_ms = 0.0, planes_ms = 0.0;  // wall time per stage
+  std::size_t return_count = 0;             // lidar returns inserted into the map (lidar mode)
+  std::size_t map_rejected = 0;             // returns the local map could not insert (lidar
+                                            // mode; non-finite or out of its key range)
+};
+
+class PerceptionState {
+ public:
+  virtual ~PerceptionState() = default;
+  // A copy that continues the same way. Throws std::logic_error where the state cannot be
+  // copied (the lidar chain's local map).
+  virtual std::unique_ptr<PerceptionState> Clone() const = 0;
+};
+
+class Perception {
+ public:
+  virtual ~Perception() = default;
+  virtual std::string name() const = 0;  // "lidar", "oracle", "wall"
+  // Whether it can deliver returns (RangeReturns) when a law needs them.
+  virtual bool CanDeliverReturns() const = 0;
+  virtual std::unique_ptr<PerceptionState> Initial() const = 0;
+  // A measurement at time t with the body at (p_I, q_IB).
+  virtual PerceptionUpdate Update(PerceptionState& state, double t, const Eigen::Vector3d& p_I,
+                                  const Eigen::Quaterniond& q_IB) const = 0;
+  // The scan the last Update() came from, or nullptr when there is none (observers only).
+  virtual const LidarScan* LastScan(const PerceptionState&) const { return nullptr; }
+};
+
+}  // namespace hoverguard

@@ -1,0 +1,57 @@
+#pragma once
+// What a run is judged by, step by step: the closed loop (closed_loop.h) asks it before each
+// dynamics step whether the run ends there (a goal reached), at log ticks for a measured
+// clearance, and after each step whether the run ends (a collision, a failure). A mission's
+// judge is its goal, its failure bounds and the ground-truth collision monitor
+// (src/mission/mission_judge.h); Section V's is the distance to its wall
+// (src/paper/wall_judge.h). Its state is part of the loop's (LoopState), copied for a snapshot.
+
+#include <limits>
+#include <memory>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "src/vehicle/rigid_body_dynamics.h"
+
+namespace hoverguard {
+
+// One dynamics step, as the loop knows it.
+struct StepMotion {
+  double t = 0.0;   // [s] time at the step's end
+  double dt = 0.0;  // [s] > 0, its length
+  Eigen::Vector3d p0_I = Eigen::Vector3d::Zero();  // centre at the start [m]
+  Eigen::Vector3d v0_I = Eigen::Vector3d::Zero();  // its velocity at the start [m/s]
+  Eigen::Vector3d p1_I = Eigen::Vector3d::Zero();  // centre at the end [m]
+  Eigen::Quaterniond q1_IB = Eigen::Quaterniond::Identity();  // attitude at the end
+  double thrust = 0.0;  // [N] the thrust applied over the step (ActuatorInput::thrust)
+};
+
+enum class StepVerdict {
+  kContinue,
+  kStop,    // the run ends after this step (a collision with stop_on_collision)
+  kFailed,  // the run ends: the state is not a flight (the loop records its speed if finite)
+};
+
+class JudgeState {
+ public:
+  virtual ~JudgeState() = default;
+  virtual std::unique_ptr<JudgeState> Clone() const = 0;
+};
+
+class RunJudge {
+ public:
+  virtual ~RunJudge() = default;
+  virtual std::unique_ptr<JudgeState> Initial(const RigidBodyState& body) const = 0;  // t = 0
+  // At the start of the step at time t, before perception and control: true ends the run here.
+  virtual bool Before(JudgeState& state, double t, const RigidBodyState& body) const = 0;
+  // At a log tick: the clearance given to the observers (NaN when the judge measures none).
+  virtual double AtLog(JudgeState&, double, const RigidBodyState&) const {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  // After the step `step`, the body now `body`.
+  virtual StepVerdict After(JudgeState& state, const StepMotion& step,
+                            const RigidBodyState& body) const = 0;
+};
+
+}  // namespace hoverguard
