@@ -33,6 +33,7 @@ nlohmann::json SummaryObject(const MissionResult& r) {
   s["world"] = r.world;
   s["seed"] = r.seed;
   s["perception_mode"] = r.perception;
+  s["law"] = r.law;
   s["duration_s"] = Number(r.duration);
   s["completed"] = r.completed;
   if (r.failure.kind == FailureKind::kNone) {

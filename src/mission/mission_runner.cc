@@ -47,6 +47,51 @@ LoopConfig MissionLoop(const MissionConfig& mission) {
   return c;
 }
 
+// What the loop's state holds at the end of the run, into the result (after its duration).
+void Summarise(const LoopState& state, const WorldModel& world, const PlaneScoringObserver* scoring,
+               MissionResult* r) {
+  const auto& j = static_cast<const MissionJudgeState&>(*state.judge);
+  if (r->failure.kind == FailureKind::kNone) r->failure = j.failure;  // else: an exception
+  r->completed = r->failure.kind == FailureKind::kNone;
+  const LoopTiming& stages = state.timing;
+  r->timing.dynamics_ms = stages.dynamics_ms;
+  r->timing.control_ms = stages.control_ms;
+  r->timing.lidar_ms = stages.lidar_ms;
+  r->timing.map_ms = stages.map_ms;
+  r->timing.planes_ms = stages.planes_ms;
+  r->timing.validation_ms = stages.validation_ms + (scoring ? scoring->validation_ms() : 0.0);
+  const LoopStatistics& s = state.statistics;
+  const double ticks = std::max(1L, s.control_ticks);
+  r->goal_reached = j.goal_reached;
+  r->time_to_goal_s = j.time_to_goal_s;
+  r->collided = j.collided;
+  if (j.collided) {
+    r->collision = j.collision;
+    r->collision_object = world.objects.at(static_cast<std::size_t>(j.collision.object_id)).name;
+  }
+  r->intent_rms_mps = std::sqrt(s.intent_sq / ticks);
+  r->intervention_fraction = s.intervention_ticks / ticks;
+  r->max_tilt_deg = s.max_tilt_deg;
+  r->thrust_saturated_fraction = s.thrust_saturated_ticks / ticks;
+  r->max_speed_mps = s.max_speed;
+  r->perception_errors = scoring ? scoring->Errors() : PlaneScores().Errors();
+  r->extremes = s.extremes;
+  r->steps = s.steps;
+  r->control_ticks = s.control_ticks;
+  r->perception_updates = s.perception_updates;
+  r->map_rejected_points = s.map_rejected;
+  r->mean_planes = s.law_planes_sum / ticks;
+  const CollisionMonitorState& m = j.monitor;
+  r->checked_steps = m.checked_steps;
+  r->clearance_queries = m.clearance_queries;
+  r->min_clearance_m = m.min_clearance;
+  r->min_clearance_time = m.min_clearance_time;
+  r->min_clearance_p_I = m.min_clearance_p_I;
+  r->collision_steps = m.colliding_steps;
+  r->collision_count = m.contact_episodes;
+  r->contact_time_s = m.contact_time;
+}
+
 }  // namespace
 
 void CheckMissionRunnable(const MissionConfig& mission) {
@@ -116,61 +161,21 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
   start.p_I = mission.start.p_I;
   start.q_IB = Eigen::Quaterniond(
       Eigen::AngleAxisd(mission.start.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+  LoopState state = loop.Initial(start, DeriveSeed(mission.seed, 2));  // measures the start
   const Clock::time_point run_start = Clock::now();
   const std::clock_t cpu_start = std::clock();
-  LoopState state = loop.Initial(start, DeriveSeed(mission.seed, 2));
   // Anything thrown from here on is a failure of the run, not bad input (RunFailure).
   try {
     loop.Run(state, observers);
   } catch (const std::exception& e) {
     result.failure = {FailureKind::kException, std::min(state.k, config.steps) * dt, e.what()};
   }
-  const auto& j = static_cast<const MissionJudgeState&>(*state.judge);
-  if (result.failure.kind == FailureKind::kNone) result.failure = j.failure;
-  result.completed = result.failure.kind == FailureKind::kNone;
   result.duration = std::min(state.k, config.steps) * dt;
   StageTiming& timing = result.timing;
-  const LoopTiming& stages = state.timing;
   timing.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - run_start).count();
   timing.cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   timing.real_time_factor = timing.total_ms > 0 ? 1000.0 * result.duration / timing.total_ms : 0;
-  timing.dynamics_ms = stages.dynamics_ms;
-  timing.control_ms = stages.control_ms;
-  timing.lidar_ms = stages.lidar_ms;
-  timing.map_ms = stages.map_ms;
-  timing.planes_ms = stages.planes_ms;
-  timing.validation_ms = stages.validation_ms + (scoring ? scoring->validation_ms() : 0.0);
-
-  const LoopStatistics& s = state.statistics;
-  const double ticks = std::max(1L, s.control_ticks);
-  result.goal_reached = j.goal_reached;
-  result.time_to_goal_s = j.time_to_goal_s;
-  result.collided = j.collided;
-  if (j.collided) {
-    result.collision = j.collision;
-    result.collision_object = world.objects.at(static_cast<std::size_t>(j.collision.object_id)).name;
-  }
-  result.intent_rms_mps = std::sqrt(s.intent_sq / ticks);
-  result.intervention_fraction = s.intervention_ticks / ticks;
-  result.max_tilt_deg = s.max_tilt_deg;
-  result.thrust_saturated_fraction = s.thrust_saturated_ticks / ticks;
-  result.max_speed_mps = s.max_speed;
-  result.perception_errors = scoring ? scoring->Errors() : PlaneScores().Errors();
-  result.extremes = s.extremes;
-  result.steps = s.steps;
-  result.control_ticks = s.control_ticks;
-  result.perception_updates = s.perception_updates;
-  result.map_rejected_points = s.map_rejected;
-  const CollisionMonitorState& m = j.monitor;
-  result.checked_steps = m.checked_steps;
-  result.clearance_queries = m.clearance_queries;
-  result.mean_planes = s.law_planes_sum / ticks;
-  result.min_clearance_m = m.min_clearance;
-  result.min_clearance_time = m.min_clearance_time;
-  result.min_clearance_p_I = m.min_clearance_p_I;
-  result.collision_steps = m.colliding_steps;
-  result.collision_count = m.contact_episodes;
-  result.contact_time_s = m.contact_time;
+  Summarise(state, world, scoring.get(), &result);
   return result;
 }
 

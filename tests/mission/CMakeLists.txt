@@ -14,3 +14,6 @@ hoverguard_add_test(oracle_perception_test oracle_perception_test.cc hoverguard_
 hoverguard_add_test(mission_bound_fields_test mission_bound_fields_test.cc hoverguard_mission_io)
 target_compile_definitions(mission_bound_fields_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
 hoverguard_add_test(oracle_missions_test oracle_missions_test.cc hoverguard_mission)
+# The loop's mission seams: the law registry, the returns perception delivers.
+hoverguard_add_test(law_registry_test law_registry_test.cc hoverguard_mission nlohmann_json::nlohmann_json)
+hoverguard_add_test(sensing_returns_test sensing_returns_test.cc hoverguard_mission)
