@@ -1,12 +1,21 @@
 #include "control/hua_law.h"
 
+#include <stdexcept>
+
+#include "control/parameter_checks.h"
+
 namespace hoverguard {
 
 HuaLaw::HuaLaw(const HuaLawParams& params, const LawPlatform& platform)
-    : params_(params),
+    : params_((params.braking.Validate("avoidance.braking"), params)),
       avoidance_(params.sigma, std::make_shared<PiecewiseChi>(params.chi), params.release_sigma,
                  params.merge, params.bound),
-      prefilter_(platform.prefilter) {}
+      prefilter_(platform.prefilter) {
+  if (!(params.max_safe_stick_speed > 0.0)) {  // +inf: no clamp (the envelope disabled)
+    throw std::invalid_argument("avoidance.max_safe_stick_speed = " +
+                                FormatValue(params.max_safe_stick_speed) + ": must be > 0");
+  }
+}
 
 std::unique_ptr<AvoidanceLawState> HuaLaw::Initial(const LawVehicleState&) const {
   return std::make_unique<HuaLawState>();

@@ -35,7 +35,7 @@ struct HuaLawParams {
   ReferenceBoundParams bound;   // no bound by default
   BrakingEnvelopeParams braking;
   bool clamp_stick_speed = true;
-  double max_safe_stick_speed = std::numeric_limits<double>::infinity();  // [m/s] > 0
+  double max_safe_stick_speed = std::numeric_limits<double>::infinity();  // [m/s] > 0 (inf: none)
 };
 
 struct HuaLawState : AvoidanceLawState {
