@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -33,6 +34,9 @@ void TrackExtremes(const LawOutput& out, double t, AvoidanceExtremes* e) {
 }
 
 }  // namespace
+
+double LoopStatistics::max_tilt_deg() const { return std::acos(min_b3_z) * 180.0 / M_PI; }
+double LoopStatistics::max_speed() const { return std::sqrt(max_speed_sq); }
 
 LoopState LoopState::Clone() const {
   LoopState copy;
@@ -117,7 +121,7 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
     const long k = s.k;
     const double t = k * dt;
     const Eigen::Vector3d xdot = body.VelocityInertial();
-    stats.max_speed = std::max(stats.max_speed, xdot.norm());
+    stats.max_speed_sq = std::max(stats.max_speed_sq, xdot.squaredNorm());
     if (judge_.Before(*s.judge, t, body)) {
       s.done = true;
       break;
@@ -168,8 +172,7 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
       stats.gamma_guard_ticks += command.gamma_guard_active;
       stats.attitude_guard_ticks += command.attitude_guard_active;
       const Eigen::Vector3d b3 = body.q_IB * Eigen::Vector3d::UnitZ();
-      stats.max_tilt_deg =
-          std::max(stats.max_tilt_deg, std::acos(std::clamp(b3.z(), -1.0, 1.0)) * 180.0 / M_PI);
+      stats.min_b3_z = std::min(stats.min_b3_z, std::clamp(b3.z(), -1.0, 1.0));
       if (timed) timing.control_ms += Ms(a, Clock::now());
 
       ControlTick tick{k,  t,   body,    vehicle, stick,   law_,
@@ -218,8 +221,8 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
     if (timed) timing.validation_ms += Ms(b, Clock::now());
     s.k = k + 1;
     if (verdict == StepVerdict::kFailed) {
-      const double speed = body.VelocityInertial().norm();
-      if (std::isfinite(speed)) stats.max_speed = std::max(stats.max_speed, speed);
+      const double speed_sq = body.VelocityInertial().squaredNorm();
+      if (std::isfinite(speed_sq)) stats.max_speed_sq = std::max(stats.max_speed_sq, speed_sq);
     }
     if (verdict != StepVerdict::kContinue) s.done = true;
   }

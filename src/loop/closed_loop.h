@@ -72,9 +72,14 @@ struct LoopStatistics {
   long intervention_ticks = 0;    // LawOutput::intervening
   long thrust_saturated_ticks = 0, rate_saturated_ticks = 0;
   long gamma_guard_ticks = 0, attitude_guard_ticks = 0;
-  double max_tilt_deg = 0.0;      // over control ticks
-  double max_speed = 0.0;         // [m/s] over step starts (and a failed step's end, if finite)
+  // The tilt and speed maxima are kept as the extremes of their monotone arguments (one acos,
+  // one sqrt at the end: the same values, exactly, as the maxima of acos and sqrt):
+  double min_b3_z = 1.0;          // smallest <R e3, e3> over control ticks (clamped to [-1, 1])
+  double max_speed_sq = 0.0;      // [m^2/s^2] largest |x_dot|^2 over step starts (and a failed
+                                  // step's end, if finite)
   AvoidanceExtremes extremes;
+  double max_tilt_deg() const;    // acos(min_b3_z) in degrees
+  double max_speed() const;       // [m/s] sqrt(max_speed_sq)
 };
 
 struct LoopTiming {  // [ms] wall time per stage (LoopConfig::time_stages)

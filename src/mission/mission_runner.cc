@@ -71,9 +71,9 @@ void Summarise(const LoopState& state, const WorldModel& world, const PlaneScori
   }
   r->intent_rms_mps = std::sqrt(s.intent_sq / ticks);
   r->intervention_fraction = s.intervention_ticks / ticks;
-  r->max_tilt_deg = s.max_tilt_deg;
+  r->max_tilt_deg = s.max_tilt_deg();
   r->thrust_saturated_fraction = s.thrust_saturated_ticks / ticks;
-  r->max_speed_mps = s.max_speed;
+  r->max_speed_mps = s.max_speed();
   r->perception_errors = scoring ? scoring->Errors() : PlaneScores().Errors();
   r->extremes = s.extremes;
   r->steps = s.steps;

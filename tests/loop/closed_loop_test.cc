@@ -51,8 +51,8 @@ void ExpectSameStatistics(const LoopStatistics& a, const LoopStatistics& b) {
   EXPECT_TRUE(Same(a.law_planes_sum, b.law_planes_sum));
   EXPECT_EQ(a.intervention_ticks, b.intervention_ticks);
   EXPECT_EQ(a.thrust_saturated_ticks, b.thrust_saturated_ticks);
-  EXPECT_TRUE(Same(a.max_tilt_deg, b.max_tilt_deg));
-  EXPECT_TRUE(Same(a.max_speed, b.max_speed));
+  EXPECT_TRUE(Same(a.min_b3_z, b.min_b3_z));
+  EXPECT_TRUE(Same(a.max_speed_sq, b.max_speed_sq));
   EXPECT_TRUE(Same(a.extremes.sigma_max, b.extremes.sigma_max));
   EXPECT_TRUE(Same(a.extremes.xdot_r_max_time, b.extremes.xdot_r_max_time));
   EXPECT_EQ(a.extremes.sigma_max_plane, b.extremes.sigma_max_plane);
