@@ -24,6 +24,9 @@ add_library(hoverguard_control
   ac_avoid_math.cc ac_avoid_boundary.cc ac_avoid_velocity.cc ac_avoid_law.cc
   small_qp.cc cbf_law.cc cbf_composite_law.cc
   px4_params.cc px4_obstacle_map.cc px4_collision_prevention.cc px4_collision_prevention_velocity.cc px4_stick_acceleration.cc px4_cp_law.cc px4_cp_velocity_law.cc
+  hua_law.cc
+  no_avoidance_law.cc
+  wall_law.cc
 )
 target_include_directories(hoverguard_control PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_control PUBLIC hoverguard_parameter_checks Eigen3::Eigen)

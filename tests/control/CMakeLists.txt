@@ -14,3 +14,7 @@ endforeach()
 hoverguard_add_test(px4_formulas_test px4_formulas_test.cc hoverguard_control)
 hoverguard_add_test(px4_cp_test px4_cp_test.cc hoverguard_control)
 hoverguard_add_test(px4_cp_velocity_test px4_cp_velocity_test.cc hoverguard_control)
+# The avoidance laws (control/avoidance_law.h implementations).
+foreach(name hua_law no_avoidance_law wall_law)
+  hoverguard_add_test(${name}_test ${name}_test.cc hoverguard_control)
+endforeach()
