@@ -222,7 +222,11 @@ BatchResult RunBatch(const BatchOptions& options,
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(options.mission_path + ": " + e.what());
   }
-  const FlyFunction fly = options.fly ? options.fly : FlyFunction(RunMission);
+  // The telemetry is kept: stuck and jerk are measured on it (run_metrics.h) before it is dropped.
+  const FlyFunction fly = options.fly ? options.fly
+                                      : FlyFunction([](const MissionConfig& m, const WorldModel& w) {
+                                          return RunMission(m, w);
+                                        });
   std::unique_ptr<WorldModel> shared_world;
   if (!base.batch.world_seed) {
     WorldLoadReport report;

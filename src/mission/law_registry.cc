@@ -3,8 +3,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "control/ac_avoid_law.h"
+#include "control/cbf_composite_law.h"
+#include "control/cbf_law.h"
 #include "control/hua_law.h"
 #include "control/no_avoidance_law.h"
+#include "control/px4_cp_law.h"
+#include "control/px4_cp_velocity_law.h"
 
 namespace hoverguard {
 namespace {
@@ -37,6 +42,11 @@ const std::vector<RegisteredLaw>& LawRegistry() {
   static const std::vector<RegisteredLaw> laws = {
       {"hua", MakeHuaLaw},
       {"none", PlatformLaw(MakeNoAvoidanceLaw)},
+      {"px4_cp", PlatformLaw(MakePx4CpLaw)},
+      {"px4_cp_velocity", PlatformLaw(MakePx4CpVelocityLaw)},
+      {"ac_avoid", PlatformLaw(MakeAcAvoidLaw)},
+      {"cbf", PlatformLaw(MakeCbfLaw)},
+      {"cbf_composite", PlatformLaw(MakeCbfCompositeLaw)},
   };
   return laws;
 }

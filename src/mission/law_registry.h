@@ -38,7 +38,7 @@ LawPlatform MissionLawPlatform(const MissionConfig& mission);
 
 // Builds mission.avoidance.law with mission.avoidance.law_parameters. Throws
 // std::invalid_argument naming the field and value for an unknown law
-// ("mission.avoidance.law = 'x': unknown law (known: hua, none)"), a bad parameter value, and a
+// ("mission.avoidance.law = 'x': unknown law (known: hua, none, px4_cp, ...)"), a bad parameter value, and a
 // parameter the law did not read (LawParameters::RequireAllUsed).
 std::unique_ptr<AvoidanceLaw> MakeMissionLaw(const MissionConfig& mission);
 

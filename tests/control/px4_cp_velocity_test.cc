@@ -1,7 +1,7 @@
 // The law px4_cp_velocity (PX4's legacy velocity-based Collision Prevention, <= v1.15) on the
 // canonical scenes of law_scenes.h, with the 16 x 1800 scan's returns every 0.1 s, the kinematic
 // vehicle, PX4's defaults and CP_DIST 2 m. Each test states what the law does, with the numbers
-// measured; the known complaints (docs/laws/px4_cp.md) appear as facts.
+// measured; the known complaints (docs/LAWS.md) appear as facts.
 #include <gtest/gtest.h>
 
 #include <cmath>
