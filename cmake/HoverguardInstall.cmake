@@ -12,6 +12,9 @@
 # by the loader, listed by dpkg-shlibdeps in the .deb) and a downstream project needs none of
 # their CMake packages. The executable keeps linking the static targets (no PLT in the loop).
 include(GNUInstallDirs)
+# `cmake --install` and cpack install what was built, without first rebuilding everything (the
+# tests/install check runs inside ctest, after the build).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 include(CMakePackageConfigHelpers)
 
 set(hoverguard_shared_members

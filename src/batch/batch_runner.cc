@@ -186,8 +186,8 @@ std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, const Ru
   nlohmann::json line = nlohmann::json::parse(MissionSummaryJson(result, -1));
   nlohmann::json out;
   out["index"] = run.index;
-  out["law"] = run.law;
   for (auto it = line.begin(); it != line.end(); ++it) out[it.key()] = it.value();
+  out["law"] = run.law;  // the run's key (the summary's own "law" is the same for a real flight)
   out["world_seed"] = mission.world_seed ? nlohmann::json(*mission.world_seed) : nlohmann::json(nullptr);
   out["drawn"] = drawn ? DrawnValues(mission) : nlohmann::json(nullptr);  // null: refused draws
   out["stuck"] = stuck;

@@ -3,6 +3,7 @@
 // would, capturing stdout and stderr together and the exit code.
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -32,7 +33,9 @@ inline CommandResult RunCli(const std::string& arguments) {
 
 // An empty path under the temporary directory, named after the test (removed if it existed).
 inline std::string FreshDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("hoverguard_" + name);
+  // The process id keeps two test runs apart (two build trees' suites running at once).
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("hoverguard_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   return dir.string();
 }

@@ -85,10 +85,10 @@ TEST(BatchRunner, ARunReplaysAloneBitForBit) {
   nlohmann::json alone = nlohmann::json::parse(MissionSummaryJson(replay, -1));
   alone.erase("timing");
   nlohmann::json from_batch = Lines(dir)[3];
-  // What a batch adds to `hoverguard run`'s summary: the key, the drawn values, the telemetry
-  // measures.
+  // What a batch adds to `hoverguard run`'s summary (which names the law itself): the index,
+  // the drawn values, the telemetry measures.
   EXPECT_EQ(from_batch["law"], "hua");
-  for (const char* key : {"index", "law", "world_seed", "drawn", "stuck", "stuck_time_s",
+  for (const char* key : {"index", "world_seed", "drawn", "stuck", "stuck_time_s",
                           "rms_jerk_mps3"}) {
     EXPECT_TRUE(from_batch.contains(key)) << key;
     from_batch.erase(key);

@@ -99,7 +99,8 @@ echo "Depends: $depends"
 for needed in libembree libpcl libfcl liboctomap libassimp libyaml-cpp libtbb libeigen3-dev; do
   grep -q "$needed" <<<"$depends" || fail "the .deb does not depend on $needed"
 done
-dpkg-deb -c "$deb" | grep -q './usr/bin/hoverguard$' || fail "the .deb holds no usr/bin/hoverguard"
+dpkg-deb -c "$deb" >"$scratch/deb_contents.txt"  # (grep -q on the pipe would break it)
+grep -q './usr/bin/hoverguard$' "$scratch/deb_contents.txt" || fail "the .deb holds no usr/bin/hoverguard"
 dpkg -x "$deb" "$scratch/root"
 step "the default mission, flown from the extracted package"
 (cd "$scratch" && "$scratch/root/usr/bin/hoverguard" run --out "$scratch/flight" --perception oracle) ||

@@ -48,17 +48,19 @@ std::string Refusal(const MissionConfig& mission) {
   return "";
 }
 
-TEST(LawRegistry, HoldsHuaAndNone) {
+TEST(LawRegistry, HoldsThePapersLawNoneAndTheBaselines) {
   std::vector<std::string> names;
   for (const RegisteredLaw& law : LawRegistry()) names.push_back(law.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"hua", "none"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"hua", "none", "px4_cp", "px4_cp_velocity", "ac_avoid",
+                                             "cbf", "cbf_composite"}));
   for (const std::string& name : names) EXPECT_EQ(MakeMissionLaw(TowardTheWall(name))->name(), name);
 }
 
 TEST(LawRegistry, RefusesAnUnknownLawNamingIt) {
   const std::string error = Refusal(TowardTheWall("px5"));
   EXPECT_NE(error.find("mission.avoidance.law = 'px5'"), std::string::npos) << error;
-  EXPECT_NE(error.find("hua, none"), std::string::npos) << error;
+  EXPECT_NE(error.find("hua, none, px4_cp, px4_cp_velocity, ac_avoid, cbf, cbf_composite"),
+            std::string::npos) << error;
   EXPECT_THROW(RunMission(TowardTheWall("px5"), WallWorld()), std::invalid_argument);
 }
 
