@@ -1,6 +1,7 @@
 #include "sensing/plane_extraction.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -258,6 +259,11 @@ struct PlaneExtractor::Impl {
   const PlaneExtractionParams params;
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;  // cropped points relative to the vehicle
   std::vector<int> grow_scratch, axis_scratch;
+  // KeepConnected's scratch: the cells of the growth candidates, and the flood fill over them.
+  std::unordered_map<uint64_t, int> grow_cells;
+  std::vector<std::array<int, 2>> grow_cell_xy;
+  std::vector<int> grow_cell_of, grow_stack;
+  std::vector<unsigned char> grow_reached;
   std::vector<unsigned char> surface_minimum;  // per point: a candidate by SurfaceMinimum
   int axis_seed = -1;        // the contact of the current Tangent fit, for the axis' larger ball
   double axis_radius = 0.0;
@@ -650,6 +656,7 @@ struct PlaneExtractor::Impl {
         if ((q - centre - (plane->n.dot(q - centre)) * plane->n).squaredNorm() > l2) continue;
         sel.push_back(i);
       }
+      KeepConnected(*plane, &sel);
       if (static_cast<int>(sel.size()) <= plane->support_points) continue;
       const Pca pca = ComputePca(sel);
       if (!(std::sqrt(pca.values[0]) <= P.planar_rms_max)) return extent;
@@ -666,6 +673,73 @@ struct PlaneExtractor::Impl {
       plane->support_points = static_cast<int>(sel.size());
     }
     return extent;
+  }
+
+  // Keeps the points of sel (candidates of a growing patch: near its plane) that are connected
+  // to the patch's current support through sel, in the plane: chains of points at most
+  // max(merge_max_gap, cluster_cell) apart (cells of half that in the plane's basis, linked to
+  // the cells two away: links of 2-4.2 x the half), so a wall stays one patch across a window
+  // or a door (the gap Merge bridges too). A plane extended beyond its surface cuts other
+  // surfaces along strips (a wall's plane the ground along the wall's line, a roof slope's
+  // plane the ground 12 m away); those points lie on the plane but are no part of the patch,
+  // and with them its hull covered air: a garden wall's plane kept 14 m long behind a vehicle,
+  // a roof's plane 0.4 m under one flying beside the house.
+  void KeepConnected(const LocalPlane& plane, std::vector<int>* sel) {
+    const double cell = 0.5 * std::max(params.merge_max_gap, params.cluster_cell);
+    Eigen::Vector3d u, v;
+    PlaneBasis(plane.n, &u, &v);
+    const auto cell_of_point = [&](int i, int* c) {
+      const Eigen::Vector3d x = Point(i);
+      c[0] = static_cast<int>(std::floor(x.dot(u) / cell));
+      c[1] = static_cast<int>(std::floor(x.dot(v) / cell));
+    };
+    std::unordered_map<uint64_t, int>& cells = grow_cells;
+    cells.clear();
+    std::vector<int>& cell_of = grow_cell_of;
+    cell_of.resize(sel->size());
+    std::vector<std::array<int, 2>>& xy = grow_cell_xy;
+    xy.clear();
+    for (std::size_t k = 0; k < sel->size(); ++k) {
+      int c[2];
+      cell_of_point((*sel)[k], c);
+      auto [it, inserted] = cells.try_emplace(PackCell(c[0], c[1], 0), static_cast<int>(xy.size()));
+      if (inserted) xy.push_back({c[0], c[1]});
+      cell_of[k] = it->second;
+    }
+    if (xy.size() == 1) return;
+    std::vector<unsigned char>& reached = grow_reached;
+    reached.assign(xy.size(), 0);
+    std::vector<int>& stack = grow_stack;
+    stack.clear();
+    for (int i : plane.support) {
+      int c[2];
+      cell_of_point(i, c);
+      const auto it = cells.find(PackCell(c[0], c[1], 0));
+      if (it != cells.end() && !reached[it->second]) {
+        reached[it->second] = 1;
+        stack.push_back(it->second);
+      }
+    }
+    std::size_t count = stack.size();
+    while (!stack.empty() && count < xy.size()) {
+      const std::array<int, 2> c = xy[stack.back()];
+      stack.pop_back();
+      for (int dx = -2; dx <= 2; ++dx) {
+        for (int dy = -2; dy <= 2; ++dy) {
+          const auto it = cells.find(PackCell(c[0] + dx, c[1] + dy, 0));
+          if (it == cells.end() || reached[it->second]) continue;
+          reached[it->second] = 1;
+          stack.push_back(it->second);
+          ++count;
+        }
+      }
+    }
+    if (count == xy.size()) return;  // all connected (the usual case)
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < sel->size(); ++k) {
+      if (reached[cell_of[k]]) (*sel)[kept++] = (*sel)[k];
+    }
+    sel->resize(kept);
   }
 
   // The axis of a cylinder-like neighbourhood (a trunk's generator, a box's edge): the in-plane
@@ -878,6 +952,10 @@ struct PlaneExtractor::Impl {
     }
     const double d = x.norm();
     if (!(d > 1e-6)) return false;
+    // The faces' planes meet where the faces are: a wedge point far from every point of them
+    // (two faces of different features, or a face fitted across a crease, whose planes meet in
+    // the air) is no edge of this surface.
+    if (!NearAnyPoint(pts, x, FitRadius(d))) return false;
     plane->kind = SurfaceKind::kCurved;
     plane->n = -x / d;
     plane->c_rel = -d;
@@ -885,6 +963,16 @@ struct PlaneExtractor::Impl {
     plane->support = pts;
     plane->support_points = static_cast<int>(pts.size());
     return true;
+  }
+
+  // True when a point of pts lies within `reach` of x (relative to the vehicle).
+  bool NearAnyPoint(const std::vector<int>& pts, const Eigen::Vector3d& x, double reach) const {
+    const Eigen::Vector3f xf = x.cast<float>();
+    const float r2 = static_cast<float>(reach * reach);
+    for (int i : pts) {
+      if (((*cloud)[i].getVector3fMap() - xf).squaredNorm() <= r2) return true;
+    }
+    return false;
   }
 
   // The tangent plane at the closest point of a curved or non-smooth surface, from the core.
@@ -930,9 +1018,21 @@ struct PlaneExtractor::Impl {
       // A box's edge: the tangent plane from its two faces' planes instead (see EdgeFit).
       if (P.edge_fit && a.squaredNorm() > 0.5 && EdgeFit(*edge_points, a, q, n, plane)) return *plane;
     }
-    double d = 0.0;
-    for (int i : core) d -= n.dot(Point(i));
-    d = d / static_cast<double>(core.size()) - P.core_bias;
+    const auto core_depth = [&](const Eigen::Vector3d& normal) {
+      double depth = 0.0;
+      for (int i : core) depth -= normal.dot(Point(i));
+      return depth / static_cast<double>(core.size()) - P.core_bias;
+    };
+    double d = core_depth(n);
+    // With the axis' component removed the contact moves along the axis to the vehicle's foot
+    // on it (a trunk's generator at the vehicle's height): only where the surface reaches. Past
+    // a surface's end (an eave's edge or a wall's top seen from above, a ground ring whose
+    // "axis" is its tangent) the foot lies in the air, metres from every point, with a normal
+    // up to 140 deg off: then the tangent plane at the core itself.
+    if (!NearAnyPoint(ball, -d * n, FitRadius(d))) {
+      n = -q.normalized();
+      d = core_depth(n);
+    }
     plane->kind = SurfaceKind::kCurved;
     plane->n = n;
     plane->c_rel = -d;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <limits>
+#include <cstdio>
+#include <cstdlib>
 
 namespace hoverguard {
 namespace {
@@ -114,6 +116,10 @@ void PlaneScores::Add(const GroundTruth& truth, const PerceptionUpdate& truth_pl
     if (!std::isfinite(d_true)) continue;  // a world without obstacles: nothing to compare with
     const double cos_angle = std::clamp(plane.n_I.dot(n_true), -1.0, 1.0);
     angles_.push_back(std::acos(cos_angle) * 180.0 / M_PI);
+    if (std::getenv("HG_SCORE_DEBUG")) {
+      std::fprintf(stderr, "SCORE p=(%.2f %.2f %.2f) n=(%.2f %.2f %.2f) d=%.2f c=(%.2f %.2f %.2f) met=(%.2f %.2f %.2f) nt=(%.2f %.2f %.2f) dt=%.2f ang=%.1f err=%.2f false=%d\n",
+        p.x(),p.y(),p.z(),plane.n_I.x(),plane.n_I.y(),plane.n_I.z(),d,contact.x(),contact.y(),contact.z(),met.x(),met.y(),met.z(),n_true.x(),n_true.y(),n_true.z(),d_true,angles_.back(),error,(int)!on_a_surface);
+    }
     distances_.push_back(error);
   }
 }
