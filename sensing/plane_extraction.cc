@@ -236,6 +236,12 @@ void PlaneExtractionParams::Validate(const std::string& path) const {
   RequireInRange(path + ".axis_refine_angle_deg", axis_refine_angle_deg, 0.0, 90.0);
   RequireFinite(path + ".core_bias", core_bias);
   RequirePositive(path + ".edge_min_face_width", edge_min_face_width);
+  RequirePositive(path + ".edge_min_narrow_face_width", edge_min_narrow_face_width);
+  if (edge_min_narrow_face_width > edge_min_face_width) {
+    throw std::invalid_argument(path + ".edge_min_narrow_face_width = " + FormatValue(edge_min_narrow_face_width) +
+                                ": must be <= " + path + ".edge_min_face_width = " +
+                                FormatValue(edge_min_face_width));
+  }
   RequireNonNegative(path + ".edge_max_curvature", edge_max_curvature);
   RequireInRange(path + ".edge_min_angle_deg", edge_min_angle_deg, 0.0, 90.0);
   RequireNonNegative(path + ".explain_offset", explain_offset);
@@ -905,7 +911,13 @@ struct PlaneExtractor::Impl {
     if (step > 1) scan(split - step + 1, split + step - 1, 1);
     // A trunk's halves are narrower than faces of edge_min_face_width: most trunks stop here,
     // before any 3-D fit (the reassignment below moves a few points, hence the slack).
-    if (!(std::min(width(0, split), width(split, M)) >= 0.8 * P.edge_min_face_width)) return false;
+    {
+      const double wa = width(0, split), wb = width(split, M);
+      if (!(std::max(wa, wb) >= 0.8 * P.edge_min_face_width &&
+            std::min(wa, wb) >= 0.8 * P.edge_min_narrow_face_width)) {
+        return false;
+      }
+    }
     // The two faces in 3-D: PCA of each run, then each point to the nearer plane (the split by s
     // mixes the faces near the edge when one is seen at grazing incidence), twice.
     std::vector<int>& A = face_scratch[0];
@@ -936,7 +948,10 @@ struct PlaneExtractor::Impl {
     const Eigen::Vector3d e = fa.n.cross(fb.n).normalized();
     FaceShape(A, e, &fa);
     FaceShape(B, e, &fb);
-    if (!(std::min(fa.width, fb.width) >= P.edge_min_face_width)) return false;
+    if (!(std::max(fa.width, fb.width) >= P.edge_min_face_width &&
+          std::min(fa.width, fb.width) >= P.edge_min_narrow_face_width)) {
+      return false;
+    }
     if (!(std::max(std::abs(fa.curvature), std::abs(fb.curvature)) <= P.edge_max_curvature)) return false;
     // The closest point to the vehicle (the origin) of the wedge <x, n_a> <= c_a, <x, n_b> <= c_b:
     // the foot on a face when it lies behind the other face's plane, else the edge line's point.
@@ -1029,7 +1044,7 @@ struct PlaneExtractor::Impl {
     // a surface's end (an eave's edge or a wall's top seen from above, a ground ring whose
     // "axis" is its tangent) the foot lies in the air, metres from every point, with a normal
     // up to 140 deg off: then the tangent plane at the core itself.
-    if (!NearAnyPoint(ball, -d * n, FitRadius(d))) {
+    if (!NearAnyPoint(ball, -d * n, 2.0 * FitRadius(d))) {
       n = -q.normalized();
       d = core_depth(n);
     }

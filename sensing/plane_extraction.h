@@ -175,7 +175,7 @@ struct PlaneExtractionParams {
   double min_grown_extent = 0.15;  // [m] >= 0: a grown patch narrower than this (sqrt of PCA's
                                    // middle eigenvalue: a thin trunk's front strip) is curved
   double core_depth = 0.1;         // [m] > 0: the core is the points within this of the nearest range
-  double axis_curvature_ratio = 1.0;  // [-] in [0, 1]: a neighbourhood is cylinder-like (has an
+  double axis_curvature_ratio = 0.3;  // [-] in [0, 1]: a neighbourhood is cylinder-like (has an
                                       // axis) when its least curvature is below this x the other
   int min_axis_points = 10;           // >= 6: fewer points in the ball: no axis is estimated
   double axis_refine_scale = 2.0;     // [-] >= 1: the axis is re-estimated from a ball this x the
@@ -184,8 +184,10 @@ struct PlaneExtractionParams {
   double core_bias = 0.0;          // [m]: subtracted from the core's mean depth (see the .cc)
   // A box's edge (step 4): a curved contact whose neighbourhood splits into two flat faces.
   bool edge_fit = true;               // false: the core's tangent plane only
-  double edge_min_face_width = 0.5;   // [m] > 0: each face's extent across the edge (a trunk's
-                                      // half is at most ~0.7 R wide)
+  double edge_min_face_width = 0.5;   // [m] > 0: the wider face's extent across the edge (a
+                                      // trunk's half is at most ~0.7 R wide)
+  double edge_min_narrow_face_width = 0.15;  // [m] in (0, edge_min_face_width]: the narrower
+                                      // face's (a window's jamb, an eave's fascia, 0.2-0.3 m)
   double edge_max_curvature = 0.5;    // [1/m] >= 0: each face's curvature across the edge (a
                                       // trunk's is 1/R; a box face's measures <= 0.3)
   double edge_min_angle_deg = 30.0;   // [deg] in [0, 90]: the faces' normals differ by at least

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <cstdio>
-#include <cstdlib>
 
 #include "control/parameter_checks.h"
 
@@ -143,19 +141,6 @@ PlaneTrackerOutput PlaneTracker::Update(const PlaneTrackerState& state,
   std::sort(out.state.tracks.begin(), out.state.tracks.end(),
             [](const PlaneTrack& a, const PlaneTrack& b) { return a.plane.id < b.plane.id; });
   for (const PlaneTrack& track : out.state.tracks) out.planes.push_back(track.plane);
-  if (std::getenv("HG_TRACK_DEBUG")) {
-    for (int m = 0; m < M; ++m) {
-      const ExtractedPlane& e = measurements[m];
-      std::fprintf(stderr, "MEAS p=(%.2f %.2f %.2f) %s n=(%.2f %.2f %.2f) d=%.2f c=(%.2f %.2f %.2f) sup=%d patches=%d rms=%.3f half=(%.2f %.2f %.2f) ctr=(%.2f %.2f %.2f)\n",
-        p_I.x(),p_I.y(),p_I.z(), SurfaceKindName(e.kind), e.plane.n_I.x(),e.plane.n_I.y(),e.plane.n_I.z(), e.distance,
-        e.contact_I.x(),e.contact_I.y(),e.contact_I.z(), e.support_points, e.patches, e.rms, e.support.half.x(),e.support.half.y(),e.support.half.z(),
-        e.support.centre_I.x(),e.support.centre_I.y(),e.support.centre_I.z());
-    }
-    for (const PlaneTrack& t : out.state.tracks) {
-      std::fprintf(stderr, "TRACK id=%d %s n=(%.2f %.2f %.2f) d=%.2f c=(%.2f %.2f %.2f) missed=%d occl=%d\n", t.plane.id, SurfaceKindName(t.kind),
-        t.plane.n_I.x(),t.plane.n_I.y(),t.plane.n_I.z(), t.plane.Distance(p_I), t.contact_I.x(),t.contact_I.y(),t.contact_I.z(), t.missed, t.occluded);
-    }
-  }
   return out;
 }
 

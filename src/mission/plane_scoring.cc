@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <limits>
-#include <cstdio>
-#include <cstdlib>
 
 namespace hoverguard {
 namespace {
@@ -82,7 +80,26 @@ void PlaneScores::Add(const GroundTruth& truth, const PerceptionUpdate& truth_pl
     double d_true = kInf;
     Eigen::Vector3d n_true = Eigen::Vector3d::Zero();
     Eigen::Vector3d met = contact;  // where the plane's surface was met
-    if (const std::optional<SurfaceHit> hit = TraceRay(truth, p, u, ray_reach)) {
+    const std::optional<SurfaceHit> hit = TraceRay(truth, p, u, ray_reach);
+    // A ray aimed at a contact on an edge (an eave's, a wall's top) passes it by the contact's
+    // few centimetres of voxel rounding and meets what lies behind, metres on, or nothing: then
+    // the surface is where the plane says it is, the surface point nearest its contact (when one
+    // lies within kPlaneContactTolerance of it; else the plane is false, below).
+    std::optional<ObstacleClearance> at_contact;
+    if (contact.allFinite() && (!hit || hit->t > to_contact.norm() + kPlaneContactTolerance)) {
+      const ClearanceResult near_contact = truth.Clearance(contact, kPlaneContactTolerance);
+      const ObstacleClearance* surface = NearestSurface(near_contact);
+      if (surface != nullptr && surface->distance <= kPlaneContactTolerance &&
+          (surface->closest_point_I - p).norm() > 1e-9) {
+        at_contact = *surface;
+      }
+    }
+    if (at_contact) {
+      met = at_contact->closest_point_I;
+      d_true = (met - p).norm();
+      n_true = (p - met) / d_true;
+      ++by_contact_;
+    } else if (hit) {
       d_true = hit->t;
       n_true = hit->normal_I;
       met = p + hit->t * u;
@@ -116,10 +133,6 @@ void PlaneScores::Add(const GroundTruth& truth, const PerceptionUpdate& truth_pl
     if (!std::isfinite(d_true)) continue;  // a world without obstacles: nothing to compare with
     const double cos_angle = std::clamp(plane.n_I.dot(n_true), -1.0, 1.0);
     angles_.push_back(std::acos(cos_angle) * 180.0 / M_PI);
-    if (std::getenv("HG_SCORE_DEBUG")) {
-      std::fprintf(stderr, "SCORE p=(%.2f %.2f %.2f) n=(%.2f %.2f %.2f) d=%.2f c=(%.2f %.2f %.2f) met=(%.2f %.2f %.2f) nt=(%.2f %.2f %.2f) dt=%.2f ang=%.1f err=%.2f false=%d\n",
-        p.x(),p.y(),p.z(),plane.n_I.x(),plane.n_I.y(),plane.n_I.z(),d,contact.x(),contact.y(),contact.z(),met.x(),met.y(),met.z(),n_true.x(),n_true.y(),n_true.z(),d_true,angles_.back(),error,(int)!on_a_surface);
-    }
     distances_.push_back(error);
   }
 }
@@ -129,6 +142,7 @@ PerceptionErrors PlaneScores::Errors() const {
   e.samples = static_cast<long>(angles_.size());
   e.scored_by_ray = by_ray_;
   e.scored_by_true_plane = by_true_plane_;
+  e.scored_by_contact = by_contact_;
   e.angle_p95_deg = Percentile95(angles_);
   e.angle_max_deg = Max(angles_);
   e.distance_p95_m = Percentile95(distances_);

@@ -6,7 +6,11 @@
 // direction: the ray from the vehicle p toward the plane's contact point (its estimated nearest
 // surface point, PerceptionUpdate::contacts_I; along -n_i when there is none) meets the first
 // surface of any obstacle at t; where the ray meets nothing within `ray_reach` (the sensing
-// range), the nearest point of any obstacle stands for it. The plane the surface there should
+// range), the nearest point of any obstacle stands for it; where it meets nothing, or a surface
+// more than kPlaneContactTolerance beyond the contact (it passed the edge the contact lies on by
+// the contact's voxel rounding: an eave's, a wall's top, and met the ground metres behind), the
+// surface point nearest the contact, when within kPlaneContactTolerance of it, is where the
+// plane's surface was met (d_true its distance from p). The plane the surface there should
 // give is the true tangent plane of its patch (the oracle's, OraclePerception: exact for walls,
 // trunks, corners, recesses, one-piece and split meshes alike) whose contact lies within
 // kPlaneContactTolerance of the point met; errors are |d_i - d_true| and the angle between n_i
@@ -39,6 +43,8 @@ struct PerceptionErrors {
   long samples = 0;              // planes within d* scored, false planes included
   long scored_by_ray = 0;        // of them, against a surface the ray met
   long scored_by_true_plane = 0; // of them, against a true (oracle) plane near where it was met
+  long scored_by_contact = 0;    // of them, at the surface nearest their contact (the ray missed
+                                 // it: passed an edge by the contact's rounding)
   double angle_p95_deg = NAN;    // [deg]
   double angle_max_deg = NAN;
   double distance_p95_m = NAN;   // [m] |d_i - d_true|
@@ -73,7 +79,7 @@ class PlaneScores {
 
  private:
   std::vector<double> angles_, distances_;
-  long by_ray_ = 0, by_true_plane_ = 0, false_planes_ = 0;
+  long by_ray_ = 0, by_true_plane_ = 0, by_contact_ = 0, false_planes_ = 0;
   double false_max_ = NAN;
 };
 
