@@ -266,9 +266,8 @@ struct PlaneExtractor::Impl {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;  // cropped points relative to the vehicle
   std::vector<int> grow_scratch, axis_scratch;
   // KeepConnected's scratch: the cells of the growth candidates, and the flood fill over them.
-  std::unordered_map<uint64_t, int> grow_cells;
   std::vector<std::array<int, 2>> grow_cell_xy;
-  std::vector<int> grow_cell_of, grow_stack;
+  std::vector<int> grow_stack;
   std::vector<unsigned char> grow_reached;
   std::vector<unsigned char> surface_minimum;  // per point: a candidate by SurfaceMinimum
   int axis_seed = -1;        // the contact of the current Tangent fit, for the axis' larger ball
@@ -691,59 +690,61 @@ struct PlaneExtractor::Impl {
   // and with them its hull covered air: a garden wall's plane kept 14 m long behind a vehicle,
   // a roof's plane 0.4 m under one flying beside the house.
   void KeepConnected(const LocalPlane& plane, std::vector<int>* sel) {
+    if (sel->empty()) return;
     const double cell = 0.5 * std::max(params.merge_max_gap, params.cluster_cell);
     Eigen::Vector3d u, v;
     PlaneBasis(plane.n, &u, &v);
-    const auto cell_of_point = [&](int i, int* c) {
-      const Eigen::Vector3d x = Point(i);
-      c[0] = static_cast<int>(std::floor(x.dot(u) / cell));
-      c[1] = static_cast<int>(std::floor(x.dot(v) / cell));
-    };
-    std::unordered_map<uint64_t, int>& cells = grow_cells;
-    cells.clear();
-    std::vector<int>& cell_of = grow_cell_of;
-    cell_of.resize(sel->size());
+    const Eigen::Vector3f uf = u.cast<float>(), vf = v.cast<float>();
+    const float inv = static_cast<float>(1.0 / cell);
+    // Cells in a dense grid over the selection's extent in the plane (the crop is tens of
+    // metres: a few hundred cells).
     std::vector<std::array<int, 2>>& xy = grow_cell_xy;
-    xy.clear();
+    xy.resize(sel->size());
+    int lo[2] = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
+    int hi[2] = {std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
     for (std::size_t k = 0; k < sel->size(); ++k) {
-      int c[2];
-      cell_of_point((*sel)[k], c);
-      auto [it, inserted] = cells.try_emplace(PackCell(c[0], c[1], 0), static_cast<int>(xy.size()));
-      if (inserted) xy.push_back({c[0], c[1]});
-      cell_of[k] = it->second;
+      const Eigen::Vector3f x = (*cloud)[(*sel)[k]].getVector3fMap();
+      xy[k] = {static_cast<int>(std::floor(x.dot(uf) * inv)), static_cast<int>(std::floor(x.dot(vf) * inv))};
+      for (int a = 0; a < 2; ++a) {
+        lo[a] = std::min(lo[a], xy[k][a]);
+        hi[a] = std::max(hi[a], xy[k][a]);
+      }
     }
-    if (xy.size() == 1) return;
-    std::vector<unsigned char>& reached = grow_reached;
-    reached.assign(xy.size(), 0);
+    const int W = hi[0] - lo[0] + 1, H = hi[1] - lo[1] + 1;
+    if (W <= 3 && H <= 3) return;  // every cell links to every other
+    // 0: empty, 1: occupied, 2: reached.
+    std::vector<unsigned char>& grid = grow_reached;
+    grid.assign(static_cast<std::size_t>(W) * H, 0);
+    for (const auto& c : xy) grid[(c[0] - lo[0]) * H + (c[1] - lo[1])] = 1;
     std::vector<int>& stack = grow_stack;
     stack.clear();
     for (int i : plane.support) {
-      int c[2];
-      cell_of_point(i, c);
-      const auto it = cells.find(PackCell(c[0], c[1], 0));
-      if (it != cells.end() && !reached[it->second]) {
-        reached[it->second] = 1;
-        stack.push_back(it->second);
+      const Eigen::Vector3f x = (*cloud)[i].getVector3fMap();
+      const int cx = static_cast<int>(std::floor(x.dot(uf) * inv)) - lo[0];
+      const int cy = static_cast<int>(std::floor(x.dot(vf) * inv)) - lo[1];
+      if (cx < 0 || cy < 0 || cx >= W || cy >= H) continue;
+      unsigned char& g = grid[cx * H + cy];
+      if (g == 1) {
+        g = 2;
+        stack.push_back(cx * H + cy);
       }
     }
-    std::size_t count = stack.size();
-    while (!stack.empty() && count < xy.size()) {
-      const std::array<int, 2> c = xy[stack.back()];
+    while (!stack.empty()) {
+      const int c = stack.back();
       stack.pop_back();
-      for (int dx = -2; dx <= 2; ++dx) {
-        for (int dy = -2; dy <= 2; ++dy) {
-          const auto it = cells.find(PackCell(c[0] + dx, c[1] + dy, 0));
-          if (it == cells.end() || reached[it->second]) continue;
-          reached[it->second] = 1;
-          stack.push_back(it->second);
-          ++count;
+      const int cx = c / H, cy = c % H;
+      for (int x = std::max(0, cx - 2); x <= std::min(W - 1, cx + 2); ++x) {
+        for (int y = std::max(0, cy - 2); y <= std::min(H - 1, cy + 2); ++y) {
+          unsigned char& g = grid[x * H + y];
+          if (g != 1) continue;
+          g = 2;
+          stack.push_back(x * H + y);
         }
       }
     }
-    if (count == xy.size()) return;  // all connected (the usual case)
     std::size_t kept = 0;
     for (std::size_t k = 0; k < sel->size(); ++k) {
-      if (reached[cell_of[k]]) (*sel)[kept++] = (*sel)[k];
+      if (grid[(xy[k][0] - lo[0]) * H + (xy[k][1] - lo[1])] == 2) (*sel)[kept++] = (*sel)[k];
     }
     sel->resize(kept);
   }

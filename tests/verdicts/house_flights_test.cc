@@ -29,16 +29,22 @@ const Eigen::Vector3d kFarOffset(1.0e6, 0.6e6, 0.0);
 struct Approach {
   const char* name;
   Eigen::Vector3d start, goal;  // house frame (NED, south-west corner at the origin)
+  // Lidar plane scores reached (p95 over every variant, rounded up; the target is 5 deg): not
+  // yet at the window and the door, where the nearest surface is a recess's rim whose tangent
+  // plane comes from the core of a few rings (sensing/README.md).
+  double angle_p95_deg, distance_p95_m;
 };
 
 // Each aims the careless pilot through a feature toward a goal it cannot reach in a straight line.
+// Measured before (lidar, one object, at the origin; p95 over 3, 6, 10 m/s): window 69-73 deg,
+// door 19-132, corner 76-121, eave 7-50, garden wall 136-143 (front and back).
 const Approach kApproaches[] = {
-    {"window", {-15, 4, -1.6}, {25, 4, -1.6}},         // head-on at the recessed window
-    {"door", {5, 23, -1.2}, {5, -15, -1.2}},           // head-on at the recessed door
-    {"corner", {22, 20, -2.0}, {-10, -12, -2.0}},      // into the north-east outside corner
-    {"eave", {5, -15, -2.4}, {5, 23, -2.4}},           // at the west wall, 0.55 m under the eave
-    {"garden_front", {-15, 12, -1.0}, {20, 12, -1.0}}, // the one-sided quad, from its front
-    {"garden_back", {10, 12, -1.0}, {-20, 12, -1.0}},  // ... and from behind
+    {"window", {-15, 4, -1.6}, {25, 4, -1.6}, 17.5, 0.18},         // head-on at the recessed window
+    {"door", {5, 23, -1.2}, {5, -15, -1.2}, 16.0, 0.18},           // head-on at the recessed door
+    {"corner", {22, 20, -2.0}, {-10, -12, -2.0}, 3.0, 0.04},       // into the north-east outside corner
+    {"eave", {5, -15, -2.4}, {5, 23, -2.4}, 8.0, 0.10},            // at the west wall, 0.55 m under the eave
+    {"garden_front", {-15, 12, -1.0}, {20, 12, -1.0}, 1.5, 0.06},  // the one-sided quad, from its front
+    {"garden_back", {10, 12, -1.0}, {-20, 12, -1.0}, 1.5, 0.06},   // ... and from behind
 };
 
 struct Variant {
@@ -111,6 +117,12 @@ TEST_P(HouseFlight, VerdictAgreesWithBruteForce) {
               f.result.mean_planes, f.result.goal_reached, e.samples, e.false_planes,
               e.angle_p95_deg, e.distance_p95_m);
   ExpectVerdictAgreesWithBruteForce(f);
+  if (variant.perception == PerceptionMode::kLidar) {
+    EXPECT_GT(e.samples, 0);
+    EXPECT_EQ(e.false_planes, 0);
+    EXPECT_LE(e.angle_p95_deg, kApproaches[approach].angle_p95_deg);
+    EXPECT_LE(e.distance_p95_m, kApproaches[approach].distance_p95_m);
+  }
 }
 
 std::vector<Variant> AllVariants() {

@@ -5,7 +5,7 @@
 // the reference the avoidance commands stays within its stated bound (control/reference_bound.h);
 // with the lidar, every plane within d* is scored, the scores are not empty, no plane is false,
 // and along the valley the p95 plane angle is <= 5 degrees and the p95 distance error
-// <= max(0.1 m, 2 % of d*) (over the hills' crest, not yet: see the test).
+// <= max(0.1 m, 2 % of d*) (over the hills' crest, 7-9.4 deg: see the test).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -97,10 +97,11 @@ TEST_P(TerrainFlight, IsJudgedRightAndCommandsWithinTheBound) {
     } else {
       // Not at the 5 deg target: crossing a crest, the surface's closest point lies under or
       // behind the vehicle where the +-15 deg lidar never looked, and the plane is the tangent
-      // plane at the nearest point seen (never nearer than the surface: the distance errors are
-      // the plane being farther). Measured: p95 8.8 deg, 0.10 m at 3 m/s; 33 deg, 0.28 m at 6 m/s.
-      EXPECT_LE(e.angle_p95_deg, 35.0);
-      EXPECT_LE(e.distance_p95_m, 0.3);
+      // plane at the nearest point seen. Measured: p95 7.1 deg, 0.099 m at 3 m/s; 9.4 deg,
+      // 0.094 m at 6 and 10 m/s (before connected growth and contacts kept near their points:
+      // 8.8 deg, 0.10 m; 33 deg, 0.28 m).
+      EXPECT_LE(e.angle_p95_deg, 10.0);
+      EXPECT_LE(e.distance_p95_m, 0.1);
     }
   }
 }
