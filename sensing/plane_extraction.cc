@@ -681,9 +681,10 @@ struct PlaneExtractor::Impl {
   }
 
   // Keeps the points of sel (candidates of a growing patch: near its plane) that are connected
-  // to the patch's current support through sel, in the plane: chains of points at most
-  // max(merge_max_gap, cluster_cell) apart (cells of half that in the plane's basis, linked to
-  // the cells two away: links of 2-4.2 x the half), so a wall stays one patch across a window
+  // to the patch's current support through sel, in the plane: cells of g = max(merge_max_gap,
+  // cluster_cell) in the plane's basis, each linked to those up to two cells away (points up
+  // to 2 g apart always link, none beyond 4.2 g: with g / 2 cells, the forest's ground split
+  // into pieces at trunks' shadows, 3.5 -> 7.0 deg p95 in its mission), so a wall stays one patch across a window
   // or a door (the gap Merge bridges too). A plane extended beyond its surface cuts other
   // surfaces along strips (a wall's plane the ground along the wall's line, a roof slope's
   // plane the ground 12 m away); those points lie on the plane but are no part of the patch,
@@ -691,7 +692,7 @@ struct PlaneExtractor::Impl {
   // a roof's plane 0.4 m under one flying beside the house.
   void KeepConnected(const LocalPlane& plane, std::vector<int>* sel) {
     if (sel->empty()) return;
-    const double cell = 0.5 * std::max(params.merge_max_gap, params.cluster_cell);
+    const double cell = std::max(params.merge_max_gap, params.cluster_cell);
     Eigen::Vector3d u, v;
     PlaneBasis(plane.n, &u, &v);
     const Eigen::Vector3f uf = u.cast<float>(), vf = v.cast<float>();

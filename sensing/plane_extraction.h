@@ -37,7 +37,12 @@
 //       refitted on every cropped point within explain_offset of its plane, within each of
 //       grow_lateral_steps (3 m, 6 m), then any lateral distance of the ball's centroid
 //       (stopping when the refit is not planar or turns by > merge_angle_deg), so a wall's or
-//       the ground's normal comes from all of it, not from a few rings. A patch whose grown
+//       the ground's normal comes from all of it, not from a few rings. Only points connected to
+//       the patch through such points count (chains with links up to 2 max(merge_max_gap,
+//       cluster_cell), in the plane): a plane extended past its surface cuts other surfaces
+//       along strips (a wall's plane the ground along the wall's line, a roof slope's the
+//       ground 12 m away), and with those strips its hull covered air (a garden wall's plane
+//       kept 14 m long behind a vehicle, a roof's 0.4 m under one beside the house). A patch whose grown
 //       support stays narrower than min_grown_extent (0.15 m; sqrt of the middle eigenvalue: a
 //       thin trunk's front strip at range) is curved instead.
 //     - otherwise (a cylinder, a box edge or vertex, a pole or a wire): the tangent plane at the
@@ -47,19 +52,25 @@
 //       neighbourhood of >= min_axis_points points, when it is less than axis_curvature_ratio x
 //       the other: a trunk's generator, a box's edge; the normal at the closest point is
 //       perpendicular to it), d = the core's mean depth along n minus core_bias,
-//       c = <p, n> - d. The axis is refined from a ball axis_refine_scale (2) x as large when
+//       c = <p, n> - d; where that contact (the foot on the axis) lies farther than 2 x the fit
+//       radius from every point of the ball (past a surface's end: an eave's edge or a wall's top
+//       seen from above, a ground ring whose "axis" is its tangent), the tangent plane at the
+//       core itself, n = -q/|q|. The axis is refined from a ball axis_refine_scale (2) x as large when
 //       that agrees within axis_refine_angle_deg (5 deg): a thin trunk's generator from few
 //       rings errs by 2-4 deg.
 //       A box's edge (edge_fit): when that larger ball's points, seen across the axis, split into
 //       two runs (the split of least total-least-squares residual of two lines, then each point to
 //       the nearer of the runs' PCA planes, twice) that are two flat faces (each RMS <=
-//       planar_rms_max, >= edge_min_face_width wide across the edge with a curvature across it <=
+//       planar_rms_max, the wider >= edge_min_face_width and the narrower (a jamb, a fascia) >=
+//       edge_min_narrow_face_width wide across the edge, each with a curvature across it <=
 //       edge_max_curvature, normals differing by edge_min_angle_deg to 180 deg minus that, each
 //       behind the other's plane (convex)), the plane is instead the tangent plane at the closest
 //       point of the wedge the two faces' planes bound: the face's plane when the vehicle's foot on
 //       it lies behind the other face's plane, else n = (p - q)/|p - q|, d = |p - q| with q the
 //       closest point of the edge line (the planes' intersection; the wedge contains the box, so it
-//       is never farther than the box). Its normal comes from hundreds of points instead of the
+//       is never farther than the box), provided that point lies within the fit radius of a point
+//       of the faces (two faces' planes that meet in the air, metres from the data, are no edge:
+//       such wedge points gave eave planes facing down from 1.7 m above the vehicle). Its normal comes from hundreds of points instead of the
 //       core's mean (which, near the face boundary of the edge region, spreads along the face seen
 //       head-on and tilts the normal by 3-4 deg) and the quadric's axis (which, from a few rings,
 //       or slanted rings with a tilted sensor, tilts it vertically by several degrees). A trunk's
@@ -175,7 +186,7 @@ struct PlaneExtractionParams {
   double min_grown_extent = 0.15;  // [m] >= 0: a grown patch narrower than this (sqrt of PCA's
                                    // middle eigenvalue: a thin trunk's front strip) is curved
   double core_depth = 0.1;         // [m] > 0: the core is the points within this of the nearest range
-  double axis_curvature_ratio = 0.3;  // [-] in [0, 1]: a neighbourhood is cylinder-like (has an
+  double axis_curvature_ratio = 1.0;  // [-] in [0, 1]: a neighbourhood is cylinder-like (has an
                                       // axis) when its least curvature is below this x the other
   int min_axis_points = 10;           // >= 6: fewer points in the ball: no axis is estimated
   double axis_refine_scale = 2.0;     // [-] >= 1: the axis is re-estimated from a ball this x the

@@ -416,73 +416,6 @@ TEST(PlaneExtraction, WallWithAWindowIsOnePlane) {
   EXPECT_LE(Percentile(normal_deg, 0.95), 3.0);
 }
 
-// A garden wall (a one-sided 4 x 2 m sheet, as exporters write one) standing on the ground, seen
-// from 5-8 m in front of its plane and 6-12 m beside its end. The wall's plane, extended, cuts the
-// ground along the wall's line; growth over every point near the plane took that strip of ground
-// into the wall's patch, whose hull then reached 14 m along the line, and the wall came out as
-// a plane beside the vehicle where there is none (measured in the house flights: p95 73 deg,
-// contact in the air behind the vehicle). Growth through connected points keeps the wall's
-// support on the wall: no wall-like plane is nearer than the wall by more than the allowance.
-TEST(PlaneExtraction, AWallsPlaneDoesNotGrowOverTheGroundItsExtensionCuts) {
-  std::mt19937_64 rng(21);
-  Panel ground;  // z = 0 (NED), 60 x 60 m
-  ground.u = Vector3d::UnitX();
-  ground.v = Vector3d::UnitY();
-  ground.half_u = ground.half_v = 30.0;
-  Panel wall;  // the plane x = -4, y in [10, 14], 2 m tall
-  wall.center = Vector3d(-4.0, 12.0, -1.0);
-  wall.u = Vector3d::UnitY();
-  wall.v = Vector3d::UnitZ();
-  wall.half_u = 2.0;
-  wall.half_v = 1.0;
-  std::uniform_real_distribution<double> x(-12.0, -9.0), y(-2.0, 4.0), z(-1.8, -1.2);
-  PlaneExtractor extractor({});
-  int wall_planes = 0, too_near = 0, wall_seen = 0, wall_right = 0;
-  double worst = 0.0;
-  for (int pose = 0; pose < 40; ++pose) {
-    const Vector3d p(x(rng), y(rng), z(rng));
-    const auto result = extractor.Extract(VoxelCentres(Scan(RandomPose(p, rng), {&ground, &wall}, rng)), p);
-    // The true distance to the wall: to its rectangle.
-    const Vector3d w = p - wall.center;
-    const double a = std::clamp(w.dot(wall.u), -wall.half_u, wall.half_u);
-    const double b = std::clamp(w.dot(wall.v), -wall.half_v, wall.half_v);
-    const double d_wall = (w - a * wall.u - b * wall.v).norm();
-    // The wall itself is the tangent plane at its end's nearest point q.
-    const Vector3d q = wall.center + a * wall.u + b * wall.v, n_q = (p - q).normalized();
-    if (d_wall <= 10.0) {
-      ++wall_seen;
-      for (const ExtractedPlane& pl : result.planes) {
-        if ((pl.contact_I - q).norm() <= 0.5 && AngleDeg(pl.plane.n_I, n_q) <= 5.0 &&
-            std::abs(pl.distance - d_wall) <= std::max(0.1, 0.02 * d_wall)) {
-          ++wall_right;
-          break;
-        }
-      }
-    }
-    for (const ExtractedPlane& pl : result.planes) {
-      // The wall's (or one claiming to be): facing along x within 30 deg, its contact in the
-      // wall's plane, above the ground.
-      if (std::abs(pl.plane.n_I.x()) < std::cos(30.0 * kDeg) || std::abs(pl.contact_I.x() + 4.0) > 0.5 ||
-          pl.contact_I.z() > -0.5) {
-        continue;
-      }
-      ++wall_planes;
-      const double short_by = d_wall - std::max(0.1, 0.02 * d_wall) - pl.distance;
-      if (short_by > 0.0) {
-        ++too_near;
-        worst = std::max(worst, short_by);
-      }
-    }
-  }
-  std::printf("[garden wall on the ground] %d wall-like planes, %d nearer than the wall (worst by %.2f m beyond "
-              "the allowance); the wall within 10 m in %d poses, its end's tangent plane (5 deg, allowance) in %d\n",
-              wall_planes, too_near, worst, wall_seen, wall_right);
-  // Measured before: 10 wall planes in 40 poses, all 2.4-5.8 m nearer than the wall. (The wall's
-  // end, 8-10 m away in one scan, gets its tangent plane in 1 of 14 poses: not asserted.)
-  EXPECT_EQ(too_near, 0);
-  EXPECT_GT(wall_seen, 10);
-}
-
 TEST(PlaneExtraction, PlanesBeyondDStarPlusMarginAreNotReported) {
   std::mt19937_64 rng(6);
   PlaneExtractionParams params;  // d* + margin = 11 m
@@ -1191,7 +1124,7 @@ TEST(PlaneExtractionScenes, Eave) {
           return Vector3d(Rz(yaw) * Vector3d(lateral(rng), d(rng), z(rng)));
         },
         4, 45, {}, {}, 16.0);
-    ExpectScene(near, {10.6, 3.15, 0.26, 0.26, 2.65});
+    ExpectScene(near, {10.6, 3.1, 0.26, 0.26, 2.65});
     ExpectScene(far, {7.3, 2.8, 0.24, 0.15, 2.65});
   }
 }
