@@ -1,6 +1,7 @@
 #include "sensing/plane_extraction.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -235,6 +236,12 @@ void PlaneExtractionParams::Validate(const std::string& path) const {
   RequireInRange(path + ".axis_refine_angle_deg", axis_refine_angle_deg, 0.0, 90.0);
   RequireFinite(path + ".core_bias", core_bias);
   RequirePositive(path + ".edge_min_face_width", edge_min_face_width);
+  RequirePositive(path + ".edge_min_narrow_face_width", edge_min_narrow_face_width);
+  if (edge_min_narrow_face_width > edge_min_face_width) {
+    throw std::invalid_argument(path + ".edge_min_narrow_face_width = " + FormatValue(edge_min_narrow_face_width) +
+                                ": must be <= " + path + ".edge_min_face_width = " +
+                                FormatValue(edge_min_face_width));
+  }
   RequireNonNegative(path + ".edge_max_curvature", edge_max_curvature);
   RequireInRange(path + ".edge_min_angle_deg", edge_min_angle_deg, 0.0, 90.0);
   RequireNonNegative(path + ".explain_offset", explain_offset);
@@ -258,6 +265,10 @@ struct PlaneExtractor::Impl {
   const PlaneExtractionParams params;
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;  // cropped points relative to the vehicle
   std::vector<int> grow_scratch, axis_scratch;
+  // KeepConnected's scratch: the cells of the growth candidates, and the flood fill over them.
+  std::vector<std::array<int, 2>> grow_cell_xy;
+  std::vector<int> grow_stack;
+  std::vector<unsigned char> grow_reached;
   std::vector<unsigned char> surface_minimum;  // per point: a candidate by SurfaceMinimum
   int axis_seed = -1;        // the contact of the current Tangent fit, for the axis' larger ball
   double axis_radius = 0.0;
@@ -650,6 +661,7 @@ struct PlaneExtractor::Impl {
         if ((q - centre - (plane->n.dot(q - centre)) * plane->n).squaredNorm() > l2) continue;
         sel.push_back(i);
       }
+      KeepConnected(*plane, &sel);
       if (static_cast<int>(sel.size()) <= plane->support_points) continue;
       const Pca pca = ComputePca(sel);
       if (!(std::sqrt(pca.values[0]) <= P.planar_rms_max)) return extent;
@@ -666,6 +678,76 @@ struct PlaneExtractor::Impl {
       plane->support_points = static_cast<int>(sel.size());
     }
     return extent;
+  }
+
+  // Keeps the points of sel (candidates of a growing patch: near its plane) that are connected
+  // to the patch's current support through sel, in the plane: cells of g = max(merge_max_gap,
+  // cluster_cell) in the plane's basis, each linked to those up to two cells away (points up
+  // to 2 g apart always link, none beyond 4.2 g: with g / 2 cells, the forest's ground split
+  // into pieces at trunks' shadows, 3.5 -> 7.0 deg p95 in its mission), so a wall stays one patch across a window
+  // or a door (the gap Merge bridges too). A plane extended beyond its surface cuts other
+  // surfaces along strips (a wall's plane the ground along the wall's line, a roof slope's
+  // plane the ground 12 m away); those points lie on the plane but are no part of the patch,
+  // and with them its hull covered air: a garden wall's plane kept 14 m long behind a vehicle,
+  // a roof's plane 0.4 m under one flying beside the house.
+  void KeepConnected(const LocalPlane& plane, std::vector<int>* sel) {
+    if (sel->empty()) return;
+    const double cell = std::max(params.merge_max_gap, params.cluster_cell);
+    Eigen::Vector3d u, v;
+    PlaneBasis(plane.n, &u, &v);
+    const Eigen::Vector3f uf = u.cast<float>(), vf = v.cast<float>();
+    const float inv = static_cast<float>(1.0 / cell);
+    // Cells in a dense grid over the selection's extent in the plane (the crop is tens of
+    // metres: a few hundred cells).
+    std::vector<std::array<int, 2>>& xy = grow_cell_xy;
+    xy.resize(sel->size());
+    int lo[2] = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
+    int hi[2] = {std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
+    for (std::size_t k = 0; k < sel->size(); ++k) {
+      const Eigen::Vector3f x = (*cloud)[(*sel)[k]].getVector3fMap();
+      xy[k] = {static_cast<int>(std::floor(x.dot(uf) * inv)), static_cast<int>(std::floor(x.dot(vf) * inv))};
+      for (int a = 0; a < 2; ++a) {
+        lo[a] = std::min(lo[a], xy[k][a]);
+        hi[a] = std::max(hi[a], xy[k][a]);
+      }
+    }
+    const int W = hi[0] - lo[0] + 1, H = hi[1] - lo[1] + 1;
+    if (W <= 3 && H <= 3) return;  // every cell links to every other
+    // 0: empty, 1: occupied, 2: reached.
+    std::vector<unsigned char>& grid = grow_reached;
+    grid.assign(static_cast<std::size_t>(W) * H, 0);
+    for (const auto& c : xy) grid[(c[0] - lo[0]) * H + (c[1] - lo[1])] = 1;
+    std::vector<int>& stack = grow_stack;
+    stack.clear();
+    for (int i : plane.support) {
+      const Eigen::Vector3f x = (*cloud)[i].getVector3fMap();
+      const int cx = static_cast<int>(std::floor(x.dot(uf) * inv)) - lo[0];
+      const int cy = static_cast<int>(std::floor(x.dot(vf) * inv)) - lo[1];
+      if (cx < 0 || cy < 0 || cx >= W || cy >= H) continue;
+      unsigned char& g = grid[cx * H + cy];
+      if (g == 1) {
+        g = 2;
+        stack.push_back(cx * H + cy);
+      }
+    }
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      const int cx = c / H, cy = c % H;
+      for (int x = std::max(0, cx - 2); x <= std::min(W - 1, cx + 2); ++x) {
+        for (int y = std::max(0, cy - 2); y <= std::min(H - 1, cy + 2); ++y) {
+          unsigned char& g = grid[x * H + y];
+          if (g != 1) continue;
+          g = 2;
+          stack.push_back(x * H + y);
+        }
+      }
+    }
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < sel->size(); ++k) {
+      if (grid[(xy[k][0] - lo[0]) * H + (xy[k][1] - lo[1])] == 2) (*sel)[kept++] = (*sel)[k];
+    }
+    sel->resize(kept);
   }
 
   // The axis of a cylinder-like neighbourhood (a trunk's generator, a box's edge): the in-plane
@@ -831,7 +913,13 @@ struct PlaneExtractor::Impl {
     if (step > 1) scan(split - step + 1, split + step - 1, 1);
     // A trunk's halves are narrower than faces of edge_min_face_width: most trunks stop here,
     // before any 3-D fit (the reassignment below moves a few points, hence the slack).
-    if (!(std::min(width(0, split), width(split, M)) >= 0.8 * P.edge_min_face_width)) return false;
+    {
+      const double wa = width(0, split), wb = width(split, M);
+      if (!(std::max(wa, wb) >= 0.8 * P.edge_min_face_width &&
+            std::min(wa, wb) >= 0.8 * P.edge_min_narrow_face_width)) {
+        return false;
+      }
+    }
     // The two faces in 3-D: PCA of each run, then each point to the nearer plane (the split by s
     // mixes the faces near the edge when one is seen at grazing incidence), twice.
     std::vector<int>& A = face_scratch[0];
@@ -862,7 +950,10 @@ struct PlaneExtractor::Impl {
     const Eigen::Vector3d e = fa.n.cross(fb.n).normalized();
     FaceShape(A, e, &fa);
     FaceShape(B, e, &fb);
-    if (!(std::min(fa.width, fb.width) >= P.edge_min_face_width)) return false;
+    if (!(std::max(fa.width, fb.width) >= P.edge_min_face_width &&
+          std::min(fa.width, fb.width) >= P.edge_min_narrow_face_width)) {
+      return false;
+    }
     if (!(std::max(std::abs(fa.curvature), std::abs(fb.curvature)) <= P.edge_max_curvature)) return false;
     // The closest point to the vehicle (the origin) of the wedge <x, n_a> <= c_a, <x, n_b> <= c_b:
     // the foot on a face when it lies behind the other face's plane, else the edge line's point.
@@ -878,6 +969,10 @@ struct PlaneExtractor::Impl {
     }
     const double d = x.norm();
     if (!(d > 1e-6)) return false;
+    // The faces' planes meet where the faces are: a wedge point far from every point of them
+    // (two faces of different features, or a face fitted across a crease, whose planes meet in
+    // the air) is no edge of this surface.
+    if (!NearAnyPoint(pts, x, FitRadius(d))) return false;
     plane->kind = SurfaceKind::kCurved;
     plane->n = -x / d;
     plane->c_rel = -d;
@@ -885,6 +980,16 @@ struct PlaneExtractor::Impl {
     plane->support = pts;
     plane->support_points = static_cast<int>(pts.size());
     return true;
+  }
+
+  // True when a point of pts lies within `reach` of x (relative to the vehicle).
+  bool NearAnyPoint(const std::vector<int>& pts, const Eigen::Vector3d& x, double reach) const {
+    const Eigen::Vector3f xf = x.cast<float>();
+    const float r2 = static_cast<float>(reach * reach);
+    for (int i : pts) {
+      if (((*cloud)[i].getVector3fMap() - xf).squaredNorm() <= r2) return true;
+    }
+    return false;
   }
 
   // The tangent plane at the closest point of a curved or non-smooth surface, from the core.
@@ -930,9 +1035,21 @@ struct PlaneExtractor::Impl {
       // A box's edge: the tangent plane from its two faces' planes instead (see EdgeFit).
       if (P.edge_fit && a.squaredNorm() > 0.5 && EdgeFit(*edge_points, a, q, n, plane)) return *plane;
     }
-    double d = 0.0;
-    for (int i : core) d -= n.dot(Point(i));
-    d = d / static_cast<double>(core.size()) - P.core_bias;
+    const auto core_depth = [&](const Eigen::Vector3d& normal) {
+      double depth = 0.0;
+      for (int i : core) depth -= normal.dot(Point(i));
+      return depth / static_cast<double>(core.size()) - P.core_bias;
+    };
+    double d = core_depth(n);
+    // With the axis' component removed the contact moves along the axis to the vehicle's foot
+    // on it (a trunk's generator at the vehicle's height): only where the surface reaches. Past
+    // a surface's end (an eave's edge or a wall's top seen from above, a ground ring whose
+    // "axis" is its tangent) the foot lies in the air, metres from every point, with a normal
+    // up to 140 deg off: then the tangent plane at the core itself.
+    if (!NearAnyPoint(ball, -d * n, 2.0 * FitRadius(d))) {
+      n = -q.normalized();
+      d = core_depth(n);
+    }
     plane->kind = SurfaceKind::kCurved;
     plane->n = n;
     plane->c_rel = -d;

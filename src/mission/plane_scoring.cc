@@ -80,7 +80,26 @@ void PlaneScores::Add(const GroundTruth& truth, const PerceptionUpdate& truth_pl
     double d_true = kInf;
     Eigen::Vector3d n_true = Eigen::Vector3d::Zero();
     Eigen::Vector3d met = contact;  // where the plane's surface was met
-    if (const std::optional<SurfaceHit> hit = TraceRay(truth, p, u, ray_reach)) {
+    const std::optional<SurfaceHit> hit = TraceRay(truth, p, u, ray_reach);
+    // A ray aimed at a contact on an edge (an eave's, a wall's top) passes it by the contact's
+    // few centimetres of voxel rounding and meets what lies behind, metres on, or nothing: then
+    // the surface is where the plane says it is, the surface point nearest its contact (when one
+    // lies within kPlaneContactTolerance of it; else the plane is false, below).
+    std::optional<ObstacleClearance> at_contact;
+    if (contact.allFinite() && (!hit || hit->t > to_contact.norm() + kPlaneContactTolerance)) {
+      const ClearanceResult near_contact = truth.Clearance(contact, kPlaneContactTolerance);
+      const ObstacleClearance* surface = NearestSurface(near_contact);
+      if (surface != nullptr && surface->distance <= kPlaneContactTolerance &&
+          (surface->closest_point_I - p).norm() > 1e-9) {
+        at_contact = *surface;
+      }
+    }
+    if (at_contact) {
+      met = at_contact->closest_point_I;
+      d_true = (met - p).norm();
+      n_true = (p - met) / d_true;
+      ++by_contact_;
+    } else if (hit) {
       d_true = hit->t;
       n_true = hit->normal_I;
       met = p + hit->t * u;
@@ -123,6 +142,7 @@ PerceptionErrors PlaneScores::Errors() const {
   e.samples = static_cast<long>(angles_.size());
   e.scored_by_ray = by_ray_;
   e.scored_by_true_plane = by_true_plane_;
+  e.scored_by_contact = by_contact_;
   e.angle_p95_deg = Percentile95(angles_);
   e.angle_max_deg = Max(angles_);
   e.distance_p95_m = Percentile95(distances_);
