@@ -1,7 +1,8 @@
 // The closed loop's results do not change (issue 9): every bundled mission (worlds/missions/),
 // lidar and oracle, and Section V's simulations, compared field by field with the fixture in
 // tests/loop/regression/ recorded from the tree before the loop was split into seams (commit
-// 2bb5f6c). Summaries are compared exactly except timing (and the world's directory); the
+// 2bb5f6c; the forest, corridor and room lidar missions re-recorded when the plane extraction
+// changed on purpose, issue 8 item 7). Summaries are compared exactly except timing (and the world's directory); the
 // telemetry rows and the paper's traces through a digest of every field's bits, so a change in
 // the last bit of one sample fails. HOVERGUARD_WRITE_REGRESSION=1 writes the fixture instead.
 #include <cstdint>
