@@ -122,6 +122,8 @@ void AddBatchCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--runs", o->batch.runs, "number of runs")->required();
   cmd->add_option("--jobs", o->batch.jobs, "parallel runs (default: the number of cores)");
   cmd->add_option("--seed", o->batch.seed, "batch seed S: run i's seed derives from (S, i)");
+  cmd->add_option("--law", o->batch.law,
+                  "fly every run with this law (replaces avoidance.law and batch.laws)");
   cmd->add_option("--out", o->batch.out_dir, "output directory (must be new or empty, or --resume)");
   cmd->add_flag("--resume", o->batch.resume, "complete the missing runs of the batch in --out");
   cmd->add_flag("--assert-no-collision", o->assert_no_collision,

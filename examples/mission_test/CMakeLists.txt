@@ -14,6 +14,9 @@ configure_file(wall_oracle.yaml.in ${CMAKE_CURRENT_BINARY_DIR}/wall_oracle.yaml 
 # 4 varied runs of it (its batch: section), one job.
 hoverguard_add_mission_test(NAME wall_collision_free
   MISSION ${CMAKE_CURRENT_BINARY_DIR}/wall_oracle.yaml RUNS 4 SEED 7 JOBS 1)
+# The same runs flown by another law (LAW: `hoverguard batch --law`).
+hoverguard_add_mission_test(NAME wall_collision_free_cbf
+  MISSION ${CMAKE_CURRENT_BINARY_DIR}/wall_oracle.yaml RUNS 2 LAW cbf SEED 7 JOBS 1)
 
 add_executable(fly_mission fly_mission.cc)
 target_link_libraries(fly_mission PRIVATE hoverguard::sim)

@@ -68,6 +68,13 @@ std::vector<std::string> BatchLaws(const MissionConfig& base) {
   return base.batch.laws.empty() ? std::vector<std::string>{base.avoidance.law} : base.batch.laws;
 }
 
+MissionConfig WithLawOverride(MissionConfig mission, const std::string& law) {
+  if (law.empty()) return mission;
+  SelectLaw(mission.avoidance, law);
+  mission.batch.laws = {law};
+  return mission;
+}
+
 MissionConfig MissionForBatchRun(const MissionConfig& base, std::uint64_t batch_seed, long index,
                                  const std::string& law) {
   MissionConfig mission = MissionForRun(base, batch_seed, index);
@@ -208,7 +215,7 @@ BatchResult RunBatch(const BatchOptions& options,
                      const std::function<void(const BatchProgress&)>& progress) {
   options.Validate();
   // The mission and its variation, checked on run 0 before anything is written.
-  const MissionConfig base = LoadMission(options.mission_path);
+  const MissionConfig base = WithLawOverride(LoadMission(options.mission_path), options.law);
   const std::vector<std::string> laws = BatchLaws(base);
   // Every law, in every perception mode the batch cycles through (runs 0 .. modes-1).
   const long checked = std::min<long>(

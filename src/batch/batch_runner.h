@@ -52,6 +52,7 @@ struct BatchOptions {
   int shard_index = 1;        // K in [1, M]: this shard runs the i with i % M == K - 1
   int shard_count = 1;        // M >= 1
   std::string hoverguard_binary = "hoverguard";  // for the printed replay commands
+  std::string law;  // --law: every run flies this law (replaces avoidance.law and batch.laws)
   FlyFunction fly;  // empty: RunMission. Tests inject a fake (laws not registered yet, chosen outcomes)
   // Throws std::invalid_argument naming the option ("--runs = 0: must be >= 1").
   void Validate() const;
@@ -59,6 +60,10 @@ struct BatchOptions {
 
 // Parses "K/M" (1 <= K <= M); throws std::invalid_argument naming --shard and the text.
 void ParseShard(const std::string& text, int* index, int* count);
+
+// The mission as `--law LAW` flies it: that law alone (avoidance.law, batch.laws = {LAW}, the
+// mission's parameters for another law dropped, as `hoverguard run --law`); unchanged for "".
+MissionConfig WithLawOverride(MissionConfig mission, const std::string& law);
 
 // The laws a batch flies every index with, in order: base.batch.laws, or {base.avoidance.law}.
 std::vector<std::string> BatchLaws(const MissionConfig& base);

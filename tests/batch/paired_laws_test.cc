@@ -1,8 +1,9 @@
 // The paired comparison of avoidance laws in a batch (batch.laws): every run index flown with every
 // law on the same draws; the journal, resume, merge, summary (by_law, McNemar) and JUnit names
-// carry the law. The laws other than hua are not registered in this tree, and RunMission does not
-// read avoidance.law yet, so most tests inject a fake flight (BatchOptions::fly) whose outcome is
-// a known function of (index, law), and one flies the real oracle wall with two law names.
+// carry the law. Most tests inject a fake flight (BatchOptions::fly) whose outcome is a known
+// function of (index, law); one flies the real oracle wall with two laws.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -33,14 +34,17 @@ const std::string kRoot = HOVERGUARD_SOURCE_DIR;
 const std::vector<std::string> kLaws = {"hua", "px4_cp", "cbf"};
 
 std::string FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hoverguard_paired_test_" + name);
+  const fs::path dir = fs::temp_directory_path() /
+                       ("hoverguard_paired_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir.string();
 }
 
 // A mission varying everything a batch can vary, flown with three laws.
 std::string PairedMission(const std::string& laws = "[hua, px4_cp, cbf]") {
-  const std::string path = (fs::temp_directory_path() / "hoverguard_paired_test_mission.yaml").string();
+  const std::string path = (fs::temp_directory_path() /
+                            ("hoverguard_paired_test_mission_" + std::to_string(::getpid()) + ".yaml"))
+                               .string();
   std::ofstream(path) << "name: paired\nworld: " << kRoot << "/worlds/wall.yaml\nduration: 8\n"
                       << "start: {position: [-12, 0, -2], yaw: 0}\n"
                       << "goal: {position: [10, 0, -2], radius: 1}\n"
@@ -251,7 +255,9 @@ TEST(PairedLaws, EveryIndexIsFlownOnceWithEveryLawOnIdenticalDraws) {
     // The telemetry measures (the fake's pattern): cbf stuck on odd indices, at t = 5 s.
     const bool stuck = key.law == "cbf" && key.index % 2 == 1;
     EXPECT_EQ(line["stuck"].get<bool>(), stuck);
-    if (stuck) EXPECT_NEAR(line["stuck_time_s"].get<double>(), 5.0, 1e-9);
+    if (stuck) {
+      EXPECT_NEAR(line["stuck_time_s"].get<double>(), 5.0, 1e-9);
+    }
     EXPECT_NEAR(line["rms_jerk_mps3"].get<double>(), key.law == "px4_cp" ? 1.0 : 0.0, 1e-6);
   }
   // The runs, index by index, in the listed order of the laws.

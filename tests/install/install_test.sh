@@ -44,6 +44,8 @@ fi
 test -s "$scratch/mission_test/hoverguard/wall_collision_free.junit.xml" || fail "no JUnit written"
 grep -q 'tests="4"' "$scratch/mission_test/hoverguard/wall_collision_free.junit.xml" ||
   fail "the JUnit report does not hold 4 runs"
+grep -q '"law":"cbf"' "$scratch/mission_test/hoverguard/wall_collision_free_cbf/runs.jsonl" ||
+  fail "LAW cbf was not flown"
 step "the control example built with pkg-config instead of CMake"
 flags=$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs hoverguard-control) ||
   fail "pkg-config hoverguard-control"
