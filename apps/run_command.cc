@@ -67,6 +67,7 @@ int Run(const RunOptions& options) {
       }
       SelectLaw(mission.avoidance, *options.law);
     }
+    CheckMissionRunnable(mission);  // the law's name and parameters, before --out is created
     WorldLoadReport report;
     world = LoadWorld(mission.world_file, report, mission.world_seed);
   } catch (const std::exception& e) {

@@ -94,6 +94,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hoverguardConfig.cmake
   ${CMAKE_CURRENT_LIST_DIR}/HoverguardMissionTest.cmake
   DESTINATION ${HOVERGUARD_CMAKE_DIR})
 
+# The .pc file finds the prefix from its own directory, whatever the libdir's depth
+# (lib/x86_64-linux-gnu on Debian with prefix /usr).
+file(RELATIVE_PATH HOVERGUARD_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
 configure_file(${CMAKE_CURRENT_LIST_DIR}/hoverguard-control.pc.in
   ${CMAKE_CURRENT_BINARY_DIR}/hoverguard-control.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hoverguard-control.pc

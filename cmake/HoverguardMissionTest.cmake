@@ -7,6 +7,9 @@
 # for the CI's test report. A missing mission file fails at configure time, naming it.
 function(hoverguard_add_mission_test)
   cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME;MISSION;RUNS;LAW;SEED;JOBS" "")
+  if(arg_KEYWORDS_MISSING_VALUES)
+    message(FATAL_ERROR "hoverguard_add_mission_test: ${arg_KEYWORDS_MISSING_VALUES} given without a value")
+  endif()
   if(arg_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "hoverguard_add_mission_test: unknown arguments: ${arg_UNPARSED_ARGUMENTS}")
   endif()

@@ -11,9 +11,13 @@ HuaLaw::HuaLaw(const HuaLawParams& params, const LawPlatform& platform)
       avoidance_(params.sigma, std::make_shared<PiecewiseChi>(params.chi), params.release_sigma,
                  params.merge, params.bound),
       prefilter_(platform.prefilter) {
-  if (!(params.max_safe_stick_speed > 0.0)) {  // +inf: no clamp (the envelope disabled)
-    throw std::invalid_argument("avoidance.max_safe_stick_speed = " +
-                                FormatValue(params.max_safe_stick_speed) + ": must be > 0");
+  // The clamp needs a speed to clamp to (+inf: the envelope disabled); without it any value goes.
+  if (params.clamp_stick_speed && !(params.max_safe_stick_speed > 0.0)) {
+    throw std::invalid_argument(
+        "avoidance.clamp_stick_speed: the safe stick speed is " +
+        FormatValue(params.max_safe_stick_speed) +
+        " m/s (the sensing range does not exceed avoidance.braking.stop_distance): nothing to "
+        "clamp to");
   }
 }
 

@@ -35,6 +35,7 @@ namespace fs = std::filesystem;
 void BatchOptions::Validate() const {
   if (runs < 1) throw std::invalid_argument("--runs = " + std::to_string(runs) + ": must be >= 1");
   if (jobs < 1) throw std::invalid_argument("--jobs = " + std::to_string(jobs) + ": must be >= 1");
+  if (law && law->empty()) throw std::invalid_argument("--law = \"\": must name a law");
   if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) {
     throw std::invalid_argument("--shard = " + std::to_string(shard_index) + "/" +
                                 std::to_string(shard_count) + ": must be K/M with 1 <= K <= M");
@@ -177,7 +178,7 @@ std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, const Ru
   nlohmann::json stuck = nullptr, stuck_time = nullptr;
   double rms_jerk = std::numeric_limits<double>::quiet_NaN();
   try {
-    if (mission.goal.enabled) {
+    if (mission.goal.enabled && drawn && !result.telemetry.empty()) {  // else null: never flown
       const StuckResult s = DetectStuck(result.telemetry, mission.goal.p_I, mission.goal.radius);
       stuck = s.stuck;
       if (s.stuck) stuck_time = s.time_s;
@@ -215,7 +216,8 @@ BatchResult RunBatch(const BatchOptions& options,
                      const std::function<void(const BatchProgress&)>& progress) {
   options.Validate();
   // The mission and its variation, checked on run 0 before anything is written.
-  const MissionConfig base = WithLawOverride(LoadMission(options.mission_path), options.law);
+  const MissionConfig base =
+      WithLawOverride(LoadMission(options.mission_path), options.law.value_or(""));
   const std::vector<std::string> laws = BatchLaws(base);
   // Every law, in every perception mode the batch cycles through (runs 0 .. modes-1).
   const long checked = std::min<long>(

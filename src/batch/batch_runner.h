@@ -29,6 +29,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,8 @@ struct BatchOptions {
   int shard_index = 1;        // K in [1, M]: this shard runs the i with i % M == K - 1
   int shard_count = 1;        // M >= 1
   std::string hoverguard_binary = "hoverguard";  // for the printed replay commands
-  std::string law;  // --law: every run flies this law (replaces avoidance.law and batch.laws)
+  std::optional<std::string> law;  // --law: every run flies this law (replaces avoidance.law and
+                                   // batch.laws); "" is refused
   FlyFunction fly;  // empty: RunMission. Tests inject a fake (laws not registered yet, chosen outcomes)
   // Throws std::invalid_argument naming the option ("--runs = 0: must be >= 1").
   void Validate() const;

@@ -71,6 +71,10 @@ ClosedLoop::ClosedLoop(const FlightStackConfig& stack, const LoopConfig& config,
       controller_(stack.controller),
       inner_loop_(stack.inner_loop),
       observer_(stack.observer) {
+  if (law.needs().returns && !perception.CanDeliverReturns()) {
+    throw std::invalid_argument("loop: law " + law.name() + " reads the scan's returns; perception " +
+                                perception.name() + " cannot deliver them");
+  }
   if (config.steps < 0) {
     throw std::invalid_argument("loop.steps = " + std::to_string(config.steps) + ": must be >= 0");
   }

@@ -161,9 +161,9 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
   start.p_I = mission.start.p_I;
   start.q_IB = Eigen::Quaterniond(
       Eigen::AngleAxisd(mission.start.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
-  LoopState state = loop.Initial(start, DeriveSeed(mission.seed, 2));  // measures the start
-  const Clock::time_point run_start = Clock::now();
+  const Clock::time_point run_start = Clock::now();  // the start's clearance counted in total_ms
   const std::clock_t cpu_start = std::clock();
+  LoopState state = loop.Initial(start, DeriveSeed(mission.seed, 2));  // measures the start
   // Anything thrown from here on is a failure of the run, not bad input (RunFailure).
   try {
     loop.Run(state, observers);

@@ -103,6 +103,15 @@ TEST(BatchCommand, BadInputExitsTwoAndWritesNothing) {
     EXPECT_NE(r.exit_code, 0) << args << "\n" << r.output;
     EXPECT_FALSE(fs::exists(out)) << args;
   }
+  // A law that is empty or unknown: exit 2, naming the option or the law, nothing written.
+  const CommandResult empty_law = RunCli("batch " + mission + " --runs 2 --law '' --out " + out);
+  EXPECT_EQ(empty_law.exit_code, 2) << empty_law.output;
+  EXPECT_NE(empty_law.output.find("--law = \"\": must name a law"), std::string::npos)
+      << empty_law.output;
+  const CommandResult unknown = RunCli("batch " + mission + " --runs 2 --law px5 --out " + out);
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("px5"), std::string::npos) << unknown.output;
+  EXPECT_FALSE(fs::exists(out));
   const CommandResult merge = RunCli("merge " + out + "_nothing --out " + out);
   EXPECT_EQ(merge.exit_code, 2) << merge.output;
   EXPECT_FALSE(fs::exists(out));
