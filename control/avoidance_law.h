@@ -18,6 +18,7 @@
 #include <map>
 #include <utility>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include <Eigen/Core>
@@ -76,6 +77,21 @@ class AvoidanceLawState {
   virtual ~AvoidanceLawState() = default;
   virtual std::unique_ptr<AvoidanceLawState> Clone() const = 0;
 };
+
+// The law's own state behind the seam's base; a state of another law is a programming error
+// (std::invalid_argument naming the law).
+template <typename State>
+const State& LawStateAs(const AvoidanceLawState& state, const char* law) {
+  const auto* s = dynamic_cast<const State*>(&state);
+  if (s == nullptr) throw std::invalid_argument(std::string(law) + ": the state is not its own");
+  return *s;
+}
+template <typename State>
+State& LawStateAs(AvoidanceLawState& state, const char* law) {
+  auto* s = dynamic_cast<State*>(&state);
+  if (s == nullptr) throw std::invalid_argument(std::string(law) + ": the state is not its own");
+  return *s;
+}
 
 class AvoidanceLaw {
  public:

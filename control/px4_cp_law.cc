@@ -7,18 +7,6 @@
 
 namespace hoverguard {
 
-namespace {
-const Px4CpLawState& Cast(const AvoidanceLawState& state) {
-  const auto* s = dynamic_cast<const Px4CpLawState*>(&state);
-  if (s == nullptr) throw std::invalid_argument("px4_cp: the state is not a px4_cp state");
-  return *s;
-}
-Px4CpLawState& Cast(AvoidanceLawState& state) {
-  auto* s = dynamic_cast<Px4CpLawState*>(&state);
-  if (s == nullptr) throw std::invalid_argument("px4_cp: the state is not a px4_cp state");
-  return *s;
-}
-}  // namespace
 
 Px4CpLaw::Px4CpLaw(const LawPlatform& platform, const Px4Params& params)
     : platform_(platform), params_(params), vertical_filter_(platform.prefilter) {
@@ -36,7 +24,7 @@ void Px4CpLaw::Deliver(AvoidanceLawState& state, const PerceivedObstacles& obsta
                        const LawVehicleState& vehicle) const {
   if (!obstacles.returns.valid) return;  // nothing measured: the bins age
   AddPx4Returns(obstacles.returns, obstacles.time, Px4Yaw(vehicle.q_IB), params_.band_half_height,
-                &Cast(state).map);
+                &LawStateAs<Px4CpLawState>(state, "px4_cp").map);
 }
 
 Px4CpLaw::Tick Px4CpLaw::Compute(const Px4CpLawState& state, const Eigen::Vector3d& stick_I,
@@ -87,13 +75,15 @@ Px4CpLaw::Tick Px4CpLaw::Compute(const Px4CpLawState& state, const Eigen::Vector
 
 LawOutput Px4CpLaw::Evaluate(const AvoidanceLawState& state, const Eigen::Vector3d& stick_I,
                              const LawVehicleState& vehicle) const {
-  return Compute(Cast(state), stick_I, vehicle, platform_.dt_control).output;
+  return Compute(LawStateAs<Px4CpLawState>(state, "px4_cp"), stick_I, vehicle,
+                 platform_.dt_control)
+      .output;
 }
 
 void Px4CpLaw::Step(AvoidanceLawState& state, const Eigen::Vector3d& stick_I,
                     const LawVehicleState& vehicle, const LawOutput&, double dt) const {
   RequirePositive("px4_cp: Step dt", dt);
-  Px4CpLawState& s = Cast(state);
+  Px4CpLawState& s = LawStateAs<Px4CpLawState>(state, "px4_cp");
   s = Compute(s, stick_I, vehicle, dt).next;
 }
 

@@ -7,18 +7,6 @@
 
 namespace hoverguard {
 
-namespace {
-const Px4CpVelocityLawState& Cast(const AvoidanceLawState& state) {
-  const auto* s = dynamic_cast<const Px4CpVelocityLawState*>(&state);
-  if (s == nullptr) throw std::invalid_argument("px4_cp_velocity: the state is not its own");
-  return *s;
-}
-Px4CpVelocityLawState& Cast(AvoidanceLawState& state) {
-  auto* s = dynamic_cast<Px4CpVelocityLawState*>(&state);
-  if (s == nullptr) throw std::invalid_argument("px4_cp_velocity: the state is not its own");
-  return *s;
-}
-}  // namespace
 
 Px4CpVelocityLaw::Px4CpVelocityLaw(const LawPlatform& platform, const Px4Params& params)
     : platform_(platform), params_(params), filter_(platform.prefilter) {
@@ -35,7 +23,7 @@ void Px4CpVelocityLaw::Deliver(AvoidanceLawState& state, const PerceivedObstacle
                                const LawVehicleState& vehicle) const {
   if (!obstacles.returns.valid) return;
   AddPx4Returns(obstacles.returns, obstacles.time, Px4Yaw(vehicle.q_IB), params_.band_half_height,
-                &Cast(state).map);
+                &LawStateAs<Px4CpVelocityLawState>(state, "px4_cp_velocity").map);
 }
 
 Px4CpVelocityLaw::Tick Px4CpVelocityLaw::Compute(const Px4CpVelocityLawState& state,
@@ -77,13 +65,14 @@ Px4CpVelocityLaw::Tick Px4CpVelocityLaw::Compute(const Px4CpVelocityLawState& st
 
 LawOutput Px4CpVelocityLaw::Evaluate(const AvoidanceLawState& state, const Eigen::Vector3d& stick_I,
                                      const LawVehicleState& vehicle) const {
-  return Compute(Cast(state), stick_I, vehicle).output;
+  return Compute(LawStateAs<Px4CpVelocityLawState>(state, "px4_cp_velocity"), stick_I, vehicle)
+      .output;
 }
 
 void Px4CpVelocityLaw::Step(AvoidanceLawState& state, const Eigen::Vector3d& stick_I,
                             const LawVehicleState& vehicle, const LawOutput&, double dt) const {
   RequirePositive("px4_cp_velocity: Step dt", dt);
-  Px4CpVelocityLawState& s = Cast(state);
+  Px4CpVelocityLawState& s = LawStateAs<Px4CpVelocityLawState>(state, "px4_cp_velocity");
   const Tick tick = Compute(s, stick_I, vehicle);
   s.hold = tick.hold;
   s.last_warning = tick.last_warning;

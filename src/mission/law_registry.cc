@@ -53,15 +53,10 @@ const std::vector<RegisteredLaw>& LawRegistry() {
 
 LawPlatform MissionLawPlatform(const MissionConfig& mission) {
   const FlightStackConfig& stack = mission.stack;
-  const VehicleParams& vehicle = stack.vehicle;
   LawPlatform p;
   p.dt_control = stack.dt * stack.control_decimation;
   p.prefilter = stack.reference_filter;
-  const double thrust_max =
-      vehicle.limits.enabled ? vehicle.limits.thrust_max : 2.0 * vehicle.mass * vehicle.gravity;
-  const double a_thrust = thrust_max / vehicle.mass;
-  p.max_horizontal_accel =
-      std::sqrt(std::max(0.0, a_thrust * a_thrust - vehicle.gravity * vehicle.gravity));
+  p.max_horizontal_accel = MaxHorizontalAccel(stack.vehicle);
   p.vehicle_radius = mission.validation.shape.BoundingRadius();
   p.sensing_range = SensingRange(mission);
   p.perception_period = 1.0 / mission.perception.lidar.rate_hz;

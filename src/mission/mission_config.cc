@@ -140,16 +140,22 @@ void MissionConfig::Validate(const std::string& path) const {
   failure.Validate(p + "failure");
 }
 
+double ThrustMax(const VehicleParams& vehicle) {
+  return vehicle.limits.enabled ? vehicle.limits.thrust_max : 2.0 * vehicle.mass * vehicle.gravity;
+}
+
+double MaxHorizontalAccel(const VehicleParams& vehicle) {
+  const double a_thrust = ThrustMax(vehicle) / vehicle.mass;
+  return std::sqrt(std::max(0.0, a_thrust * a_thrust - vehicle.gravity * vehicle.gravity));
+}
+
 BrakingEnvelopeParams ResolveBrakingEnvelope(const MissionConfig& mission) {
   const AvoidanceConfig& avoidance = mission.avoidance;
   if (!avoidance.derive_braking) return avoidance.braking;
   const FlightStackConfig& stack = mission.stack;
   BrakingEnvelopeParams braking = avoidance.braking;
-  const double thrust_max =
-      stack.vehicle.limits.enabled ? stack.vehicle.limits.thrust_max
-                                    : 2.0 * stack.vehicle.mass * stack.vehicle.gravity;
   braking.deceleration =
-      AvailableDeceleration(thrust_max, stack.vehicle.mass, stack.vehicle.gravity,
+      AvailableDeceleration(ThrustMax(stack.vehicle), stack.vehicle.mass, stack.vehicle.gravity,
                             stack.controller.alpha, avoidance.braking_safety_factor);
   braking.latency = 1.0 / mission.perception.lidar.rate_hz + mission.perception.latency +
                     3.0 / stack.reference_filter.bandwidth + avoidance.velocity_loop_lag;
@@ -162,20 +168,15 @@ ReferenceBoundParams ResolveReferenceBound(const MissionConfig& mission) {
   ReferenceBoundParams bound;
   if (!avoidance.bound_reference) return bound;
   bound.knee = avoidance.reference_bound_knee;
-  const VehicleParams& vehicle = mission.stack.vehicle;
-  const double thrust_max =
-      vehicle.limits.enabled ? vehicle.limits.thrust_max : 2.0 * vehicle.mass * vehicle.gravity;
-  const double a_thrust = thrust_max / vehicle.mass;
-  const double a_horizontal =
-      std::sqrt(std::max(0.0, a_thrust * a_thrust - vehicle.gravity * vehicle.gravity));
-  bound.max_accel = avoidance.max_reference_accel_mps2 > 0.0 ? avoidance.max_reference_accel_mps2
-                                                             : a_horizontal;
+  bound.max_accel = avoidance.max_reference_accel_mps2 > 0.0
+                        ? avoidance.max_reference_accel_mps2
+                        : MaxHorizontalAccel(mission.stack.vehicle);
   bound.max_speed = avoidance.max_reference_speed_mps > 0.0
                         ? avoidance.max_reference_speed_mps
                         : std::sqrt(2.0 * bound.max_accel * SensingRange(mission));
   if (!(bound.max_accel > 0.0)) {
-    throw std::invalid_argument("mission.vehicle.limits.thrust_max = " + FormatValue(thrust_max) +
-                                ": the vehicle cannot hover, so no reference bound can be derived "
+    throw std::invalid_argument("mission.vehicle.limits.thrust_max = " +
+                                FormatValue(ThrustMax(mission.stack.vehicle)) + ": the vehicle cannot hover, so no reference bound can be derived "
                                 "(give avoidance.max_reference_accel_mps2)");
   }
   return bound;

@@ -199,6 +199,12 @@ struct MissionConfig {
 // them, which perception's range also uses). The name is checked by the run, like the file's.
 void SelectLaw(AvoidanceConfig& avoidance, const std::string& law);
 
+// The largest thrust the run counts on: limits.thrust_max, or 2 m g when the limits are off.
+double ThrustMax(const VehicleParams& vehicle);
+// The largest horizontal acceleration at full thrust holding altitude, sqrt((T_max/m)^2 - g^2)
+// (0 when the vehicle cannot hover).
+double MaxHorizontalAccel(const VehicleParams& vehicle);
+
 // The braking envelope the run uses: `avoidance.braking` as given, or derived (derive_braking):
 //   a     = safety_factor * min(sqrt((T_max/m)^2 - g^2), alpha)       (braking_envelope.h)
 //   tau   = 1/lidar rate + perception latency + 3/bandwidth (the joystick prefilter's mean delay)
