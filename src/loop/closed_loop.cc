@@ -213,6 +213,8 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
     motion.v0_I = xdot;
     motion.thrust = s.input.thrust;
     s.input.torque_B = inner_loop_.Compute(body.w_B, s.omega_d_B);  // at the dynamics rate
+    motion.w0_B = body.w_B;
+    motion.torque_B = s.input.torque_B;
     body = dynamics_.Step(body, s.input, wind, dt);
     ++stats.steps;
     const Clock::time_point b = now();

@@ -25,6 +25,8 @@ struct StepMotion {
   Eigen::Vector3d p1_I = Eigen::Vector3d::Zero();  // centre at the end [m]
   Eigen::Quaterniond q1_IB = Eigen::Quaterniond::Identity();  // attitude at the end
   double thrust = 0.0;  // [N] the thrust applied over the step (ActuatorInput::thrust)
+  Eigen::Vector3d w0_B = Eigen::Vector3d::Zero();      // angular velocity at the start [rad/s]
+  Eigen::Vector3d torque_B = Eigen::Vector3d::Zero();  // torque held over the step [N m]
 };
 
 enum class StepVerdict {

@@ -24,6 +24,8 @@ CollisionMonitor::CollisionMonitor(const GroundTruth& truth, const ValidationCon
   model_.ram_drag = vehicle.aero.ram_drag;
   model_.Validate();
   bounding_radius_ = config_.shape.BoundingRadius();
+  capsule_ = config_.shape.kind == VehicleShapeKind::kCapsule && config_.shape.length > 0.0;
+  inertia_ = vehicle.inertia_diagonal;
 }
 
 void CollisionMonitor::Record(CollisionMonitorState* state, double clearance, double t,
@@ -97,7 +99,8 @@ bool CollisionMonitor::CheckStep(CollisionMonitorState* state, const StepMotion&
   const CollisionCheck at_end = truth_.Collide(config_.shape, step.p1_I, step.q1_IB);
   CollisionCheck swept;
   if (!at_end.collides && config_.swept) {
-    swept = truth_.SweptCollide(config_.shape, step.p0_I, step.p1_I, deviation);
+    const double rotation = capsule_ ? StepRotationBound(inertia_, step.w0_B, step.torque_B, step.dt) : 0.0;
+    swept = truth_.SweptCollide(config_.shape, step.p0_I, step.p1_I, step.q1_IB, deviation, rotation);
   }
   const CollisionCheck& hit = at_end.collides ? at_end : swept;
   if (!hit.collides) return Finish(state, step.dt, false);
@@ -114,8 +117,9 @@ bool CollisionMonitor::CheckStep(CollisionMonitorState* state, const StepMotion&
     const double s = chord.squaredNorm() > 0.0
                          ? std::clamp((contact.core_point_I - step.p0_I).dot(chord) / chord.squaredNorm(), 0.0, 1.0)
                          : 1.0;
-    const double clearance = contact.shape_inside ? -bounding_radius_ - deviation
-                                                  : contact.distance - bounding_radius_ - deviation;
+    const double clearance = !capsule_ ? (contact.shape_inside ? -bounding_radius_ - deviation
+                                                               : contact.distance - bounding_radius_ - deviation)
+                                       : (contact.shape_inside ? -hit.radius : contact.distance - hit.radius);
     Record(state, clearance, step.t - (1.0 - s) * step.dt, contact.core_point_I, contact.object_id);
   } else if (!(state->min_clearance <= 0.0)) {
     // An end-pose contact: the query at p1 (Measure) recorded its clearance, <= 0, unless

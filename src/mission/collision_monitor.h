@@ -14,7 +14,10 @@
 //     clear, it is checked: the exact shape at p1 (GroundTruth::Collide), and the swept volume
 //     (GroundTruth::SweptCollide: a capsule of the bounding radius + delta around the chord,
 //     which holds every position of the shape along the step, in any orientation; exact for a
-//     sphere, up to delta). The swept check catches a thin wall crossed within one step.
+//     sphere, up to delta; a capsule vehicle's is tested from its end attitude and the angle
+//     the body can turn through in the step, skip_rule.h (d), conservative by
+//     (length / 2) theta + 1 mm beyond delta instead of length / 2). The swept check catches a
+//     thin wall crossed within one step.
 //  4. Minimum clearance: a query is also made whenever the proven lower bound c - |p1 - p_q|
 //     falls below the smallest clearance measured so far, so the reported minimum is the
 //     minimum over step ends (and the start), up to rounding, for every minimum below
@@ -25,7 +28,8 @@
 //     step's length (v dt / 2: 5 mm at 10 m/s and 1 kHz).
 //  5. At a contact the clearance is measured at the contact, so the recorded minimum is <= 0:
 //     at the end pose (<= 0 by the query at p1), or, for a swept-only contact, at the chord's
-//     point nearest the surface: its distance to the surface minus the bounding radius and delta.
+//     point nearest the surface: its distance to the surface minus the radius the swept check
+//     tested (the bounding radius and delta for a sphere).
 //     With stop_on_collision false the run flies on and the monitor keeps counting colliding
 //     steps, contact episodes (runs of consecutive colliding steps) and contact time.
 // Clearance is the shape's own: centre distance minus the radius for a sphere (exact); for a
@@ -107,6 +111,8 @@ class CollisionMonitor {
   AccelerationBoundModel model_;
   Eigen::Vector3d wind_I_;
   double bounding_radius_;
+  bool capsule_ = false;             // a capsule of length > 0: its swept check uses its attitude
+  Eigen::Vector3d inertia_;          // [kg m^2] for the step's rotation bound (skip_rule.h (d))
 };
 
 }  // namespace hoverguard

@@ -474,6 +474,7 @@ struct GroundTruth::Impl {
       check.contacts.push_back(contact);
     });
     check.collides = !check.contacts.empty();  // objects ascend, so contacts do too
+    check.radius = radius;
     return check;
   }
 };
@@ -846,6 +847,46 @@ CollisionCheck GroundTruth::SweptCollide(const VehicleShape& shape, const Eigen:
   RequireFinitePoint("p1_I", p1_I);
   RequireNonNegative("path_deviation", path_deviation);
   return impl_->CollideCore(p0_I, p1_I, shape.BoundingRadius() + path_deviation);
+}
+
+CollisionCheck GroundTruth::SweptCollide(const VehicleShape& shape, const Eigen::Vector3d& p0_I,
+                                         const Eigen::Vector3d& p1_I, const Eigen::Quaterniond& q1_IB,
+                                         double path_deviation, double rotation_bound) const {
+  RequireValidAttitude(q1_IB);
+  RequireNonNegative("rotation_bound", rotation_bound);
+  const double bounding = shape.BoundingRadius() + path_deviation;
+  if (shape.kind != VehicleShapeKind::kCapsule || shape.length == 0.0) {
+    return SweptCollide(shape, p0_I, p1_I, path_deviation);
+  }
+  RequireFinitePoint("p0_I", p0_I);
+  RequireFinitePoint("p1_I", p1_I);
+  RequireNonNegative("path_deviation", path_deviation);
+  constexpr double kMaxSpacing = 2e-3;  // [m] h
+  constexpr int kMaxSegments = 64;      // N
+  const Eigen::Vector3d chord = p1_I - p0_I;
+  const int n = std::clamp(static_cast<int>(std::ceil(chord.norm() / kMaxSpacing)), 1, kMaxSegments);
+  const double tilt = 0.5 * shape.length * std::min(rotation_bound, 2.0);  // |a(t) - a1| <= min(theta, 2)
+  const double radius = shape.radius + path_deviation + tilt + 0.5 * chord.norm() / n;
+  if (!(radius < bounding)) return SweptCollide(shape, p0_I, p1_I, path_deviation);
+  const auto [e0, e1] = Core(shape, Eigen::Vector3d::Zero(), q1_IB);  // -+ a1 length / 2
+  CollisionCheck merged;
+  merged.radius = radius;
+  for (int k = 0; k <= n; ++k) {
+    const Eigen::Vector3d c = p0_I + (static_cast<double>(k) / n) * chord;
+    CollisionCheck part = impl_->CollideCore(c + e0, c + e1, radius);
+    merged.candidates_tested += part.candidates_tested;
+    for (const ContactInfo& contact : part.contacts) {
+      auto at = std::find_if(merged.contacts.begin(), merged.contacts.end(),
+                             [&](const ContactInfo& m) { return m.object_id >= contact.object_id; });
+      if (at == merged.contacts.end() || at->object_id != contact.object_id) {
+        merged.contacts.insert(at, contact);
+      } else if (!at->shape_inside && (contact.shape_inside || contact.distance < at->distance)) {
+        *at = contact;  // the nearest contact of the object (inside is the deepest)
+      }
+    }
+  }
+  merged.collides = !merged.contacts.empty();
+  return merged;
 }
 
 double GroundTruth::ShapeClearance(const VehicleShape& shape, const Eigen::Vector3d& p_I,

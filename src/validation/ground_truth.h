@@ -133,6 +133,7 @@ struct CollisionCheck {
   bool collides = false;
   std::vector<ContactInfo> contacts;  // one per colliding object, by increasing id
   int candidates_tested = 0;          // objects the broadphase passed to the exact test
+  double radius = 0.0;  // [m] the radius tested around the core (the shape's, or a swept one)
   int FirstObjectId() const { return contacts.empty() ? -1 : contacts.front().object_id; }
 };
 
@@ -177,9 +178,23 @@ class GroundTruth {
   // capsule of radius shape.BoundingRadius() + path_deviation around the chord (a sphere when
   // p0 = p1) collided with the world. It holds every position of the shape along such a path,
   // in any orientation: exact for a sphere moving along the chord, conservative for a capsule
-  // (by up to length / 2 across its axis) and by path_deviation.
+  // (by up to length / 2 across its axis) and by path_deviation. CollisionCheck::radius is
+  // the radius tested around the chord.
   CollisionCheck SweptCollide(const VehicleShape& shape, const Eigen::Vector3d& p0_I,
                               const Eigen::Vector3d& p1_I, double path_deviation = 0.0) const;
+
+  // (c') The same with the attitude known: q1_IB at the step's end, and the body turning by at
+  // most rotation_bound [rad] (>= 0) over the step (skip_rule.h, StepRotationBound). For a
+  // sphere it is (c). A capsule's segment, axis a1 at the end, then stays within
+  // (length / 2) min(rotation_bound, 2) of the parallelogram {c + s a1 length / 2 : c on the
+  // chord, |s| <= 1}, which N + 1 segments parallel to a1, centred at evenly spaced points of
+  // the chord (spacing h <= 2 mm, N <= 64), cover to within h / 2. Each is tested with radius
+  // radius + path_deviation + (length / 2) min(rotation_bound, 2) + h / 2 (conservative by that
+  // margin beyond the radius, not by length / 2), unless that is no smaller than (c)'s radius,
+  // when (c) is used. One contact per object (its nearest), by increasing id.
+  CollisionCheck SweptCollide(const VehicleShape& shape, const Eigen::Vector3d& p0_I,
+                              const Eigen::Vector3d& p1_I, const Eigen::Quaterniond& q1_IB,
+                              double path_deviation, double rotation_bound) const;
 
   // The shape's own clearance at a pose [m]: the distance from its surface to the nearest
   // obstacle within `radius` (> 0) of it (for a capsule, segment distance minus radius), exact;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "control/parameter_checks.h"
@@ -24,6 +25,17 @@ double StepAccelerationBound(const AccelerationBoundModel& model, double thrust,
   const double propulsive = std::abs(thrust) / model.mass + model.gravity;
   const double v = air_speed_start + propulsive * dt;                          // (b)
   return propulsive + (model.body_drag * v * v + model.ram_drag * v) / model.mass;  // (a)
+}
+
+double StepRotationBound(const Eigen::Vector3d& inertia_diagonal, const Eigen::Vector3d& w0_B,
+                         const Eigen::Vector3d& torque_B, double dt) {
+  for (int i = 0; i < 3; ++i) RequirePositive("inertia_diagonal[" + std::to_string(i) + "]", inertia_diagonal[i]);
+  if (!w0_B.allFinite()) throw std::invalid_argument("w0_B: must be finite");
+  if (!torque_B.allFinite()) throw std::invalid_argument("torque_B: must be finite");
+  RequireNonNegative("dt", dt);
+  const double inertia_min = inertia_diagonal.minCoeff();
+  const double energy = 0.5 * inertia_diagonal.dot(w0_B.cwiseAbs2());                      // E_0
+  return std::sqrt(2.0 * energy / inertia_min) * dt + torque_B.norm() * dt * dt / (2.0 * inertia_min);  // (d)
 }
 
 double ChordDeviation(double acceleration_bound, double dt) {

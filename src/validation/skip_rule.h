@@ -24,6 +24,15 @@
 // A path x(t) with |x_ddot| <= A leaves the chord between its end points by at most
 // A dt^2 / 8 (the linear interpolation error of a C^2 curve). The simulator's RK4 step matches
 // the continuous path to its local error (O(dt^5), far below this margin at 1 kHz).
+//
+// Rotation bound, from eq. (4): I w_dot = -[w]x I w + Gamma, Gamma the torque held over the
+// step. The gyroscopic term does no work (w . (w x I w) = 0), so the rotational energy
+// E = 1/2 w^T I w obeys dE/dt = w . Gamma <= |w| |Gamma|, and |w| <= sqrt(2 E / I_min), I_min the
+// smallest principal inertia. Hence d sqrt(E)/dt <= |Gamma| / sqrt(2 I_min) and over the step
+//   |w(t)| <= sqrt(2 E_0 / I_min) + |Gamma| t / I_min,                                          (c)
+// and the body turns by at most the integral of (c) over [0, dt]:
+//   theta <= sqrt(2 E_0 / I_min) dt + |Gamma| dt^2 / (2 I_min).                                 (d)
+// Every body-fixed axis stays within the angle theta of its direction at either end of the step.
 
 #include <Eigen/Core>
 
@@ -43,6 +52,13 @@ struct AccelerationBoundModel {
 // Throws std::invalid_argument for a negative or non-finite argument, naming it.
 double StepAccelerationBound(const AccelerationBoundModel& model, double thrust, double air_speed_start,
                              double dt);
+
+// (d): a bound of the angle [rad] the body turns through over a step of length dt [s] (>= 0),
+// from its angular velocity w0_B [rad/s] at the start, the torque torque_B [N m] held over the
+// step and the principal inertias inertia_diagonal [kg m^2] (> 0). Throws
+// std::invalid_argument for a non-finite or out-of-range argument, naming it.
+double StepRotationBound(const Eigen::Vector3d& inertia_diagonal, const Eigen::Vector3d& w0_B,
+                         const Eigen::Vector3d& torque_B, double dt);
 
 // A dt^2 / 8 [m]: how far a path with |x_ddot| <= A leaves its chord over a step of length dt.
 double ChordDeviation(double acceleration_bound, double dt);

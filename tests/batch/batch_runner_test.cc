@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -364,6 +365,45 @@ TEST(BatchRunner, FailedRunsAreRecordedCountedAndTheBatchGoesOn) {
   nlohmann::json m = nlohmann::json::parse(merged.summary_json);
   m.erase("timing");
   EXPECT_EQ(m, first);
+}
+
+TEST(BatchRunner, AThrowingRunIsAnExceptionFailureAndTheBatchGoesOn) {
+  // Runs 3 and 6 throw (as a world that cannot be set up or a flight that throws would); the
+  // others fly for real. Each thrown run is a line with failure kind "exception", its message,
+  // no clearance and its drawn values; the summary counts them as failures, not collisions.
+  const std::string dir = FreshDir("exception");
+  BatchOptions o = Options(dir, 8, 2);
+  o.fly = [](const MissionConfig& mission, const WorldModel& world) {
+    if (mission.seed == BatchRunSeed(42, 3) || mission.seed == BatchRunSeed(42, 6)) {
+      throw std::runtime_error("injected for the test");
+    }
+    return RunMission(mission, world);
+  };
+  const BatchResult r = RunBatch(o);
+  ASSERT_EQ(r.runs.size(), 8u);
+  const std::map<long, nlohmann::json> lines = Lines(dir);
+  ASSERT_EQ(lines.size(), 8u);
+  for (const auto& [index, line] : lines) {
+    if (index != 3 && index != 6) {
+      EXPECT_TRUE(line["failure"].is_null()) << index;
+      EXPECT_TRUE(line["completed"].get<bool>()) << index;
+      continue;
+    }
+    EXPECT_FALSE(line["completed"].get<bool>()) << index;
+    EXPECT_FALSE(line["collided"].get<bool>()) << index;
+    EXPECT_EQ(line["failure"]["kind"], "exception") << index;
+    EXPECT_EQ(line["failure"]["message"], "setup: injected for the test") << index;
+    EXPECT_TRUE(line["min_clearance_m"].is_null()) << index;
+    EXPECT_FALSE(line["drawn"].is_null()) << index;  // the draws succeeded; the flight threw
+  }
+  ASSERT_EQ(r.failed.size(), 2u);
+  EXPECT_EQ(r.failed[0].index, 3);
+  EXPECT_EQ(r.failed[1].index, 6);
+  const nlohmann::json s = nlohmann::json::parse(r.summary_json);
+  EXPECT_EQ(s["all"]["failures"].get<long>(), 2);
+  EXPECT_EQ(s["all"]["runs_completed"].get<long>(), 6);
+  EXPECT_EQ(s["all"]["collisions"].get<long>(), 0);
+  EXPECT_DOUBLE_EQ(s["all"]["failure_rate"]["estimate"].get<double>(), 0.25);
 }
 
 }  // namespace

@@ -86,6 +86,31 @@ TEST(CollisionMonitorTest, MeasuresACapsulesOwnClearanceNotItsBoundingSpheres) {
   EXPECT_NEAR(state.min_clearance, 0.25, 1e-9);
 }
 
+TEST(CollisionMonitorTest, ACapsuleSlidingBesideAWallIsNotACollision) {
+  // Level, 0.5 m from the wall (0.25 m clear), sliding along it at 5 m/s for 0.5 s: every step
+  // is checked (the bounding sphere overlaps the wall, so nothing is ever proven clear), and
+  // the swept check, tested from the attitude, must not call the bounding sphere's overlap a
+  // collision.
+  const WorldModel world = Wall(1.0);
+  const GroundTruth truth(world);
+  ValidationConfig config = Config();
+  config.shape = VehicleShape::Capsule(0.25, 0.8, BodyAxis::kZ);  // bounding radius 0.65
+  const CollisionMonitor monitor = Monitor(truth, config);
+  CollisionMonitorState state;
+  Vector3d p(-0.5, -1.0, 0.0);
+  monitor.Measure(&state, 0.0, p, kLevel);
+  CollisionEvent event;
+  for (int k = 1; k <= 500; ++k) {
+    const Vector3d p1 = p + Vector3d(0.0, 5e-3, 0.0);
+    StepMotion step = Step(k * 1e-3, 1e-3, p, p1);
+    step.w0_B = Vector3d(0.0, 0.0, 0.3);  // a slow yaw: the axis stays vertical
+    ASSERT_FALSE(monitor.CheckStep(&state, step, &event)) << k;
+    p = p1;
+  }
+  EXPECT_EQ(state.checked_steps, 500);
+  EXPECT_NEAR(state.min_clearance, 0.25, 1e-9);
+}
+
 TEST(CollisionMonitorTest, DetectsTheFirstTouchingStepOfAStraightApproach) {
   const WorldModel world = Wall(1.0);
   const GroundTruth truth(world);

@@ -118,5 +118,56 @@ TEST(StepAccelerationBound, BoundsTheModelsAccelerationOverAStepInEveryConfigura
   EXPECT_GT(largest, 6.0 * vehicle.gravity * 2.0);
 }
 
+TEST(StepRotationBound, IsTheFormulaAndRefusesBadInputNamingIt) {
+  const Vector3d inertia(0.045, 0.045, 0.030);
+  const Vector3d w(1.0, -2.0, 0.5), torque(0.3, 0.0, -0.4);
+  const double dt = 1e-3;
+  const double energy = 0.5 * (0.045 * 1.0 + 0.045 * 4.0 + 0.030 * 0.25);
+  EXPECT_NEAR(StepRotationBound(inertia, w, torque, dt),
+              std::sqrt(2.0 * energy / 0.030) * dt + 0.5 * dt * dt / (2.0 * 0.030), 1e-15);
+  EXPECT_EQ(StepRotationBound(inertia, Vector3d::Zero(), Vector3d::Zero(), dt), 0.0);
+  try {
+    StepRotationBound(Vector3d(0.045, 0.0, 0.03), w, torque, dt);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("inertia_diagonal[1]"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(StepRotationBound(inertia, Vector3d(NAN, 0, 0), torque, dt), std::invalid_argument);
+  EXPECT_THROW(StepRotationBound(inertia, w, torque, -1.0), std::invalid_argument);
+}
+
+TEST(StepRotationBound, BoundsTheAngleTheModelTurnsThroughOverAStep) {
+  // Random attitudes, body rates up to 20 rad/s and torques up to 5 N m, integrated by the model
+  // (eq. (4), RK4) in hundredths of the step: the angle between the body's start and every
+  // later attitude of the step, summed along the path, never exceeds the bound.
+  VehicleParams vehicle;
+  vehicle.inertia_diagonal = Vector3d(0.045, 0.060, 0.020);  // asymmetric: gyroscopic coupling
+  const RigidBodyDynamics dynamics(vehicle);
+  std::mt19937_64 rng(11);
+  double tightest = 0.0;
+  for (int i = 0; i < 500; ++i) {
+    RigidBodyState s;
+    s.q_IB = Eigen::Quaterniond(Eigen::AngleAxisd(Uniform(rng, 0, M_PI),
+                                                  Vector3d(Uniform(rng, -1, 1), Uniform(rng, -1, 1), 1).normalized()));
+    s.w_B = Vector3d(Uniform(rng, -20, 20), Uniform(rng, -20, 20), Uniform(rng, -20, 20));
+    ActuatorInput u;
+    u.thrust = vehicle.mass * vehicle.gravity;
+    u.torque_B = Vector3d(Uniform(rng, -5, 5), Uniform(rng, -5, 5), Uniform(rng, -5, 5));
+    const double dt = 1e-2;  // ten times the missions' step: rotations of up to ~0.5 rad
+    const double bound = StepRotationBound(vehicle.inertia_diagonal, s.w_B, u.torque_B, dt);
+    RigidBodyState x = s;
+    double path = 0.0;  // angle travelled, sub-step by sub-step
+    for (int k = 0; k < 100; ++k) {
+      const RigidBodyState next = dynamics.Step(x, u, Vector3d::Zero(), dt / 100);
+      path += x.q_IB.angularDistance(next.q_IB);
+      x = next;
+      EXPECT_LE(s.q_IB.angularDistance(x.q_IB), bound) << i;
+    }
+    EXPECT_LE(path, bound * (1.0 + 1e-9)) << i;
+    tightest = std::max(tightest, path / bound);
+  }
+  EXPECT_GT(tightest, 0.8);  // not loose
+}
+
 }  // namespace
 }  // namespace hoverguard
