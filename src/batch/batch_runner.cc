@@ -147,8 +147,8 @@ nlohmann::json Finite(double value) {
 // A run that cannot be set up (its varied mission or its world refused) is a failed run, so one
 // bad draw does not end the batch.
 std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, const RunKey& run,
-                   const WorldModel* shared_world, const FlyFunction& fly, bool* collided,
-                   bool* failed) {
+                   const WorldModel* shared_world, const WorldLoadFunction& load_world,
+                   const FlyFunction& fly, bool* collided, bool* failed) {
   MissionConfig mission = base;
   mission.avoidance.law = run.law;
   MissionResult result;
@@ -158,6 +158,8 @@ std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, const Ru
     drawn = true;
     if (shared_world != nullptr) {
       result = fly(mission, *shared_world);
+    } else if (load_world) {
+      result = fly(mission, load_world(mission));
     } else {
       WorldLoadReport report;
       const WorldModel world = LoadWorld(mission.world_file, report, mission.world_seed);
@@ -211,6 +213,17 @@ bool LineFailed(const nlohmann::json& line) {
 }
 
 }  // namespace
+
+std::string FlyBatchRun(const MissionConfig& base, std::uint64_t batch_seed, const RunKey& run,
+                        const WorldModel* shared_world, const WorldLoadFunction& load_world,
+                        const FlyFunction& fly, bool* collided, bool* failed) {
+  const FlyFunction flight = fly ? fly : FlyFunction([](const MissionConfig& m, const WorldModel& w) {
+    return RunMission(m, w);
+  });
+  return FlyRun(base, batch_seed, run, shared_world, load_world, flight, collided, failed);
+}
+
+bool RunLineFailed(const std::string& line) { return LineFailed(nlohmann::json::parse(line)); }
 
 BatchResult RunBatch(const BatchOptions& options,
                      const std::function<void(const BatchProgress&)>& progress) {
@@ -304,7 +317,7 @@ BatchResult RunBatch(const BatchOptions& options,
                           const RunKey& run = todo[k];
                           bool collided = false, failed = false;
                           const std::string line = FlyRun(base, options.seed, run, shared_world.get(),
-                                                          fly, &collided, &failed);
+                                                          {}, fly, &collided, &failed);
                           journal.Append(line);
                           std::lock_guard<std::mutex> lock(mutex);
                           finished[run] = BatchRun{run.index, run.law,

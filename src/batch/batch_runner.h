@@ -43,6 +43,11 @@ namespace hoverguard {
 // How a batch flies one run; RunMission unless BatchOptions::fly replaces it.
 using FlyFunction = std::function<MissionResult(const MissionConfig&, const WorldModel&)>;
 
+// How a run whose world the batch varies (batch.world_seed) gets it; empty: LoadWorld of
+// mission.world_file with mission.world_seed. The sweep replaces it (its cells vary the world
+// file's content: src/batch/sweep_grid.h).
+using WorldLoadFunction = std::function<WorldModel(const MissionConfig&)>;
+
 struct BatchOptions {
   std::string mission_path;
   long runs = 0;              // > 0: runs 0 .. runs-1 (before sharding)
@@ -104,6 +109,19 @@ struct BatchResult {
 // The command that replays run (index, law) alone, bit for bit, into DIR/replay_<index>, or
 // DIR/replay_<index>_<law> when the batch flies several laws.
 std::string ReplayCommand(const BatchOptions& options, const RunKey& run, bool several_laws = false);
+
+// Flies run `run` (its index and law; run.cell is not read) of the batch made from `base` with
+// seed `batch_seed`, as RunBatch does, and returns its runs.jsonl line: on `shared_world` when
+// not null, else on load_world(mission) (or the mission's own world when load_world is empty).
+// `fly` empty: RunMission. A run that fails, or whose mission or world is refused, is a line with
+// its "failure", never thrown. For callers that schedule runs themselves (the sweep,
+// src/batch/sweep_runner.h).
+std::string FlyBatchRun(const MissionConfig& base, std::uint64_t batch_seed, const RunKey& run,
+                        const WorldModel* shared_world, const WorldLoadFunction& load_world,
+                        const FlyFunction& fly, bool* collided, bool* failed);
+
+// Whether a runs.jsonl line is a failed run ("failure" not null, or "completed" false).
+bool RunLineFailed(const std::string& line);
 
 // Runs the batch. `progress` (may be empty) is called after every finished run, from one thread
 // at a time. Throws std::invalid_argument for bad options or a bad mission — CheckMissionRunnable

@@ -60,6 +60,16 @@ bool ParseKey(const std::string& line, RunKey* key, std::string* why) {
   } else {
     key->law = law->get<std::string>();
   }
+  const auto cell = json.find("cell");  // a sweep's line (RunKey::cell)
+  if (cell == json.end()) {
+    key->cell = -1;
+  } else if (!cell->is_number_integer() || cell->get<std::int64_t>() < 0 ||
+             cell->get<std::int64_t>() > LONG_MAX) {
+    *why = "\"cell\" is not an integer >= 0";
+    return false;
+  } else {
+    key->cell = static_cast<long>(cell->get<std::int64_t>());
+  }
   return true;
 }
 

@@ -3,7 +3,7 @@
 // "index" (the run's sample index) and a string "law" (the avoidance law it flew: a batch with
 // `batch.laws` flies every index once per law), written and fsynced as each run finishes, so a
 // killed batch loses no finished run and `hoverguard batch --resume` redoes only the missing ones.
-// A line is keyed by (index, law). Lines without "law" were written before laws existed, when
+// A line is keyed by (index, law), and by its "cell" too when it has one (a sweep's line). Lines without "law" were written before laws existed, when
 // every run flew the paper's law: they read as law "hua" (kLawOfLinesWithoutLaw), so older
 // journals resume and merge as they are.
 //
@@ -26,12 +26,19 @@ namespace hoverguard {
 // The law of a journal line that has no "law" field (see above).
 inline constexpr const char* kLawOfLinesWithoutLaw = "hua";
 
-// What identifies a run of a batch: its index and the law it flew.
+// What identifies a run of a batch: its index and the law it flew; in a sweep
+// (src/batch/sweep_runner.h) also its grid cell, the line's integer "cell" >= 0 (a batch's
+// lines have none: cell -1, so their order and keys are as before cells existed).
 struct RunKey {
   long index = 0;
   std::string law;
-  bool operator<(const RunKey& o) const { return std::tie(index, law) < std::tie(o.index, o.law); }
-  bool operator==(const RunKey& o) const { return index == o.index && law == o.law; }
+  long cell = -1;
+  bool operator<(const RunKey& o) const {
+    return std::tie(cell, index, law) < std::tie(o.cell, o.index, o.law);
+  }
+  bool operator==(const RunKey& o) const {
+    return index == o.index && law == o.law && cell == o.cell;
+  }
 };
 
 struct JournalLoad {
