@@ -1,5 +1,6 @@
 #include "src/batch/envelope_table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -254,7 +255,7 @@ void WriteEnvelope(const std::string& dir, const EnvelopeInput& input, const Env
   }
   const std::size_t panels = panel_axis < 0 ? 1 : grid.axes[panel_axis].values.size();
   Figure figure;
-  figure.title = "Collision rate (Wilson 95% intervals); vertical: v_lim of the braking envelope";
+  figure.title = "Collision rate, Wilson 95% bars; v_lim: the braking envelope's safe speed";
   figure.x_label = x_axis < 0 ? "cell" : grid.axes[x_axis].field + (grid.axes[x_axis].field == "speed" ? " [m/s]" : "");
   figure.width_px = 1100;
   figure.height_px = std::min<int>(4000, 150 + 330 * static_cast<int>(panels));
@@ -286,9 +287,18 @@ void WriteEnvelope(const std::string& dir, const EnvelopeInput& input, const Env
       const double v = Get(row, {"v_lim_mps"});
       if (std::isfinite(v)) v_lims.insert(v);
     }
-    for (const std::string& label : order) {
+    // Each curve's bars shifted a little (by its order) so that bars at one x stay apart.
+    double step = INFINITY;
+    if (x_axis >= 0) {
+      const std::vector<double>& xs = grid.axes[x_axis].numbers;
+      for (std::size_t k = 1; k < xs.size(); ++k) step = std::min(step, std::abs(xs[k] - xs[k - 1]));
+    }
+    if (!std::isfinite(step)) step = 1.0;
+    for (std::size_t curve = 0; curve < order.size(); ++curve) {
+      const std::string& label = order[curve];
       PlotSeries& s = curves[label];
-      const std::size_t n = s.x.size();
+      const double shift =
+          0.06 * step * (static_cast<double>(curve) - 0.5 * static_cast<double>(order.size() - 1));
       // The intervals: vertical segments in the curve's colour, after a break (NaN).
       const nlohmann::json* rows = &j["cells"];
       for (const nlohmann::json& row : *rows) {
@@ -302,11 +312,10 @@ void WriteEnvelope(const std::string& dir, const EnvelopeInput& input, const Env
         if (row["law"].get<std::string>() + rest != label) continue;
         const double x = x_axis < 0 ? static_cast<double>(c)
                                     : grid.axes[x_axis].numbers[grid.ValueIndex(c, x_axis)];
-        s.x.insert(s.x.end(), {kNaN, x, x});
+        s.x.insert(s.x.end(), {kNaN, x + shift, x + shift});
         s.y.insert(s.y.end(), {kNaN, Get(row, {"collision_rate", "ci95_lower"}),
                                Get(row, {"collision_rate", "ci95_upper"})});
       }
-      (void)n;
       panel.series.push_back(s);
     }
     for (double v : v_lims) {
