@@ -231,6 +231,38 @@ TEST(SweepRunner, ShardsMergeIntoTheSingleSweep) {
   EXPECT_EQ(Read(whole + "/envelope.json"), Read(merged + "/envelope.json"));
 }
 
+// A sweep of one cell is the batch: the same lines but for the sweep's own fields.
+TEST(SweepRunner, AOneCellSweepFliesTheBatchsRuns) {
+  std::atomic<long> calls{0};
+  const std::string mission =
+      (fs::temp_directory_path() / ("hoverguard_sweep_test_plain_" + std::to_string(::getpid()) + ".yaml")).string();
+  std::string text = Read(SweepMission());
+  std::ofstream(mission) << text.substr(0, text.find("sweep:"));
+  const std::string sweep_dir = FreshDir("one_cell"), batch_dir = FreshDir("one_cell_batch");
+  SweepOptions s = Options(sweep_dir, &calls);
+  s.mission_path = mission;
+  s.vary = {"law=hua,none"};
+  s.attribute = false;
+  RunSweep(s);
+  BatchOptions b;
+  b.mission_path = mission;
+  b.runs = s.runs;
+  b.seed = s.seed;
+  b.jobs = 2;
+  b.out_dir = batch_dir;
+  b.fly = Fake(&calls);
+  RunBatch(b);
+  const auto swept = Lines(sweep_dir), batch = Lines(batch_dir);
+  ASSERT_EQ(swept.size(), batch.size());
+  for (auto [key, line] : swept) {
+    EXPECT_EQ(line["cell"], 0);
+    for (const char* k : {"cell", "swept", "attribution", "timing"}) line.erase(k);
+    nlohmann::json expected = batch.at({key.index, key.law});
+    expected.erase("timing");
+    EXPECT_EQ(line, expected);
+  }
+}
+
 TEST(SweepRunner, TheJournalKeysLinesByCell) {
   const std::string dir = FreshDir("journal");
   fs::create_directories(dir);
