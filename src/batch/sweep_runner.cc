@@ -170,6 +170,7 @@ void Finish(const SweepOptions& options, const std::map<RunKey, std::string>& li
   result->envelope_csv = envelope.csv;
   result->envelope_json = envelope.json;
   result->critical_text = envelope.text;
+  if (options.report) options.report(options.out_dir, envelope.json);
   result->runs = static_cast<long>(lines.size());
   for (const auto& [key, line] : lines) {
     const nlohmann::json j = nlohmann::json::parse(line);

@@ -18,7 +18,7 @@
 //                 control's. Keyed by (cell, index, law); --resume redoes the missing (or torn)
 //                 runs;
 //   envelope.csv, envelope.json, envelope.png: envelope_table.h, written when every run of the
-//                 shard is done.
+//                 shard is done (then SweepOptions::report, the hook for a report.html).
 // Sharding: shard K/M flies the indices i with i % M == K - 1 of every cell (a pair of cells'
 // run i is never split); MergeSweepShards combines the shards.
 
@@ -45,6 +45,9 @@ struct SweepOptions {
   bool attribute = true;          // re-fly collided lidar runs with oracle perception
   int bootstrap = 1000;           // >= 1 bootstrap refits per critical speed
   FlyFunction fly;                // empty: RunMission (tests inject a fake)
+  // Called with DIR and envelope.json's text once the envelope files are written: the hook for a
+  // sweep's DIR/report.html (the replay issue's report; empty: none is written).
+  std::function<void(const std::string& dir, const std::string& envelope_json)> report;
   void Validate() const;          // throws SweepInputError naming the option
 };
 
