@@ -47,7 +47,8 @@ void AddSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--runs", o->sweep.runs, "runs per cell and law")->required();
   cmd->add_option("--out", o->sweep.out_dir, "output directory (new or empty, or --resume)")->required();
   cmd->add_option("--vary", o->sweep.vary,
-                  "FIELD=A,B,C or FIELD=START:STOP:STEP (repeatable; replaces the file's axis)");
+                  "FIELD=A,B,C or FIELD=START:STOP:STEP (repeatable; replaces the file's axis)")
+      ->allow_extra_args(false);  // one FIELD=VALUES per --vary: a positional after it stays one
   cmd->add_option("--jobs", o->sweep.jobs, "parallel runs (default: the number of cores)");
   cmd->add_option("--seed", o->sweep.seed, "sweep seed S: run i of every cell derives from (S, i)");
   cmd->add_flag("--resume", o->sweep.resume, "complete the missing runs of the sweep in --out");
