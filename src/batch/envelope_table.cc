@@ -255,7 +255,7 @@ void WriteEnvelope(const std::string& dir, const EnvelopeInput& input, const Env
   }
   const std::size_t panels = panel_axis < 0 ? 1 : grid.axes[panel_axis].values.size();
   Figure figure;
-  figure.title = "Collision rate, Wilson 95% bars; v_lim: the braking envelope's safe speed";
+  figure.title = "Collision rate with Wilson 95% bars";
   figure.x_label = x_axis < 0 ? "cell" : grid.axes[x_axis].field + (grid.axes[x_axis].field == "speed" ? " [m/s]" : "");
   figure.width_px = 1100;
   figure.height_px = std::min<int>(4000, 150 + 330 * static_cast<int>(panels));
@@ -316,12 +316,13 @@ void WriteEnvelope(const std::string& dir, const EnvelopeInput& input, const Env
         s.y.insert(s.y.end(), {kNaN, Get(row, {"collision_rate", "ci95_lower"}),
                                Get(row, {"collision_rate", "ci95_upper"})});
       }
+      if (p > 0) s.label.clear();  // one legend, in the top panel (colours follow the order)
       panel.series.push_back(s);
     }
     for (double v : v_lims) {
       char label[64];
       std::snprintf(label, sizeof label, "v_lim = %.2f m/s", v);
-      panel.series.push_back({label, {v, v}, {0.0, 1.0}});
+      panel.series.push_back({p > 0 && v_lims.size() == 1 ? "" : label, {v, v}, {0.0, 1.0}});
     }
     figure.panels.push_back(panel);
   }
