@@ -20,11 +20,14 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "control/normal_flow.h"
 #include "control/perceived_obstacles.h"
+#include "control/plane.h"
 #include "control/reference_filter.h"
 #include "control/reference_modification.h"
 
@@ -56,6 +59,7 @@ struct LawPlatform {
 struct LawNeeds {
   bool planes = false;
   bool returns = false;
+  bool normal_flow = false;  // Lemma 2's phi_perp from an optical-flow sensor (control/normal_flow.h)
 };
 
 struct LawOutput {
@@ -105,6 +109,10 @@ class AvoidanceLaw {
                              const LawVehicleState& vehicle) const = 0;
   virtual void Step(AvoidanceLawState& state, const Eigen::Vector3d& stick_I,
                     const LawVehicleState& vehicle, const LawOutput& output, double dt) const = 0;
+  // Laws with needs().normal_flow: the planes whose normal flow they want measured now, and the
+  // readings (one per plane asked for), given at the control tick before Evaluate.
+  virtual std::vector<Plane> FlowPlanes(const AvoidanceLawState&) const { return {}; }
+  virtual void DeliverFlow(AvoidanceLawState&, const NormalFlowUpdate&) const {}
 };
 
 // A law's own parameters as written in the mission file's `avoidance.<law>:` section (text

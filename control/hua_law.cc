@@ -1,6 +1,7 @@
 #include "control/hua_law.h"
 
 #include <stdexcept>
+#include <string>
 
 #include "control/parameter_checks.h"
 
@@ -12,6 +13,12 @@ HuaLaw::HuaLaw(const HuaLawParams& params, const LawPlatform& platform)
                  params.merge, params.bound),
       prefilter_(platform.prefilter) {
   // The clamp needs a speed to clamp to (+inf: the envelope disabled); without it any value goes.
+  if (params.measurement.phi_perp_from_flow && params.sigma.mode != SigmaMode::kOpticalFlow &&
+      params.sigma.mode != SigmaMode::kTelemetryOpticalFlow) {
+    throw std::invalid_argument(std::string("avoidance.mode = ") + SigmaModeName(params.sigma.mode) +
+                                ": does not read the optical flow phi_perp (optical_flow and "
+                                "telemetry_optical_flow do)");
+  }
   if (params.clamp_stick_speed && !(params.max_safe_stick_speed > 0.0)) {
     throw std::invalid_argument(
         "avoidance.clamp_stick_speed: the safe stick speed is " +
@@ -60,6 +67,21 @@ void HuaLaw::Step(AvoidanceLawState& state, const Eigen::Vector3d&, const LawVeh
   s.avoidance = avoidance_.Step(s.avoidance, vehicle.p_I, vehicle.xdot_I, vehicle.xddot_I, dt,
                                 params_.measurement);
   s.prefilter = prefilter_.Step(s.prefilter, output.limited_I, dt);
+}
+
+std::vector<Plane> HuaLaw::FlowPlanes(const AvoidanceLawState& state) const {
+  const HuaLawState& s = static_cast<const HuaLawState&>(state);
+  std::vector<Plane> planes;
+  planes.reserve(s.avoidance.planes.size());
+  for (const PlaneSigmaState& entry : s.avoidance.planes) {
+    if (entry.present) planes.push_back(entry.plane);
+  }
+  return planes;
+}
+
+void HuaLaw::DeliverFlow(AvoidanceLawState& state, const NormalFlowUpdate& flow) const {
+  HuaLawState& s = static_cast<HuaLawState&>(state);
+  s.avoidance = avoidance_.DeliverFlow(s.avoidance, flow);
 }
 
 }  // namespace hoverguard

@@ -10,6 +10,9 @@
 // keeps them for the envelope. LawOutput: correction = sum_i sigma_i n_i, sigma_max its largest
 // sigma_i and that entry's plane id, planes the tracked entries (present or decaying),
 // intervening when |sum sigma n| > 0.05 m/s or the envelope limited the stick.
+// With measurement.phi_perp_from_flow (the sigma modes optical_flow, telemetry_optical_flow of
+// Lemma 2 and Section IV), phi_perp comes from an optical-flow sensor looking along each present
+// entry's -n_i (FlowPlanes, DeliverFlow), held between its readings; else -d_dot/d of the plane.
 
 #include <limits>
 #include <memory>
@@ -53,7 +56,10 @@ class HuaLaw : public AvoidanceLaw {
   HuaLaw(const HuaLawParams& params, const LawPlatform& platform);
 
   std::string name() const override { return "hua"; }
-  LawNeeds needs() const override { return {true, false}; }
+  // Normal flow only with params.measurement.phi_perp_from_flow (an optical-flow sigma mode).
+  LawNeeds needs() const override {
+    return {true, false, params_.measurement.phi_perp_from_flow};
+  }
   std::unique_ptr<AvoidanceLawState> Initial(const LawVehicleState& vehicle) const override;
   void Deliver(AvoidanceLawState& state, const PerceivedObstacles& obstacles,
                const LawVehicleState& vehicle) const override;
@@ -61,6 +67,10 @@ class HuaLaw : public AvoidanceLaw {
                      const LawVehicleState& vehicle) const override;
   void Step(AvoidanceLawState& state, const Eigen::Vector3d& stick_I, const LawVehicleState& vehicle,
             const LawOutput& output, double dt) const override;
+  // The present tracked entries' planes (the merged surfaces, by id); the readings go to them
+  // (MultiPlaneAvoidance::DeliverFlow).
+  std::vector<Plane> FlowPlanes(const AvoidanceLawState& state) const override;
+  void DeliverFlow(AvoidanceLawState& state, const NormalFlowUpdate& flow) const override;
 
   const MultiPlaneAvoidance& avoidance() const { return avoidance_; }
   const HuaLawParams& params() const { return params_; }

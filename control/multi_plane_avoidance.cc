@@ -121,9 +121,28 @@ SigmaMeasurement MultiPlaneAvoidance::Measure(const PlaneSigmaState& entry,
   m.d_dot = entry.plane.DistanceRate(xdot_I);
   m.has_d_ddot = options.has_d_ddot;
   m.d_ddot = xddot_I.dot(entry.plane.n_I);
-  // The normal optical flow -d_dot/d, with d floored as chi's argument is (a collision stays finite).
-  m.phi_perp = -m.d_dot / std::max(m.d, filter_.params().d_floor);
+  // The normal optical flow: measured (Section IV), or -d_dot/d with d floored as chi's argument
+  // is (a collision stays finite).
+  m.phi_perp = options.phi_perp_from_flow ? entry.flow_phi_perp
+                                          : -m.d_dot / std::max(m.d, filter_.params().d_floor);
   return m;
+}
+
+MultiPlaneAvoidanceState MultiPlaneAvoidance::DeliverFlow(const MultiPlaneAvoidanceState& state,
+                                                          const NormalFlowUpdate& flow) const {
+  MultiPlaneAvoidanceState next = state;
+  for (const NormalFlowReading& reading : flow.readings) {
+    if (!reading.valid) continue;  // nothing seen: hold the last reading
+    RequireFinite("avoidance.flow[id " + std::to_string(reading.plane_id) + "].phi_perp",
+                  reading.phi_perp);
+    const auto it = std::lower_bound(
+        next.planes.begin(), next.planes.end(), reading.plane_id,
+        [](const PlaneSigmaState& entry, int id) { return entry.plane.id < id; });
+    if (it == next.planes.end() || it->plane.id != reading.plane_id) continue;  // since dropped
+    it->flow_phi_perp = reading.phi_perp;
+    it->flow_measured = true;
+  }
+  return next;
 }
 
 MultiPlaneAvoidanceOutput MultiPlaneAvoidance::Evaluate(

@@ -32,6 +32,7 @@
 #include <Eigen/Core>
 
 #include "control/chi_function.h"
+#include "control/normal_flow.h"
 #include "control/plane.h"
 #include "control/plane_merge.h"
 #include "control/reference_bound.h"
@@ -44,6 +45,11 @@ struct PlaneSigmaState {
   Plane plane;          // last plane given for this id (world frame; id = plane.id)
   bool present = true;  // false: the tracker lost it; its sigma decays through its filter
   SigmaState sigma;
+  // With MultiPlaneMeasurementOptions::phi_perp_from_flow: the last valid normal-flow reading for
+  // this plane (DeliverFlow), held until the next; 0 until its first (a new plane's first flow
+  // tick). Kept when an update continues the entry.
+  double flow_phi_perp = 0.0;  // [1/s]
+  bool flow_measured = false;
 };
 
 struct MultiPlaneAvoidanceState {
@@ -55,6 +61,9 @@ struct MultiPlaneAvoidanceState {
 struct MultiPlaneMeasurementOptions {
   bool has_d_dot = true;
   bool has_d_ddot = true;
+  // Lemma 2's phi_perp (the optical-flow sigma modes): false, -d_dot/d from the plane's geometry;
+  // true, each entry's flow_phi_perp, measured by an optical-flow sensor (DeliverFlow).
+  bool phi_perp_from_flow = false;
 };
 
 struct MultiPlaneAvoidanceOutput {
@@ -86,7 +95,8 @@ class MultiPlaneAvoidance {
                                         const Eigen::Vector3d& p_I) const;
 
   // The measurement of each plane at the vehicle's state: detected = present, d = plane.Distance(p),
-  // d_dot = <xdot, n>, d_ddot = <xddot, n>, phi_perp = -d_dot/d; then ModifyReference(joystick,
+  // d_dot = <xdot, n>, d_ddot = <xddot, n>, phi_perp = -d_dot/d (or, with
+  // options.phi_perp_from_flow, the entry's last flow reading); then ModifyReference(joystick,
   // terms), then BoundReference(bound, ...).
   MultiPlaneAvoidanceOutput Evaluate(const MultiPlaneAvoidanceState& state,
                                      const VelocityReference& joystick, const Eigen::Vector3d& p_I,
@@ -97,6 +107,11 @@ class MultiPlaneAvoidance {
   MultiPlaneAvoidanceState Step(const MultiPlaneAvoidanceState& state, const Eigen::Vector3d& p_I,
                                 const Eigen::Vector3d& xdot_I, const Eigen::Vector3d& xddot_I,
                                 double dt, const MultiPlaneMeasurementOptions& options = {}) const;
+
+  // The readings (control/normal_flow.h) reach the entries with their plane ids: a valid one
+  // replaces the entry's flow_phi_perp, an invalid one (nothing seen) keeps the last.
+  MultiPlaneAvoidanceState DeliverFlow(const MultiPlaneAvoidanceState& state,
+                                       const NormalFlowUpdate& flow) const;
 
   // The measurement Evaluate() and Step() give plane `entry`'s filter.
   SigmaMeasurement Measure(const PlaneSigmaState& entry, const Eigen::Vector3d& p_I,

@@ -349,6 +349,8 @@ LocalMap::LocalMap(const LocalMapParams& params) : params_(params) {
 LocalMap::~LocalMap() = default;
 LocalMap::LocalMap(LocalMap&&) noexcept = default;
 LocalMap& LocalMap::operator=(LocalMap&&) noexcept = default;
+LocalMap::LocalMap(const LocalMap& other)
+    : params_(other.params_), impl_(std::make_unique<Impl>(*other.impl_)) {}
 
 LocalMapStats LocalMap::InsertScan(const Eigen::Isometry3d& T_IS,
                                    const std::vector<Eigen::Vector3f>& points_L,

@@ -74,6 +74,10 @@ class LocalMap {
   ~LocalMap();
   LocalMap(LocalMap&&) noexcept;
   LocalMap& operator=(LocalMap&&) noexcept;
+  // A deep copy (OctoMap's OcTree copy constructor, and the range image, caches and window
+  // state): it continues exactly as the original would (a snapshot of a lidar run).
+  LocalMap(const LocalMap& other);
+  LocalMap& operator=(const LocalMap&) = delete;
 
   // One scan: the sensor pose T_IS (sensor to world), its returns relative to the sensor position
   // with the world's axes (p_I = T_IS.translation() + points_L[k], as LidarScan::points_L), and

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <boost/random/normal_distribution.hpp>
+
 #include "control/parameter_checks.h"
 
 namespace hoverguard {
@@ -27,6 +29,7 @@ void OpticalFlowConfig::Validate(const std::string& path) const {
   RequirePositive(path + ".max_range", max_range);
   RequireLess(path + ".min_range", min_range, path + ".max_range", max_range);
   RequireNonNegative(path + ".flow_sigma", flow_sigma);
+  RequirePositive(path + ".rate_hz", rate_hz);
 }
 
 OpticalFlowSensor::OpticalFlowSensor(const OpticalFlowConfig& config) : config_(config) {
@@ -43,28 +46,43 @@ void OpticalFlowSensor::Measure(const EmbreeScene& scene, const Eigen::Vector3d&
   out->time = time;
   out->T_IS = config_.mount.SensorPose(p_IB, q_IB);
   out->readings.resize(directions_S_.size());
-  const Eigen::Vector3d origin_I = out->T_IS.translation();  // the scene takes it in double
-  std::normal_distribution<double> gaussian(0.0, config_.flow_sigma > 0.0 ? config_.flow_sigma : 1.0);
   for (std::size_t i = 0; i < directions_S_.size(); ++i) {
-    FlowReading& reading = out->readings[i];
-    reading = FlowReading{};
-    reading.eta_I = (out->T_IS.linear() * directions_S_[i].cast<double>()).normalized();
-    const RayHit hit = scene.CastRay(origin_I, reading.eta_I.cast<float>(), 0.0f,
-                                     static_cast<float>(config_.max_range));
-    if (!hit.hit) continue;  // kMiss
-    reading.object_id = hit.object_id;
-    if (hit.range < config_.min_range) {
-      reading.status = ReturnStatus::kTooClose;
-      continue;
-    }
-    reading.status = ReturnStatus::kHit;
-    reading.depth = hit.range;
-    reading.phi_I = xdot_I / reading.depth;
-    if (config_.flow_sigma > 0.0) {
-      const double nx = gaussian(rng), ny = gaussian(rng), nz = gaussian(rng);
-      reading.phi_I += Eigen::Vector3d(nx, ny, nz);
-    }
+    const Eigen::Vector3d eta_I = (out->T_IS.linear() * directions_S_[i].cast<double>()).normalized();
+    out->readings[i] = Cast(scene, out->T_IS.translation(), eta_I, xdot_I, rng);
   }
+}
+
+FlowReading OpticalFlowSensor::MeasureAlong(const EmbreeScene& scene, const Eigen::Vector3d& p_IB,
+                                            const Eigen::Quaterniond& q_IB,
+                                            const Eigen::Vector3d& eta_I,
+                                            const Eigen::Vector3d& xdot_I,
+                                            std::mt19937_64& rng) const {
+  return Cast(scene, config_.mount.SensorPose(p_IB, q_IB).translation(), eta_I, xdot_I, rng);
+}
+
+FlowReading OpticalFlowSensor::Cast(const EmbreeScene& scene, const Eigen::Vector3d& origin_I,
+                                    const Eigen::Vector3d& eta_I, const Eigen::Vector3d& xdot_I,
+                                    std::mt19937_64& rng) const {
+  FlowReading reading;
+  reading.eta_I = eta_I;
+  // The scene takes the origin in double (its own centred frame).
+  const RayHit hit = scene.CastRay(origin_I, eta_I.cast<float>(), 0.0f,
+                                   static_cast<float>(config_.max_range));
+  if (!hit.hit) return reading;  // kMiss
+  reading.object_id = hit.object_id;
+  if (hit.range < config_.min_range) {
+    reading.status = ReturnStatus::kTooClose;
+    return reading;
+  }
+  reading.status = ReturnStatus::kHit;
+  reading.depth = hit.range;
+  reading.phi_I = xdot_I / reading.depth;
+  if (config_.flow_sigma > 0.0) {
+    boost::random::normal_distribution<double> gaussian(0.0, config_.flow_sigma);
+    const double nx = gaussian(rng), ny = gaussian(rng), nz = gaussian(rng);
+    reading.phi_I += Eigen::Vector3d(nx, ny, nz);
+  }
+  return reading;
 }
 
 NormalFlow EstimateNormalFlow(const OpticalFlowMeasurement& measurement, const Eigen::Vector3d& n0_I,
@@ -89,6 +107,24 @@ NormalFlow EstimateNormalFlow(const OpticalFlowMeasurement& measurement, const E
   out.status = NormalFlowStatus::kOk;
   out.phi_I = sum / weight;
   out.phi_perp = -out.phi_I.dot(n0_I);
+  return out;
+}
+
+NormalFlowReading MeasureNormalFlow(const OpticalFlowSensor& sensor, const EmbreeScene& scene,
+                                    const Eigen::Vector3d& p_IB, const Eigen::Quaterniond& q_IB,
+                                    const Eigen::Vector3d& xdot_I, const Plane& plane,
+                                    std::mt19937_64& rng) {
+  const Eigen::Vector3d& n = plane.n_I;
+  if (!n.allFinite() || std::abs(n.norm() - 1.0) > 1e-6) {
+    throw std::invalid_argument("plane " + std::to_string(plane.id) +
+                                ".n_I: must be a unit vector (norm = " + FormatValue(n.norm()) + ")");
+  }
+  NormalFlowReading out;
+  out.plane_id = plane.id;
+  const FlowReading r = sensor.MeasureAlong(scene, p_IB, q_IB, -n, xdot_I, rng);
+  if (r.status != ReturnStatus::kHit) return out;
+  out.valid = true;
+  out.phi_perp = -r.phi_I.dot(n);  // Section IV: phi_perp := -<phi, n0>
   return out;
 }
 

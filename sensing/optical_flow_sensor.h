@@ -20,6 +20,15 @@
 //   phi_i = c_i phi,   phi = xdot / d,
 // and least squares over the directions that see the obstacle gives phi = sum c_i phi_i / sum c_i^2,
 // hence phi_perp = -<phi, n0> = -ddot/d exactly for a plane (one direction suffices).
+//
+// Per plane (MeasureNormalFlow, what a mission's hua law reads in place of -d_dot/d): a camera
+// looking along -n0 (the paper's sensors "pointing in different directions", idealised as one
+// steered along each tracked plane's normal) sees the surface at the true depth lambda along -n0
+// in the world, so phi_perp = -<x_dot, n0> / lambda + -<noise, n0> (= -d_dot/d exactly when the
+// surface is the plane; on a curved surface, or a plane the vehicle has moved along since it was
+// estimated, lambda is what the world has there, and a ray that misses gives no reading).
+// Noise: each component from boost's normal distribution on the generator's raw bits (the same
+// numbers with any standard library).
 
 #include <cstddef>
 #include <cstdint>
@@ -30,6 +39,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "control/normal_flow.h"
+#include "control/plane.h"
 #include "sensing/embree_scene.h"
 #include "sensing/lidar.h"
 #include "sensing/sensor_mount.h"
@@ -45,6 +56,7 @@ struct OpticalFlowConfig {
   double min_range = 0.1;  // [m] >= 0, < max_range: closer surfaces give no flow (out of focus)
   double max_range = 10.0;  // [m] > 0: the paper's sensors see the wall below d* = 10 m
   double flow_sigma = 0.0;  // [1/s] >= 0, std of the noise on each component of phi_i
+  double rate_hz = 100.0;   // [Hz] > 0: measurements per second (a mission's flow rate)
   // Throws std::invalid_argument, e.g. "optical_flow.max_range = 0: must be finite and > 0".
   void Validate(const std::string& path = "optical_flow") const;
 };
@@ -68,14 +80,24 @@ class OpticalFlowSensor {
   explicit OpticalFlowSensor(const OpticalFlowConfig& config);  // validates, path "optical_flow"
 
   // Measures from the body at (p_IB, q_IB) moving at xdot_I. `rng` is drawn only if flow_sigma > 0
-  // (three normals per direction that hits). Reuses out->readings.
+  // (three normals per direction that hits). Reuses out->readings. rate_hz is not used here
+  // (the caller measures at that rate).
   void Measure(const EmbreeScene& scene, const Eigen::Vector3d& p_IB,
                const Eigen::Quaterniond& q_IB, const Eigen::Vector3d& xdot_I, double time,
                std::mt19937_64& rng, OpticalFlowMeasurement* out) const;
 
+  // One camera at the sensor head (the mount's position on the body at p_IB, q_IB) looking along
+  // the world direction eta_I (unit): the surface it sees and phi = x_dot / depth + noise.
+  FlowReading MeasureAlong(const EmbreeScene& scene, const Eigen::Vector3d& p_IB,
+                           const Eigen::Quaterniond& q_IB, const Eigen::Vector3d& eta_I,
+                           const Eigen::Vector3d& xdot_I, std::mt19937_64& rng) const;
+
   const OpticalFlowConfig& config() const { return config_; }
 
  private:
+  FlowReading Cast(const EmbreeScene& scene, const Eigen::Vector3d& origin_I,
+                   const Eigen::Vector3d& eta_I, const Eigen::Vector3d& xdot_I,
+                   std::mt19937_64& rng) const;
   OpticalFlowConfig config_;
   std::vector<Eigen::Vector3f> directions_S_;  // unit
 };
@@ -97,5 +119,13 @@ struct NormalFlow {
 // Readings that hit another object than the plane bias the estimate (no outlier rejection).
 NormalFlow EstimateNormalFlow(const OpticalFlowMeasurement& measurement,
                               const Eigen::Vector3d& n0_I, double min_cos = 0.2);
+
+// Per plane, Lemma 2's phi_perp from a camera looking along its -n_I (MeasureAlong): valid when
+// it hits within [min_range, max_range], phi_perp = -<phi, n_I>. Throws std::invalid_argument for
+// a normal that is not a finite unit vector.
+NormalFlowReading MeasureNormalFlow(const OpticalFlowSensor& sensor, const EmbreeScene& scene,
+                                    const Eigen::Vector3d& p_IB, const Eigen::Quaterniond& q_IB,
+                                    const Eigen::Vector3d& xdot_I, const Plane& plane,
+                                    std::mt19937_64& rng);
 
 }  // namespace hoverguard

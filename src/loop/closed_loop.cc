@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -70,7 +71,8 @@ ClosedLoop::ClosedLoop(const FlightStackConfig& stack, const LoopConfig& config,
       dynamics_(stack.vehicle),
       controller_(stack.controller),
       inner_loop_(stack.inner_loop),
-      observer_(stack.observer) {
+      observer_(stack.observer),
+      flow_(law.needs().normal_flow) {
   if (law.needs().returns && !perception.CanDeliverReturns()) {
     throw std::invalid_argument("loop: law " + law.name() + " reads the scan's returns; perception " +
                                 perception.name() + " cannot deliver them");
@@ -88,6 +90,30 @@ ClosedLoop::ClosedLoop(const FlightStackConfig& stack, const LoopConfig& config,
                                 std::to_string(stack.control_decimation));
   }
   RequireNonNegative("loop.latency", config.latency);
+  if (flow_ && !perception.MeasuresFlow()) {
+    throw std::invalid_argument("loop: law " + law.name() + " reads the optical flow; perception " +
+                                perception.name() + " does not measure it");
+  }
+  if (!flow_ && perception.MeasuresFlow()) {
+    throw std::invalid_argument("loop: perception " + perception.name() +
+                                " measures the optical flow; law " + law.name() + " does not read it");
+  }
+  if (flow_ && (config.flow_every < 1 || config.flow_every % stack.control_decimation != 0)) {
+    throw std::invalid_argument("loop.flow_every = " + std::to_string(config.flow_every) +
+                                ": must be a positive multiple of stack.control_decimation = " +
+                                std::to_string(stack.control_decimation));
+  }
+}
+
+long ClosedLoop::LogEvery(const FlightStackConfig& stack) {
+  const double dt_control = stack.dt * stack.control_decimation;
+  return std::max(1L, std::lround(stack.log_interval / dt_control)) * stack.control_decimation;
+}
+
+NormalFlowUpdate Perception::MeasureFlow(PerceptionState&, double, const Eigen::Vector3d&,
+                                         const Eigen::Quaterniond&, const Eigen::Vector3d&,
+                                         const std::vector<Plane>&) const {
+  throw std::logic_error("perception " + name() + " does not measure the optical flow");
 }
 
 LoopState ClosedLoop::Initial(const RigidBodyState& start, std::uint64_t pilot_seed) const {
@@ -158,6 +184,14 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
       while (!s.pending.empty() && s.pending.front().time + config_.latency <= t + 1e-12) {
         law_.Deliver(*s.law, s.pending.front(), vehicle);
         s.pending.pop_front();
+      }
+      if (flow_ && k % config_.flow_every == 0) {  // Section IV: phi_perp per plane, measured now
+        const NormalFlowUpdate flow = perception_.MeasureFlow(*s.perception, t, body.p_I, body.q_IB,
+                                                              xdot, law_.FlowPlanes(*s.law));
+        ++stats.flow_updates;
+        stats.flow_readings += static_cast<long>(flow.readings.size());
+        for (const NormalFlowReading& r : flow.readings) stats.flow_valid_readings += r.valid;
+        law_.DeliverFlow(*s.law, flow);
       }
       const Eigen::Vector3d stick = pilot_.Stick(s.pilot, t, body);
       const LawOutput out = law_.Evaluate(*s.law, stick, vehicle);

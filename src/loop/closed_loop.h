@@ -6,14 +6,17 @@
 //   2. every perception_every steps, a perception update at the current pose (Perception),
 //      shown to the observers and queued;
 //   3. every control_every steps (a control tick): the queued updates whose time + latency has
-//      come (to within 1e-12 s) are delivered to the law; the pilot's stick (StickSource), the
+//      come (to within 1e-12 s) are delivered to the law; every flow_every steps, when the law
+//      reads the normal flow (needs().normal_flow), the perception measures it for the law's
+//      FlowPlanes at the current state and the law is given it (DeliverFlow); the pilot's stick (StickSource), the
 //      law's reference (AvoidanceLaw::Evaluate), controller (8), the actuator limits; the
 //      observers' OnControl; every log_every steps the judge's clearance and the observers'
 //      OnLog; then (unless this is the last step) the force observer, the law, the controller's
 //      integrator and the pilot are stepped over the control interval, and the thrust and
 //      desired rates held until the next tick;
 //   4. the inner rate loop and one RK4 dynamics step, then the judge (RunJudge::After).
-// The run ends after step `steps` (at t = steps dt) or when the judge ends it. Exceptions pass
+// The flow's raycasts are timed with the control stage. The run ends after step `steps` (at
+// t = steps dt) or when the judge ends it. Exceptions pass
 // through (a mission makes them a failure: src/mission/mission_runner.h).
 //
 // The loop's whole state is LoopState: Run() from a copy (LoopState::Clone) continues exactly as
@@ -47,6 +50,9 @@ struct LoopConfig {
   long perception_every = 1;  // > 0: dynamics steps between perception updates
   long log_every = 1;         // > 0: a multiple of stack.control_decimation
   double latency = 0.0;       // [s] >= 0: of a perception update
+  // > 0, a multiple of stack.control_decimation: dynamics steps between optical-flow
+  // measurements (used when the law reads the normal flow; its perception must measure it).
+  long flow_every = 1;
   bool time_stages = true;    // measure LoopTiming (wall clock, a few calls per step)
 };
 
@@ -67,6 +73,8 @@ struct LoopStatistics {
   long control_ticks = 0;
   long perception_updates = 0;
   long map_rejected = 0;          // summed PerceptionUpdate::map_rejected
+  long flow_updates = 0;          // optical-flow measurements (laws that read the normal flow)
+  long flow_readings = 0, flow_valid_readings = 0;  // planes measured, and those seen
   double intent_sq = 0.0;         // sum over control ticks of |x_dot - raw stick|^2
   double law_planes_sum = 0.0;    // sum over control ticks of LawOutput::planes
   long intervention_ticks = 0;    // LawOutput::intervening
@@ -107,7 +115,7 @@ struct LoopState {
   LoopState() = default;
   LoopState(LoopState&&) = default;
   LoopState& operator=(LoopState&&) = default;
-  LoopState Clone() const;  // a deep copy (throws where the perception state cannot be copied)
+  LoopState Clone() const;  // a deep copy (the lidar chain's local map too)
 };
 
 class ClosedLoop {
@@ -126,6 +134,8 @@ class ClosedLoop {
   void Run(LoopState& state, const std::vector<RunObserver*>& observers, long until = -1) const;
 
   const LoopConfig& config() const { return config_; }
+  // The loop's rates for `stack`: log_every, the control ticks nearest stack.log_interval.
+  static long LogEvery(const FlightStackConfig& stack);
   const FlightStackConfig& stack() const { return stack_; }
 
  private:
@@ -139,6 +149,7 @@ class ClosedLoop {
   VelocityController controller_;
   InnerRateLoop inner_loop_;
   ExternalForceObserver observer_;
+  bool flow_;  // the law reads the normal flow
 };
 
 }  // namespace hoverguard

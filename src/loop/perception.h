@@ -16,7 +16,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "control/normal_flow.h"
 #include "control/perceived_obstacles.h"
+#include "control/plane.h"
 
 namespace hoverguard {
 
@@ -35,8 +37,7 @@ struct PerceptionUpdate : PerceivedObstacles {
 class PerceptionState {
  public:
   virtual ~PerceptionState() = default;
-  // A copy that continues the same way. Throws std::logic_error where the state cannot be
-  // copied (the lidar chain's local map).
+  // A copy that continues the same way (the lidar chain's copies its local map).
   virtual std::unique_ptr<PerceptionState> Clone() const = 0;
 };
 
@@ -52,6 +53,14 @@ class Perception {
                                   const Eigen::Quaterniond& q_IB) const = 0;
   // The scan the last Update() came from, or nullptr when there is none (observers only).
   virtual const LidarScan* LastScan(const PerceptionState&) const { return nullptr; }
+  // Optical flow (Section IV; src/mission/flow_sensing.h): whether it measures the normal flow
+  // of planes, and one measurement at time t of the body at (p_I, q_IB) moving at xdot_I, per
+  // plane asked for (a law's FlowPlanes), in their order. The loop asks every flow_every steps.
+  virtual bool MeasuresFlow() const { return false; }
+  virtual NormalFlowUpdate MeasureFlow(PerceptionState&, double t, const Eigen::Vector3d& p_I,
+                                       const Eigen::Quaterniond& q_IB,
+                                       const Eigen::Vector3d& xdot_I,
+                                       const std::vector<Plane>& planes) const;
 };
 
 }  // namespace hoverguard

@@ -8,6 +8,7 @@ add_library(hoverguard_mission
   scan_returns.cc
   lidar_sensing.cc
   oracle_sensing.cc
+  flow_sensing.cc
   pilot_stick.cc
   mission_judge.cc
   telemetry_recorder.cc

@@ -22,6 +22,7 @@ std::unique_ptr<AvoidanceLaw> MakeHuaLaw(const MissionConfig& mission, const Law
   p.sigma = a.sigma;
   p.chi = a.chi;
   p.measurement = {a.measure_d_dot, a.measure_d_ddot};
+  p.measurement.phi_perp_from_flow = mission.perception.flow == FlowSource::kOpticalFlow;
   p.release_sigma = a.release_sigma;
   p.merge = a.merge;
   p.bound = ResolveReferenceBound(mission);

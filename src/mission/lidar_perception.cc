@@ -34,6 +34,19 @@ LidarPerception::LidarPerception(const EmbreeScene& scene, const PerceptionConfi
       tracker_(config.tracker),
       rng_(noise_seed) {}
 
+LidarPerception::LidarPerception(const LidarPerception& other)
+    : scene_(other.scene_),
+      lidar_(other.lidar_),
+      map_(other.map_),
+      extractor_(other.extractor_.params()),
+      tracker_(other.tracker_),
+      tracker_state_(other.tracker_state_),
+      rng_(other.rng_),
+      scan_(other.scan_),
+      map_stats_(other.map_stats_),
+      map_rejected_total_(other.map_rejected_total_),
+      local_origin_I_(other.local_origin_I_) {}
+
 PerceptionUpdate LidarPerception::Update(double t, const Eigen::Vector3d& p_IB,
                                          const Eigen::Quaterniond& q_IB) {
   PerceptionUpdate update;

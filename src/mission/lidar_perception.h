@@ -2,7 +2,7 @@
 // The full sensing chain of a mission, one update per lidar revolution: Embree lidar scan at the
 // vehicle's pose -> local map (OctoMap, with the rays that returned nothing as free space) ->
 // per-obstacle planes from the map's occupied voxels near the vehicle -> tracker (stable ids).
-// Holds the chain's state (map, tracker, scan buffers) and its noise generator.
+// Holds the chain's state (map, tracker, scan buffers) and its noise generator; copyable.
 //
 // Georeferenced worlds (1e4..1e7 m from the origin): no stage holds world coordinates as floats.
 // The scene casts in its own centred frame (embree_scene.h), the scan's points are relative to
@@ -35,6 +35,12 @@ class LidarPerception {
   // planes are extracted with config.PlanesFor(d_star). The scene must outlive this object.
   LidarPerception(const EmbreeScene& scene, const PerceptionConfig& config, double d_star,
                   std::uint64_t noise_seed);
+  // A copy that continues exactly as the original (a snapshot): the map (LocalMap's deep copy),
+  // the tracker's state, the generator and the last scan are copied; the plane extractor is a new
+  // one with the same parameters (it keeps only scratch buffers between updates); the scene is
+  // shared (immutable world data).
+  LidarPerception(const LidarPerception& other);
+  LidarPerception& operator=(const LidarPerception&) = delete;
 
   // PerceptionUpdate::map_rejected counts the returns the map could not insert (none normally).
   PerceptionUpdate Update(double t, const Eigen::Vector3d& p_IB, const Eigen::Quaterniond& q_IB);

@@ -1,7 +1,6 @@
 #include "src/mission/lidar_sensing.h"
 
 #include <optional>
-#include <stdexcept>
 
 #include "src/mission/scan_returns.h"
 
@@ -13,7 +12,7 @@ struct LidarSensingState : PerceptionState {
                     std::uint64_t seed)
       : chain(scene, config, d_star, seed) {}
   std::unique_ptr<PerceptionState> Clone() const override {
-    throw std::logic_error("the lidar perception's state (its local map) cannot be copied");
+    return std::make_unique<LidarSensingState>(*this);  // LidarPerception's copy (the map's)
   }
   LidarPerception chain;
   std::optional<Lidar> lidar;  // with returns: the chain's lidar, for their limits and beams

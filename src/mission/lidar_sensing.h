@@ -2,8 +2,9 @@
 // The lidar chain as the loop's Perception (src/loop/perception.h): each update is a
 // LidarPerception update (lidar_perception.h: scan -> local map -> planes -> tracker) at the
 // vehicle's pose; with_returns adds the scan's returns (scan_returns.h) for laws that read
-// ranges. The chain (map, tracker, noise generator) is the PerceptionState; it cannot be copied
-// (the local map's octree), so a lidar run's LoopState cannot be cloned.
+// ranges. The chain (map, tracker, noise generator) is the PerceptionState; Clone() copies it
+// (the local map's octree with it; the scene is shared), so a lidar run's LoopState can be
+// snapshotted and continues bit for bit (tests/loop/closed_loop_test.cc).
 
 #include <cstdint>
 

@@ -20,6 +20,16 @@ PerceptionMode ParsePerceptionMode(const std::string& path, const std::string& t
   throw std::invalid_argument(path + " = \"" + text + "\": must be \"lidar\" or \"oracle\"");
 }
 
+const char* FlowSourceName(FlowSource source) {
+  return source == FlowSource::kOpticalFlow ? "optical_flow" : "geometry";
+}
+
+FlowSource ParseFlowSource(const std::string& path, const std::string& text) {
+  if (text == "geometry") return FlowSource::kGeometry;
+  if (text == "optical_flow") return FlowSource::kOpticalFlow;
+  throw std::invalid_argument(path + " = \"" + text + "\": must be \"geometry\" or \"optical_flow\"");
+}
+
 LidarConfig PerceptionConfig::MissionLidar() {
   LidarConfig lidar = Spinning16Lidar();
   lidar.max_range = 40.0;
@@ -55,6 +65,7 @@ void PerceptionConfig::Validate(const std::string& path, double d_star) const {
   tracker.Validate(path + ".tracker");
   oracle.Validate(path + ".oracle");
   RequireNonNegative(path + ".latency", latency);
+  if (flow == FlowSource::kOpticalFlow) optical_flow.Validate(path + ".optical_flow");
 }
 
 void AvoidanceConfig::Validate(const std::string& path) const {
@@ -123,6 +134,19 @@ void MissionConfig::Validate(const std::string& path) const {
   avoidance.Validate(p + "avoidance");
   perception.lidar.pattern.Validate(p + "perception.lidar");
   perception.Validate(p + "perception", avoidance.chi.d_star);
+  if (perception.flow == FlowSource::kOpticalFlow) {  // who reads phi_perp
+    const std::string field = p + "perception.flow = optical_flow: ";
+    if (avoidance.law != "hua") {
+      throw std::invalid_argument(field + "law " + avoidance.law + " does not read phi_perp (law "
+                                  "hua's modes optical_flow and telemetry_optical_flow do)");
+    }
+    if (avoidance.sigma.mode != SigmaMode::kOpticalFlow &&
+        avoidance.sigma.mode != SigmaMode::kTelemetryOpticalFlow) {
+      throw std::invalid_argument(field + "avoidance.mode " + SigmaModeName(avoidance.sigma.mode) +
+                                  " does not read phi_perp (give avoidance.mode: optical_flow or "
+                                  "telemetry_optical_flow)");
+    }
+  }
   pilot.Validate(p + "pilot");
   for (int i = 0; i < 3; ++i) {
     RequireFinite(p + "start.position[" + std::to_string(i) + "]", start.p_I[i]);

@@ -20,6 +20,7 @@
 #include "control/sigma_filter.h"
 #include "sensing/lidar.h"
 #include "sensing/local_map.h"
+#include "sensing/optical_flow_sensor.h"
 #include "sensing/plane_extraction.h"
 #include "sensing/plane_tracker.h"
 #include "src/mission/oracle_perception.h"
@@ -35,8 +36,20 @@ enum class PerceptionMode {
 const char* PerceptionModeName(PerceptionMode mode);  // "lidar", "oracle"
 PerceptionMode ParsePerceptionMode(const std::string& path, const std::string& text);
 
+// Where law hua's optical-flow sigma modes (Lemma 2, Section IV) take phi_perp from.
+enum class FlowSource {
+  kGeometry,     // -d_dot/d from each plane and the vehicle's velocity (at control rate)
+  kOpticalFlow,  // an optical-flow sensor per plane (src/mission/flow_sensing.h)
+};
+const char* FlowSourceName(FlowSource source);  // "geometry", "optical_flow"
+FlowSource ParseFlowSource(const std::string& path, const std::string& text);
+
 struct PerceptionConfig {
   PerceptionMode mode = PerceptionMode::kLidar;
+  // phi_perp's source; optical_flow needs law hua with mode optical_flow or
+  // telemetry_optical_flow (MissionConfig::Validate), and works with either mode above.
+  FlowSource flow = FlowSource::kGeometry;
+  OpticalFlowConfig optical_flow;  // flow: optical_flow only (its directions are not used)
   LidarConfig lidar = MissionLidar();  // its rate_hz is the perception update rate in both modes
   LocalMapParams map = MissionMap();
   // The plane extractor's parameters but d*: the mission's one d* is the law's

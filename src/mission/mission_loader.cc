@@ -416,6 +416,19 @@ void ReadPerception(MapReader& top, PerceptionConfig& p) {
   Section(top, "perception", [&](MapReader& r) {
     p.mode = ParseEnum(r, "mode", p.mode, ParsePerceptionMode);
     p.latency = Number(r, "latency", p.latency, Sign::kNonNegative);
+    p.flow = ParseEnum(r, "flow", p.flow, ParseFlowSource);
+    if (p.flow == FlowSource::kOpticalFlow) {
+      Section(r, "optical_flow", [&](MapReader& f) {
+        OpticalFlowConfig& flow = p.optical_flow;
+        flow.rate_hz = Number(f, "rate_hz", flow.rate_hz, Sign::kPositive);
+        flow.flow_sigma = Number(f, "flow_sigma", flow.flow_sigma, Sign::kNonNegative);
+        flow.min_range = Number(f, "min_range", flow.min_range, Sign::kNonNegative);
+        flow.max_range = Number(f, "max_range", flow.max_range, Sign::kPositive);
+        flow.mount.p_BS = Vector<3>(f, "position", flow.mount.p_BS);
+      });
+    } else {
+      Refuse(r, "optical_flow", "only for perception.flow: optical_flow");
+    }
     Section(r, "lidar", [&](MapReader& l) { ReadLidar(l, p.lidar); });
     Section(r, "map", [&](MapReader& m) {
       LocalMapParams& map = p.map;

@@ -9,6 +9,7 @@
 
 #include "control/parameter_checks.h"
 #include "sensing/embree_scene.h"
+#include "src/mission/flow_sensing.h"
 #include "src/mission/law_registry.h"
 #include "src/mission/lidar_sensing.h"
 #include "src/mission/oracle_sensing.h"
@@ -41,9 +42,18 @@ LoopConfig MissionLoop(const MissionConfig& mission) {
   c.steps = std::lround(mission.duration / stack.dt);
   c.perception_every =
       StepsPer("mission.perception.lidar.rate_hz", 1.0 / mission.perception.lidar.rate_hz, stack.dt);
-  const double dt_control = stack.dt * stack.control_decimation;
-  c.log_every = std::max(1L, std::lround(stack.log_interval / dt_control)) * stack.control_decimation;
+  c.log_every = ClosedLoop::LogEvery(stack);
   c.latency = mission.perception.latency;
+  if (mission.perception.flow == FlowSource::kOpticalFlow) {  // on control ticks
+    const std::string field = "mission.perception.optical_flow.rate_hz";
+    c.flow_every = StepsPer(field, 1.0 / mission.perception.optical_flow.rate_hz, stack.dt);
+    if (c.flow_every % stack.control_decimation != 0) {
+      throw std::invalid_argument(field + " = " + FormatValue(mission.perception.optical_flow.rate_hz) +
+                                  ": must divide the control rate (the flow is measured on control "
+                                  "ticks, every " + std::to_string(stack.control_decimation) +
+                                  " dynamics steps)");
+    }
+  }
   return c;
 }
 
@@ -119,7 +129,8 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
   const CollisionMonitor monitor(truth, mission.validation, mission.stack.vehicle, mission.stack.wind_I);
   const MissionJudge judge(mission, world, monitor);
   std::unique_ptr<EmbreeScene> scene;
-  if (lidar || returns) {
+  const bool flow = mission.perception.flow == FlowSource::kOpticalFlow;
+  if (lidar || returns || flow) {
     EmbreeSceneConfig scene_config;
     scene_config.threads = 1;  // a run is single-threaded (batches run several side by side)
     scene = std::make_unique<EmbreeScene>(world, scene_config);
@@ -136,8 +147,13 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
         world, d_star + mission.perception.planes.range_margin, mission.perception.oracle,
         scene.get(), mission.perception.lidar);
   }
+  std::unique_ptr<Perception> with_flow;  // the optical-flow sensor beside it (flow_sensing.h)
+  if (flow) {
+    with_flow = std::make_unique<FlowSensing>(*perception, *scene, mission.perception.optical_flow,
+                                              DeriveSeed(mission.seed, 4));
+  }
   const PilotStick pilot(mission.pilot);
-  const ClosedLoop loop(mission.stack, config, pilot, *perception, *law, judge);
+  const ClosedLoop loop(mission.stack, config, pilot, flow ? *with_flow : *perception, *law, judge);
 
   MissionResult result;
   result.mission = mission.name;
@@ -166,6 +182,10 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
   LoopState state = loop.Initial(start, DeriveSeed(mission.seed, 2));  // measures the start
   // Anything thrown from here on is a failure of the run, not bad input (RunFailure).
   try {
+    if (options.on_pause) {
+      loop.Run(state, observers, options.pause_at);
+      options.on_pause(loop, state);
+    }
     loop.Run(state, observers);
   } catch (const std::exception& e) {
     result.failure = {FailureKind::kException, std::min(state.k, config.steps) * dt, e.what()};

@@ -20,9 +20,11 @@
 // position (docs/ARCHITECTURE.md: planes live in the world frame); a scan only refreshes n_i, c_i.
 //
 // Random streams, each from DeriveSeed(mission.seed, k): k = 1 lidar noise, k = 2 the random
-// pilot. Same mission and seed, same run, bit for bit.
+// pilot, k = 4 the optical-flow sensor's noise (perception.flow: optical_flow, flow_sensing.h:
+// phi_perp per plane at perception.optical_flow.rate_hz, on control ticks). Same mission and seed, same run, bit for bit.
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -102,6 +104,10 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world);
 struct MissionRunOptions {
   bool telemetry = true;                // record MissionResult::telemetry (batches need none)
   std::vector<RunObserver*> observers;  // watch the run too (they only read)
+  // Snapshots (tests/loop): when set, the loop stops at step pause_at, on_pause is given the loop
+  // and its state (to clone, fly or replace it), and the run goes on from that state.
+  long pause_at = -1;
+  std::function<void(const ClosedLoop&, LoopState&)> on_pause;
 };
 MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
                          const MissionRunOptions& options);

@@ -55,8 +55,7 @@ WallSimulationResult RunWallSimulation(const WallScenario& scenario,
   config.steps = std::lround(scenario.duration / stack.dt);
   config.perception_every = config.steps + 1;  // the wall is given once, at t = 0
   // Samples are taken on control ticks: the log interval is rounded to whole control intervals.
-  config.log_every = std::max(1L, std::lround(stack.log_interval / platform.dt_control)) *
-                     stack.control_decimation;
+  config.log_every = ClosedLoop::LogEvery(stack);
   config.time_stages = false;
   const ClosedLoop loop(stack, config, pilot, sensing, law, judge);
 

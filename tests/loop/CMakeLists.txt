@@ -3,4 +3,6 @@
 hoverguard_add_test(regression_test regression_test.cc hoverguard_mission_io hoverguard_paper
   nlohmann_json::nlohmann_json)
 target_compile_definitions(regression_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
-hoverguard_add_test(closed_loop_test closed_loop_test.cc hoverguard_mission hoverguard_paper)
+hoverguard_add_test(closed_loop_test closed_loop_test.cc hoverguard_mission_io hoverguard_paper
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(closed_loop_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")

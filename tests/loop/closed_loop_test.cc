@@ -1,21 +1,26 @@
 // The closed loop (src/loop/closed_loop.h): its whole state is LoopState, so a snapshot taken
 // mid-run continues exactly as the original, bit for bit, with the mission's own seams (random
-// pilot, oracle perception with latency, the hua law, the mission judge) and with Section V's.
+// pilot, oracle perception with latency, the lidar chain with its local map, the hua law, the
+// mission judge) and with Section V's.
 #include "src/loop/closed_loop.h"
 
+#include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "control/section_v_pilot.h"
 #include "control/wall_law.h"
-#include "sensing/embree_scene.h"
 #include "src/mission/collision_monitor.h"
 #include "src/mission/law_registry.h"
-#include "src/mission/lidar_sensing.h"
 #include "src/mission/mission_judge.h"
+#include "src/mission/mission_loader.h"
+#include "src/mission/mission_report.h"
+#include "src/mission/mission_runner.h"
 #include "src/mission/oracle_sensing.h"
 #include "src/mission/pilot_stick.h"
 #include "src/mission/telemetry_recorder.h"
@@ -25,6 +30,7 @@
 #include "src/paper/wall_sensing.h"
 #include "src/world/generators.h"
 #include "src/world/primitives.h"
+#include "src/world/world_loader.h"
 
 namespace hoverguard {
 namespace {
@@ -192,16 +198,53 @@ TEST(ClosedLoop, ASnapshotIsIndependentOfTheOriginal) {
   EXPECT_FALSE(Same(snapshot.body.p_I, state.body.p_I));
 }
 
-TEST(ClosedLoop, ALidarStateCannotBeCopied) {
-  MissionConfig mission = RandomPilotMission(PerceptionMode::kLidar);
-  const WorldModel world = Corner();
-  EmbreeSceneConfig scene_config;
-  scene_config.threads = 1;
-  const EmbreeScene scene(world, scene_config);
-  const LidarSensing lidar(scene, mission.perception, mission.avoidance.chi.d_star, 1, false);
-  LoopState state;
-  state.perception = lidar.Initial();
-  EXPECT_THROW(state.Clone(), std::logic_error);
+// The summary without its timing (wall clock) and with the world's file name only.
+nlohmann::json Comparable(const MissionResult& r) {
+  nlohmann::json j = nlohmann::json::parse(MissionSummaryJson(r));
+  j.erase("timing");
+  return j;
+}
+
+// A lidar run (the bundled forest, 12 s): cloned mid-flight at an odd step, the original flown to
+// its end first, then the clone: the clone's run gives the uninterrupted run's summary and
+// telemetry bit for bit, and so does the original (the copy shares nothing that changes: map,
+// tracker, generator, scan). Prints what the clone cost.
+TEST(ClosedLoop, ALidarMissionSnapshotContinuesBitForBit) {
+  MissionConfig mission =
+      LoadMission(std::string(HOVERGUARD_SOURCE_DIR) + "/worlds/missions/forest.yaml");
+  mission.duration = 12.0;
+  const WorldModel world = LoadWorld(mission.world_file);
+  const MissionResult whole = RunMission(mission, world);
+  ASSERT_TRUE(whole.completed) << whole.failure.message;
+  ASSERT_GT(whole.extremes.sigma_max, 0.1);  // trunks were avoided on the lidar's planes
+
+  MissionRunOptions options;
+  options.pause_at = 6011;  // between control ticks, 1.1 scans after a perception update
+  std::vector<TelemetrySample> original_rows;
+  LoopStatistics original_statistics;
+  double clone_ms = 0.0;
+  options.on_pause = [&](const ClosedLoop& loop, LoopState& state) {
+    LoopState original = std::move(state);
+    const auto a = std::chrono::steady_clock::now();
+    state = original.Clone();
+    clone_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count();
+    TelemetryRecorder recorder(&original_rows);
+    loop.Run(original, {&recorder});  // the original to its end, before the clone flies on
+    original_statistics = original.statistics;
+  };
+  const MissionResult cloned = RunMission(mission, world, options);
+  EXPECT_EQ(Comparable(cloned).dump(), Comparable(whole).dump());
+  // The clone's run records every row (before the pause from the original, after it its own).
+  ExpectSameRows(cloned.telemetry, whole.telemetry);
+  const std::size_t before = whole.telemetry.size() - original_rows.size();
+  ExpectSameRows(original_rows, std::vector<TelemetrySample>(
+                                    whole.telemetry.begin() + static_cast<long>(before),
+                                    whole.telemetry.end()));
+  EXPECT_EQ(original_statistics.steps, whole.steps);
+  EXPECT_EQ(original_statistics.perception_updates, whole.perception_updates);
+  EXPECT_TRUE(Same(original_statistics.extremes.sigma_max, whole.extremes.sigma_max));
+  std::printf("lidar LoopState::Clone() at t = %.3f s: %.3f ms\n", options.pause_at * 1e-3, clone_ms);
+  RecordProperty("clone_ms", std::to_string(clone_ms));
 }
 
 TEST(ClosedLoop, SectionVSnapshotContinuesBitForBit) {
