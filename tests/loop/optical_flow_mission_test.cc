@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -154,6 +157,175 @@ INSTANTIATE_TEST_SUITE_P(
              PerceptionModeName(info.param.perception) + "_" +
              std::to_string(static_cast<int>(info.param.rate_hz)) + "Hz";
     });
+
+// With noise (the bundled forest_flow: 0.05 1/s per component at 100 Hz; the corridor given the
+// same sensor and sigma mode), lidar and oracle: no collision, the goal reached, and the readings
+// the law held differ from -d_dot/d by about the noise (the sensor sees the true surface along
+// -n: on a trunk, or a lidar plane, that is not the plane's d).
+struct NoisyCase {
+  const char* mission;
+  PerceptionMode perception;
+  double min_clearance;  // [m]
+};
+
+class NoisyFlow : public ::testing::TestWithParam<NoisyCase> {};
+
+TEST_P(NoisyFlow, TheBundledMissionStaysCollisionFree) {
+  const NoisyCase& c = GetParam();
+  MissionConfig mission = Load(c.mission, c.perception);
+  if (mission.perception.flow == FlowSource::kGeometry) {  // the corridor: give it the sensor
+    mission = WithFlow(mission, 100.0, 0.05);
+    mission.avoidance.sigma.mode = SigmaMode::kTelemetryOpticalFlow;
+  }
+  ASSERT_EQ(mission.perception.flow, FlowSource::kOpticalFlow);
+  ASSERT_GT(mission.perception.optical_flow.flow_sigma, 0.0);
+  const Flown f = Fly(mission);
+  std::printf("%s %s: clearance %.3f m, goal %d, flow rms error %.3g 1/s over %ld samples\n",
+              c.mission, PerceptionModeName(c.perception), f.result.min_clearance_m,
+              f.result.goal_reached, f.rms_flow_error, f.flow_samples);
+  EXPECT_FALSE(f.result.collided) << f.result.collision_object;
+  EXPECT_TRUE(f.result.goal_reached);
+  EXPECT_GT(f.result.min_clearance_m, c.min_clearance);
+  EXPECT_GT(f.flow_samples, 1000);
+  EXPECT_GT(f.rms_flow_error, 0.02);  // the noise is there (0.05 per component)...
+  EXPECT_LT(f.rms_flow_error, 0.5);   // ...and the readings are the planes' flow
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Bundled, NoisyFlow,
+    ::testing::Values(NoisyCase{"forest_flow", PerceptionMode::kLidar, 0.5},
+                      NoisyCase{"forest_flow", PerceptionMode::kOracle, 0.5},
+                      NoisyCase{"corridor", PerceptionMode::kLidar, 0.2},
+                      NoisyCase{"corridor", PerceptionMode::kOracle, 0.2}),
+    [](const auto& info) {
+      return std::string(info.param.mission) + "_" + PerceptionModeName(info.param.perception);
+    });
+
+// The same mission and seed, the same run: the flow's noise is seeded (DeriveSeed(seed, 4)).
+TEST(NoisyFlow, IsDeterministic) {
+  MissionConfig mission = Load("wall", PerceptionMode::kOracle);
+  mission.avoidance.sigma.mode = SigmaMode::kOpticalFlow;
+  mission = WithFlow(mission, 100.0, 0.05);
+  mission.duration = 6.0;
+  const Flown a = Fly(mission), b = Fly(mission);
+  ASSERT_EQ(a.result.telemetry.size(), b.result.telemetry.size());
+  for (std::size_t i = 0; i < a.result.telemetry.size(); ++i) {
+    ASSERT_EQ(a.result.telemetry[i].p_I, b.result.telemetry[i].p_I) << i;
+  }
+  mission.seed = 2;  // another seed, other noise
+  EXPECT_GT(MaxPathGap(a.result, Fly(mission).result, 1e9), 1e-6);
+}
+
+// The law's side (control/hua_law.h): a valid reading replaces a plane's phi_perp, an invalid one
+// (nothing seen along -n) keeps the last, a reading for a plane no longer tracked is ignored; the
+// sigma filter of telemetry_optical_flow then uses d_dot = -phi_perp d (its sigma_ddot).
+TEST(HuaLawFlow, HoldsThePlanesLastReading) {
+  HuaLawParams params;
+  params.sigma.mode = SigmaMode::kTelemetryOpticalFlow;
+  params.measurement.phi_perp_from_flow = true;
+  LawPlatform platform;
+  const HuaLaw law(params, platform);
+  EXPECT_TRUE(law.needs().normal_flow);
+  LawVehicleState vehicle;
+  vehicle.p_I = Eigen::Vector3d(-2.0, 0.0, -1.0);  // 2 m from the wall x = 0, n = -e1
+  vehicle.xdot_I = Eigen::Vector3d(1.0, 0.0, 0.0);  // d_dot = -1 m/s: phi_perp = 0.5 1/s
+  std::unique_ptr<AvoidanceLawState> state = law.Initial(vehicle);
+  PerceivedObstacles obstacles;
+  obstacles.planes = {Plane{7, -Eigen::Vector3d::UnitX(), 0.0}};
+  law.Deliver(*state, obstacles, vehicle);
+  const std::vector<Plane> asked = law.FlowPlanes(*state);
+  ASSERT_EQ(asked.size(), 1u);
+  EXPECT_EQ(asked[0].id, 7);
+  const auto& s = static_cast<const HuaLawState&>(*state);
+  EXPECT_FALSE(s.avoidance.planes[0].flow_measured);
+  law.DeliverFlow(*state, NormalFlowUpdate{0.0, {{7, true, 0.5}, {9, true, 3.0}}});
+  EXPECT_TRUE(s.avoidance.planes[0].flow_measured);
+  EXPECT_EQ(s.avoidance.planes[0].flow_phi_perp, 0.5);
+  law.DeliverFlow(*state, NormalFlowUpdate{0.01, {{7, false, 0.0}}});  // nothing seen: held
+  EXPECT_EQ(s.avoidance.planes[0].flow_phi_perp, 0.5);
+  // The filter is told phi_perp: d_dot = -phi_perp d = -1 m/s, as the geometry gives.
+  const MultiPlaneMeasurementOptions& options = law.params().measurement;
+  const auto phi = [&](const MultiPlaneMeasurementOptions& o) {
+    return law.avoidance().Measure(s.avoidance.planes[0], vehicle.p_I, vehicle.xdot_I, {0, 0, 0}, o);
+  };
+  EXPECT_EQ(phi(options).phi_perp, 0.5);
+  law.DeliverFlow(*state, NormalFlowUpdate{0.02, {{7, true, 0.25}}});
+  EXPECT_EQ(phi(options).phi_perp, 0.25);
+  EXPECT_EQ(phi(options).d_dot, -1.0);  // the geometry's, for the modes that read it
+  // Without the flag, phi_perp is the geometry's -d_dot/d whatever was delivered.
+  EXPECT_EQ(phi(MultiPlaneMeasurementOptions{}).phi_perp, 0.5);
+  // A mode that does not read phi_perp refuses the flag.
+  params.sigma.mode = SigmaMode::kFirstOrder;
+  EXPECT_THROW(HuaLaw(params, platform), std::invalid_argument);
+}
+
+// Bad flow configuration: refused at load with the file, line, field and value; `hoverguard run`
+// exits 2 and says the same.
+void ExpectRefused(const std::string& yaml, const std::string& field, const std::string& says) {
+  const std::string source = kMissions + "/flow_bad.yaml";
+  try {
+    LoadMissionFromString("world: ../wall.yaml\n" + yaml, source, kMissions);
+    ADD_FAILURE() << "accepted: " << yaml;
+  } catch (const MissionLoadError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(source + ":"), std::string::npos) << what;
+    EXPECT_NE(what.find(field), std::string::npos) << what;
+    EXPECT_NE(what.find(says), std::string::npos) << what;
+  }
+}
+
+TEST(FlowConfig, BadValuesAreRefusedNamingTheField) {
+  ExpectRefused("perception: {flow: camera}\n", "perception.flow", "camera");
+  ExpectRefused("avoidance: {mode: optical_flow}\nperception:\n  flow: optical_flow\n"
+                "  optical_flow: {rate_hz: -5}\n",
+                "perception.optical_flow.rate_hz", "-5");
+  ExpectRefused("avoidance: {mode: optical_flow}\nperception:\n  flow: optical_flow\n"
+                "  optical_flow: {min_range: 12}\n",
+                "perception.optical_flow.min_range", "12");
+  ExpectRefused("avoidance: {mode: optical_flow}\nperception:\n  flow: optical_flow\n"
+                "  optical_flow: {flow_sigma: -0.1}\n",
+                "perception.optical_flow.flow_sigma", "-0.1");
+  ExpectRefused("avoidance: {mode: optical_flow}\nperception:\n  flow: optical_flow\n"
+                "  optical_flow: {lens: wide}\n",
+                "perception.optical_flow.lens", "lens");
+  ExpectRefused("perception:\n  optical_flow: {rate_hz: 50}\n", "perception.optical_flow",
+                "only for perception.flow: optical_flow");
+  ExpectRefused("perception: {flow: optical_flow}\n", "perception.flow",
+                "avoidance.mode first_order does not read phi_perp");
+  ExpectRefused("avoidance: {law: none}\nperception: {flow: optical_flow}\n", "perception.flow",
+                "law none does not read phi_perp");
+}
+
+TEST(FlowConfig, ARateThatIsNotOnControlTicksIsRefusedBeforeTheRun) {
+  MissionConfig mission = WithFlow(Load("wall", PerceptionMode::kOracle), 300.0, 0.0);
+  mission.avoidance.sigma.mode = SigmaMode::kOpticalFlow;
+  try {
+    CheckMissionRunnable(mission);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("mission.perception.optical_flow.rate_hz"),
+              std::string::npos) << e.what();
+  }
+  mission.perception.optical_flow.rate_hz = 125.0;  // 8 ms: 8 dynamics steps, 4 control ticks
+  EXPECT_NO_THROW(CheckMissionRunnable(mission));
+  mission.perception.optical_flow.rate_hz = 400.0;  // 2.5 ms: not a whole number of control ticks
+  EXPECT_THROW(CheckMissionRunnable(mission), std::invalid_argument);
+}
+
+TEST(FlowConfig, HoverguardRunExitsTwoOnABadFlowField) {
+  const std::string dir = testing::FreshDir("flow_bad_config");
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/bad.yaml";
+  std::ofstream(file) << "world: " << std::string(HOVERGUARD_SOURCE_DIR)
+                      << "/worlds/wall.yaml\navoidance: {mode: optical_flow}\nperception:\n"
+                         "  flow: optical_flow\n  optical_flow: {max_range: 0}\n";
+  const testing::CommandResult r = testing::RunCli("run " + file + " --out " + dir + "/out");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(file), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("perception.optical_flow.max_range"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0"), std::string::npos) << r.output;
+  std::filesystem::remove_all(dir);
+}
 
 }  // namespace
 }  // namespace hoverguard

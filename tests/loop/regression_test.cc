@@ -2,7 +2,8 @@
 // lidar and oracle, and Section V's simulations, compared field by field with the fixture in
 // tests/loop/regression/ recorded from the tree before the loop was split into seams (commit
 // 2bb5f6c; the forest, corridor and room lidar missions re-recorded when the plane extraction
-// changed on purpose, issue 8 item 7). Summaries are compared exactly except timing (and the world's directory); the
+// changed on purpose, issue 8 item 7; forest_flow, the optical-flow variant of the forest, added
+// with it, issue 9). Summaries are compared exactly except timing (and the world's directory); the
 // telemetry rows and the paper's traces through a digest of every field's bits, so a change in
 // the last bit of one sample fails. HOVERGUARD_WRITE_REGRESSION=1 writes the fixture instead.
 #include <cstdint>
@@ -146,7 +147,7 @@ TEST_P(BundledMissionRegression, SummaryAndTelemetryAreUnchanged) {
 
 INSTANTIATE_TEST_SUITE_P(
     Missions, BundledMissionRegression,
-    ::testing::Combine(::testing::Values("corridor", "forest", "room", "terrain", "wall"),
+    ::testing::Combine(::testing::Values("corridor", "forest", "forest_flow", "room", "terrain", "wall"),
                        ::testing::Values(PerceptionMode::kLidar, PerceptionMode::kOracle)),
     [](const auto& info) {
       return std::get<0>(info.param) + "_" + PerceptionModeName(std::get<1>(info.param));

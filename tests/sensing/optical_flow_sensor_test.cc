@@ -172,3 +172,89 @@ TEST(OpticalFlowSensor, ValidateNamesTheField) {
 
 }  // namespace
 }  // namespace hoverguard
+
+namespace hoverguard {
+namespace {
+
+// Per plane (MeasureNormalFlow): flying at Section V's wall at a known velocity, the camera
+// looking along -n0 sees the wall at depth d, so phi_perp = -d_dot/d exactly (to Embree's float
+// depth, ~1e-7 relative), whatever the attitude and the velocity's part along the wall.
+TEST(MeasureNormalFlow, OnAnAnalyticApproachToAWallIsMinusDDotOverD) {
+  const EmbreeScene scene(Wall());
+  OpticalFlowConfig config;
+  const OpticalFlowSensor sensor(config);
+  std::mt19937_64 rng(11);
+  const Plane wall{3, kN0, 0.0};  // d = <p, n0> - c = -x
+  const Eigen::Vector3d xdot(2.5, -0.7, 0.3);  // d_dot = <xdot, n0> = -2.5 m/s
+  const Eigen::Quaterniond q = YawPitchRoll(30 * kDeg, 10 * kDeg, -5 * kDeg);
+  const double x0 = -9.5, dt = 0.01;
+  for (int k = 0; k <= 350; ++k) {  // from 9.5 m to 0.75 m
+    const Eigen::Vector3d p(x0 + xdot.x() * k * dt, 2.0 + xdot.y() * k * dt, -1.5 + xdot.z() * k * dt);
+    const double d = wall.Distance(p), d_dot = wall.DistanceRate(xdot);
+    const NormalFlowReading r = MeasureNormalFlow(sensor, scene, p, q, xdot, wall, rng);
+    ASSERT_TRUE(r.valid) << "at d = " << d;
+    EXPECT_EQ(r.plane_id, 3);
+    EXPECT_NEAR(r.phi_perp, -d_dot / d, 1e-6 * std::abs(d_dot / d)) << "at d = " << d;
+  }
+  // Moving away: negative flow; moving along the wall: none.
+  EXPECT_NEAR(MeasureNormalFlow(sensor, scene, {-4, 0, 0}, q, {-2, 0, 0}, wall, rng).phi_perp, -0.5, 1e-6);
+  EXPECT_NEAR(MeasureNormalFlow(sensor, scene, {-4, 0, 0}, q, {0, 3, 1}, wall, rng).phi_perp, 0.0, 1e-12);
+}
+
+TEST(MeasureNormalFlow, NothingInViewGivesNoReading) {
+  const EmbreeScene scene(Wall());
+  OpticalFlowConfig config;
+  config.max_range = 5.0;
+  const OpticalFlowSensor sensor(config);
+  std::mt19937_64 rng(12);
+  const Plane wall{1, kN0, 0.0};
+  const Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
+  EXPECT_FALSE(MeasureNormalFlow(sensor, scene, {-6, 0, 0}, level, {1, 0, 0}, wall, rng).valid);
+  EXPECT_TRUE(MeasureNormalFlow(sensor, scene, {-4.9, 0, 0}, level, {1, 0, 0}, wall, rng).valid);
+  // A plane whose -n points away from every surface (a stale plane behind the vehicle).
+  const Plane behind{2, -kN0, -10.0};
+  const NormalFlowReading none = MeasureNormalFlow(sensor, scene, {-3, 0, 0}, level, {1, 0, 0}, behind, rng);
+  EXPECT_FALSE(none.valid);
+  EXPECT_EQ(none.phi_perp, 0.0);
+  EXPECT_THROW(MeasureNormalFlow(sensor, scene, {-3, 0, 0}, level, {1, 0, 0},
+                                 Plane{4, Eigen::Vector3d(2, 0, 0), 0.0}, rng),
+               std::invalid_argument);
+}
+
+TEST(MeasureNormalFlow, NoiseIsFlowSigmaAlongTheNormalAndSeeded) {
+  const EmbreeScene scene(Wall());
+  OpticalFlowConfig config;
+  config.flow_sigma = 0.05;
+  const OpticalFlowSensor sensor(config);
+  const Plane wall{1, kN0, 0.0};
+  const double truth = 2.0 / 4.0;
+  std::mt19937_64 rng(13);
+  const int n = 4000;
+  double sum = 0.0, sum2 = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double e = MeasureNormalFlow(sensor, scene, {-4, 0, -1}, Eigen::Quaterniond::Identity(),
+                                       {2, 0, 0}, wall, rng).phi_perp - truth;
+    sum += e;
+    sum2 += e * e;
+  }
+  const double mean = sum / n, sigma = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_LT(std::abs(sigma - config.flow_sigma), 3.0 * config.flow_sigma / std::sqrt(2.0 * n));
+  EXPECT_LT(std::abs(mean), 3.0 * config.flow_sigma / std::sqrt(n));
+  std::mt19937_64 a(14), b(14);
+  EXPECT_EQ(MeasureNormalFlow(sensor, scene, {-4, 0, -1}, Eigen::Quaterniond::Identity(), {2, 0, 0}, wall, a).phi_perp,
+            MeasureNormalFlow(sensor, scene, {-4, 0, -1}, Eigen::Quaterniond::Identity(), {2, 0, 0}, wall, b).phi_perp);
+}
+
+TEST(OpticalFlowConfig, RefusesANonPositiveRate) {
+  OpticalFlowConfig config;
+  config.rate_hz = 0.0;
+  try {
+    config.Validate();
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("optical_flow.rate_hz = 0"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace hoverguard
