@@ -114,11 +114,12 @@ NormalFlowReading MeasureNormalFlow(const OpticalFlowSensor& sensor, const Embre
                                     const Eigen::Vector3d& p_IB, const Eigen::Quaterniond& q_IB,
                                     const Eigen::Vector3d& xdot_I, const Plane& plane,
                                     std::mt19937_64& rng) {
-  const Eigen::Vector3d& n = plane.n_I;
-  if (!n.allFinite() || std::abs(n.norm() - 1.0) > 1e-6) {
-    throw std::invalid_argument("plane " + std::to_string(plane.id) +
-                                ".n_I: must be a unit vector (norm = " + FormatValue(n.norm()) + ")");
+  // As unit as the avoidance requires of a plane (control/multi_plane_avoidance.h), then exact.
+  if (!plane.n_I.allFinite() || std::abs(plane.n_I.norm() - 1.0) > 1e-4) {
+    throw std::invalid_argument("plane " + std::to_string(plane.id) + ".n_I: must be a unit vector "
+                                "(norm = " + FormatValue(plane.n_I.norm()) + ")");
   }
+  const Eigen::Vector3d n = plane.n_I.normalized();
   NormalFlowReading out;
   out.plane_id = plane.id;
   const FlowReading r = sensor.MeasureAlong(scene, p_IB, q_IB, -n, xdot_I, rng);

@@ -122,7 +122,7 @@ NormalFlow EstimateNormalFlow(const OpticalFlowMeasurement& measurement,
 
 // Per plane, Lemma 2's phi_perp from a camera looking along its -n_I (MeasureAlong): valid when
 // it hits within [min_range, max_range], phi_perp = -<phi, n_I>. Throws std::invalid_argument for
-// a normal that is not a finite unit vector.
+// a normal that is not finite or not unit within 1e-4 (as the avoidance's planes are).
 NormalFlowReading MeasureNormalFlow(const OpticalFlowSensor& sensor, const EmbreeScene& scene,
                                     const Eigen::Vector3d& p_IB, const Eigen::Quaterniond& q_IB,
                                     const Eigen::Vector3d& xdot_I, const Plane& plane,

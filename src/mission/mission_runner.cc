@@ -145,7 +145,7 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
   } else {
     perception = std::make_unique<OracleSensing>(
         world, d_star + mission.perception.planes.range_margin, mission.perception.oracle,
-        scene.get(), mission.perception.lidar);
+        returns ? scene.get() : nullptr, mission.perception.lidar);
   }
   std::unique_ptr<Perception> with_flow;  // the optical-flow sensor beside it (flow_sensing.h)
   if (flow) {
