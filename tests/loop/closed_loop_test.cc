@@ -205,13 +205,17 @@ nlohmann::json Comparable(const MissionResult& r) {
   return j;
 }
 
-// A lidar run (the bundled forest, 12 s): cloned mid-flight at an odd step, the original flown to
-// its end first, then the clone: the clone's run gives the uninterrupted run's summary and
-// telemetry bit for bit, and so does the original (the copy shares nothing that changes: map,
-// tracker, generator, scan). Prints what the clone cost.
-TEST(ClosedLoop, ALidarMissionSnapshotContinuesBitForBit) {
+// A lidar run (the bundled forest, 12 s; and forest_flow, with the optical-flow sensor's generator
+// and the law's held phi_perp): cloned mid-flight at an odd step, the original flown to its end
+// first, then the clone: the clone's run gives the uninterrupted run's summary and telemetry bit
+// for bit, and so does the original (the copy shares nothing that changes: map, tracker,
+// generators, scan). Prints what the clone cost.
+class LidarSnapshot : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(LidarSnapshot, ContinuesBitForBit) {
   MissionConfig mission =
-      LoadMission(std::string(HOVERGUARD_SOURCE_DIR) + "/worlds/missions/forest.yaml");
+      LoadMission(std::string(HOVERGUARD_SOURCE_DIR) + "/worlds/missions/" + GetParam() + ".yaml");
+  ASSERT_EQ(mission.perception.mode, PerceptionMode::kLidar);
   mission.duration = 12.0;
   const WorldModel world = LoadWorld(mission.world_file);
   const MissionResult whole = RunMission(mission, world);
@@ -243,9 +247,12 @@ TEST(ClosedLoop, ALidarMissionSnapshotContinuesBitForBit) {
   EXPECT_EQ(original_statistics.steps, whole.steps);
   EXPECT_EQ(original_statistics.perception_updates, whole.perception_updates);
   EXPECT_TRUE(Same(original_statistics.extremes.sigma_max, whole.extremes.sigma_max));
-  std::printf("lidar LoopState::Clone() at t = %.3f s: %.3f ms\n", options.pause_at * 1e-3, clone_ms);
+  std::printf("%s: lidar LoopState::Clone() at t = %.3f s: %.3f ms\n", GetParam().c_str(),
+              options.pause_at * 1e-3, clone_ms);
   RecordProperty("clone_ms", std::to_string(clone_ms));
 }
+
+INSTANTIATE_TEST_SUITE_P(Bundled, LidarSnapshot, ::testing::Values("forest", "forest_flow"));
 
 TEST(ClosedLoop, SectionVSnapshotContinuesBitForBit) {
   const WallScenario scenario = MakePaperSimulation("sim1").runs.front();
