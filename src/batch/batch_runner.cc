@@ -126,7 +126,7 @@ nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; 
 
 // What run (index, law) flew with: every value the batch may vary, drawn or not (issue 12).
 nlohmann::json DrawnValues(const MissionConfig& m) {
-  return {{"seed", m.seed},
+  nlohmann::json drawn = {{"seed", m.seed},
           {"world_seed", m.world_seed ? nlohmann::json(*m.world_seed) : nlohmann::json(nullptr)},
           {"start_position_m", Vector(m.start.p_I)},
           {"start_yaw_deg", m.start.yaw_deg},
@@ -137,6 +137,13 @@ nlohmann::json DrawnValues(const MissionConfig& m) {
           {"lidar_dropout_probability", m.perception.lidar.noise.dropout_probability},
           {"perception_mode", PerceptionModeName(m.perception.mode)},
           {"law", m.avoidance.law}};
+  // The run's injected faults (issue 14), as flown, only when the mission has any.
+  if (!m.faults.empty()) {
+    nlohmann::json faults = nlohmann::json::array();
+    for (const FaultConfig& f : m.faults) faults.push_back(nlohmann::json::parse(FaultConfigJson(f)));
+    drawn["faults"] = faults;
+  }
+  return drawn;
 }
 
 nlohmann::json Finite(double value) {

@@ -103,6 +103,8 @@ LoopState ClosedLoop::Initial(const RigidBodyState& start, std::uint64_t pilot_s
   s.law = law_.Initial(vehicle);
   s.pilot_rng.seed(pilot_seed);
   s.perception = perception_.Initial();
+  s.statistics.gust_steps.assign(config_.vehicle_faults.gusts.size(), 0);
+  s.statistics.thrust_loss_capped_ticks.assign(config_.vehicle_faults.thrust_losses.size(), 0);
   const Clock::time_point a = Clock::now();
   s.judge = judge_.Initial(start);
   if (config_.time_stages) s.timing.validation_ms += Ms(a, Clock::now());
@@ -115,7 +117,8 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
   const double dt_control = dt * control_every;
   const long steps = config_.steps;
   const bool timed = config_.time_stages;
-  const Eigen::Vector3d& wind = stack_.wind_I;
+  const VehicleFaults& faults = config_.vehicle_faults;
+  const bool vehicle_faults = !faults.empty();
   const auto now = [timed] { return timed ? Clock::now() : Clock::time_point(); };
   LoopStatistics& stats = s.statistics;
   LoopTiming& timing = s.timing;
@@ -125,6 +128,8 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
     const long k = s.k;
     const double t = k * dt;
     const Eigen::Vector3d xdot = body.VelocityInertial();
+    // The step's wind: the mission's, plus the injected gusts active at its start.
+    const Eigen::Vector3d wind = vehicle_faults ? faults.Wind(stack_.wind_I, t) : stack_.wind_I;
     stats.max_speed_sq = std::max(stats.max_speed_sq, xdot.squaredNorm());
     if (judge_.Before(*s.judge, t, body)) {
       s.done = true;
@@ -134,16 +139,18 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
     // Perception: take a measurement now; it is delivered once its latency has passed.
     if (k % config_.perception_every == 0) {
       PerceptionUpdate update = perception_.Update(*s.perception, t, body.p_I, body.q_IB);
-      timing.lidar_ms += update.lidar_ms;
-      timing.map_ms += update.map_ms;
-      timing.planes_ms += update.planes_ms;
-      if (!observers.empty()) {
-        const PerceptionEvent event{t, body, update, perception_.LastScan(*s.perception)};
-        for (RunObserver* o : observers) o->OnPerception(event);
+      if (!update.lost) {  // an injected blackout loses the update (src/loop/perception.h)
+        timing.lidar_ms += update.lidar_ms;
+        timing.map_ms += update.map_ms;
+        timing.planes_ms += update.planes_ms;
+        if (!observers.empty()) {
+          const PerceptionEvent event{t, body, update, perception_.LastScan(*s.perception)};
+          for (RunObserver* o : observers) o->OnPerception(event);
+        }
+        stats.map_rejected += static_cast<long>(update.map_rejected);
+        ++stats.perception_updates;
+        s.pending.push_back(std::move(update));
       }
-      stats.map_rejected += static_cast<long>(update.map_rejected);
-      ++stats.perception_updates;
-      s.pending.push_back(std::move(update));
     }
 
     if (k % control_every == 0) {
@@ -155,17 +162,26 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
       vehicle.xdot_I = xdot;
       vehicle.xddot_I = xddot;
       vehicle.q_IB = body.q_IB;
-      while (!s.pending.empty() && s.pending.front().time + config_.latency <= t + 1e-12) {
+      while (!s.pending.empty() && s.pending.front().time + config_.latency + s.pending.front().delay <= t + 1e-12) {
         law_.Deliver(*s.law, s.pending.front(), vehicle);
         s.pending.pop_front();
       }
       const Eigen::Vector3d stick = pilot_.Stick(s.pilot, t, body);
       const LawOutput out = law_.Evaluate(*s.law, stick, vehicle);
       TrackExtremes(out, t, &stats.extremes);
-      const VelocityControllerInput in = ControllerInput(stack_, body, xddot, s.observer, out.reference);
+      const VelocityControllerInput in =
+          ControllerInput(stack_, body, xddot, s.observer, out.reference, wind);
       const VelocityControllerOutput command = controller_.Compute(s.controller, in);
-      const SaturatedCommand applied =
-          ApplyActuatorLimits(stack_.vehicle.limits, command.thrust, command.omega_d_B);
+      const SaturatedCommand applied = ApplyActuatorLimits(
+          vehicle_faults ? faults.Limits(stack_.vehicle.limits, t) : stack_.vehicle.limits,
+          command.thrust, command.omega_d_B);
+      for (std::size_t i = 0; i < faults.thrust_losses.size(); ++i) {
+        const ThrustLoss& loss = faults.thrust_losses[i];
+        if (FaultIntervalContains(loss.start_s, loss.duration_s, t) &&
+            command.thrust > applied.thrust && applied.thrust < stack_.vehicle.limits.thrust_max) {
+          ++stats.thrust_loss_capped_ticks[i];  // the lowered limit cut this tick's thrust
+        }
+      }
 
       ++stats.control_ticks;
       stats.intent_sq += (xdot - stick).squaredNorm();
@@ -212,6 +228,13 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
     motion.p0_I = body.p_I;
     motion.v0_I = xdot;
     motion.thrust = s.input.thrust;
+    if (vehicle_faults) {
+      motion.gust_I = faults.Wind(Eigen::Vector3d::Zero(), t);
+      for (std::size_t i = 0; i < faults.gusts.size(); ++i) {
+        const WindGust& g = faults.gusts[i];
+        stats.gust_steps[i] += FaultIntervalContains(g.start_s, g.duration_s, t);
+      }
+    }
     s.input.torque_B = inner_loop_.Compute(body.w_B, s.omega_d_B);  // at the dynamics rate
     body = dynamics_.Step(body, s.input, wind, dt);
     ++stats.steps;

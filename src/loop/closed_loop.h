@@ -39,6 +39,7 @@
 #include "src/loop/stick_source.h"
 #include "src/vehicle/flight_stack_config.h"
 #include "src/vehicle/rigid_body_dynamics.h"
+#include "src/vehicle/vehicle_faults.h"
 
 namespace hoverguard {
 
@@ -48,6 +49,11 @@ struct LoopConfig {
   long log_every = 1;         // > 0: a multiple of stack.control_decimation
   double latency = 0.0;       // [s] >= 0: of a perception update
   bool time_stages = true;    // measure LoopTiming (wall clock, a few calls per step)
+  // Injected gusts and thrust losses (src/vehicle/vehicle_faults.h; none by default): the wind
+  // of each dynamics step is Wind(stack.wind_I, t) at its start (also the true F_e the
+  // controller may be given, and StepMotion::gust_I), the actuator limits of each control tick
+  // Limits(stack.vehicle.limits, t).
+  VehicleFaults vehicle_faults;
 };
 
 // The largest sigma_i (LawOutput::sigma_max) and |x_dot_r| over the control ticks, when and
@@ -78,6 +84,9 @@ struct LoopStatistics {
   double max_speed_sq = 0.0;      // [m^2/s^2] largest |x_dot|^2 over step starts (and a failed
                                   // step's end, if finite)
   AvoidanceExtremes extremes;
+  // Per LoopConfig::vehicle_faults entry (sized by Initial): the dynamics steps each gust acted
+  // on, and the control ticks at which each active thrust loss cut the commanded thrust.
+  std::vector<long> gust_steps, thrust_loss_capped_ticks;
   double max_tilt_deg() const;    // acos(min_b3_z) in degrees
   double max_speed() const;       // [m/s] sqrt(max_speed_sq)
 };

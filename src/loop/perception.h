@@ -9,6 +9,7 @@
 // changes is in its PerceptionState, which the loop owns (LoopState) and copies for a snapshot.
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,7 +31,18 @@ struct PerceptionUpdate : PerceivedObstacles {
   std::size_t return_count = 0;             // lidar returns inserted into the map (lidar mode)
   std::size_t map_rejected = 0;             // returns the local map could not insert (lidar
                                             // mode; non-finite or out of its key range)
+  // Injected faults (src/faults/fault_perception.h): a lost update (a blackout) is neither
+  // shown to the observers, counted nor delivered; `delay` [s] >= 0 is added to the loop's
+  // latency (updates are still delivered in the order they were taken).
+  bool lost = false;
+  double delay = 0.0;
 };
+
+class Lidar;  // sensing/lidar.h
+// A change made to each raw scan before the perception uses it (injected dropouts and spurious
+// returns, src/faults/fault_perception.h), given the lidar that took it (its rays, its limits).
+// It keeps LidarScan::return_count right.
+using ScanEdit = std::function<void(LidarScan& scan, const Lidar& lidar)>;
 
 class PerceptionState {
  public:
@@ -50,6 +62,17 @@ class Perception {
   // A measurement at time t with the body at (p_I, q_IB).
   virtual PerceptionUpdate Update(PerceptionState& state, double t, const Eigen::Vector3d& p_I,
                                   const Eigen::Quaterniond& q_IB) const = 0;
+  // Whether Update() takes a scan that a ScanEdit can change (the lidar chain; the oracle when
+  // it casts returns).
+  virtual bool TakesScans() const { return false; }
+  // Update() with `edit` applied to the raw scan first (an empty edit: exactly Update()).
+  // Perceptions that take no scan ignore it.
+  virtual PerceptionUpdate UpdateWithScanEdit(PerceptionState& state, double t,
+                                              const Eigen::Vector3d& p_I,
+                                              const Eigen::Quaterniond& q_IB,
+                                              const ScanEdit& /*edit*/) const {
+    return Update(state, t, p_I, q_IB);
+  }
   // The scan the last Update() came from, or nullptr when there is none (observers only).
   virtual const LidarScan* LastScan(const PerceptionState&) const { return nullptr; }
 };

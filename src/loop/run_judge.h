@@ -25,6 +25,9 @@ struct StepMotion {
   Eigen::Vector3d p1_I = Eigen::Vector3d::Zero();  // centre at the end [m]
   Eigen::Quaterniond q1_IB = Eigen::Quaterniond::Identity();  // attitude at the end
   double thrust = 0.0;  // [N] the thrust applied over the step (ActuatorInput::thrust)
+  // [m/s] wind beyond the stack's constant wind_I over the step: injected gusts
+  // (src/vehicle/vehicle_faults.h), zero otherwise.
+  Eigen::Vector3d gust_I = Eigen::Vector3d::Zero();
 };
 
 enum class StepVerdict {

@@ -20,7 +20,7 @@ add_library(hoverguard_mission
 )
 target_include_directories(hoverguard_mission PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_mission
-  PUBLIC hoverguard_loop hoverguard_control hoverguard_vehicle hoverguard_sensing hoverguard_validation hoverguard_world
+  PUBLIC hoverguard_faults hoverguard_loop hoverguard_control hoverguard_vehicle hoverguard_sensing hoverguard_validation hoverguard_world
   PRIVATE hoverguard_output nlohmann_json::nlohmann_json)
 
 # Mission files: the YAML mission loader and the stick-profile CSV reader (schema in

@@ -58,7 +58,7 @@ double CollisionMonitor::Measure(CollisionMonitorState* state, double t, const E
 }
 
 double CollisionMonitor::AccelerationBound(const StepMotion& step) const {
-  return StepAccelerationBound(model_, step.thrust, (step.v0_I - wind_I_).norm(), step.dt);
+  return StepAccelerationBound(model_, step.thrust, (step.v0_I - wind_I_ - step.gust_I).norm(), step.dt);
 }
 
 bool CollisionMonitor::Finish(CollisionMonitorState* state, double dt, bool contact) const {

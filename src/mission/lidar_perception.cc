@@ -35,11 +35,12 @@ LidarPerception::LidarPerception(const EmbreeScene& scene, const PerceptionConfi
       rng_(noise_seed) {}
 
 PerceptionUpdate LidarPerception::Update(double t, const Eigen::Vector3d& p_IB,
-                                         const Eigen::Quaterniond& q_IB) {
+                                         const Eigen::Quaterniond& q_IB, const ScanEdit& edit) {
   PerceptionUpdate update;
   update.time = t;
   const Clock::time_point t0 = Clock::now();
   lidar_.Scan(scene_, p_IB, q_IB, t, rng_, &scan_);
+  if (edit) edit(scan_, lidar_);
   const Clock::time_point t1 = Clock::now();
   // The rays that returned nothing within the lidar's range are free space up to it.
   map_stats_ = map_.InsertScan(scan_, lidar_.directions_S(), lidar_.config().max_range);

@@ -37,7 +37,10 @@ class LidarPerception {
                   std::uint64_t noise_seed);
 
   // PerceptionUpdate::map_rejected counts the returns the map could not insert (none normally).
-  PerceptionUpdate Update(double t, const Eigen::Vector3d& p_IB, const Eigen::Quaterniond& q_IB);
+  // `edit`, when given, changes the raw scan before the map takes it (injected faults,
+  // src/loop/perception.h ScanEdit).
+  PerceptionUpdate Update(double t, const Eigen::Vector3d& p_IB, const Eigen::Quaterniond& q_IB,
+                          const ScanEdit& edit = {});
 
   const LocalMap& map() const { return map_; }
   const LidarScan& last_scan() const { return scan_; }

@@ -32,8 +32,15 @@ std::unique_ptr<PerceptionState> LidarSensing::Initial() const {
 
 PerceptionUpdate LidarSensing::Update(PerceptionState& state, double t, const Eigen::Vector3d& p_I,
                                       const Eigen::Quaterniond& q_IB) const {
+  return UpdateWithScanEdit(state, t, p_I, q_IB, {});
+}
+
+PerceptionUpdate LidarSensing::UpdateWithScanEdit(PerceptionState& state, double t,
+                                                  const Eigen::Vector3d& p_I,
+                                                  const Eigen::Quaterniond& q_IB,
+                                                  const ScanEdit& edit) const {
   LidarSensingState& s = static_cast<LidarSensingState&>(state);
-  PerceptionUpdate update = s.chain.Update(t, p_I, q_IB);
+  PerceptionUpdate update = s.chain.Update(t, p_I, q_IB, edit);
   if (with_returns_) {
     if (!s.lidar) s.lidar.emplace(config_.lidar);
     update.returns = ScanReturns(s.chain.last_scan(), *s.lidar);

@@ -25,6 +25,10 @@ class LidarSensing : public Perception {
   std::unique_ptr<PerceptionState> Initial() const override;
   PerceptionUpdate Update(PerceptionState& state, double t, const Eigen::Vector3d& p_I,
                           const Eigen::Quaterniond& q_IB) const override;
+  bool TakesScans() const override { return true; }
+  PerceptionUpdate UpdateWithScanEdit(PerceptionState& state, double t, const Eigen::Vector3d& p_I,
+                                      const Eigen::Quaterniond& q_IB,
+                                      const ScanEdit& edit) const override;
   const LidarScan* LastScan(const PerceptionState& state) const override;
 
  private:

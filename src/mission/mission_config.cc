@@ -138,6 +138,11 @@ void MissionConfig::Validate(const std::string& path) const {
   validation.Validate(p + "validation");
   batch.Validate(p + "batch");
   failure.Validate(p + "failure");
+  // ---- faults (issue 14) ----
+  ValidateFaults(faults, p + "faults", stack.vehicle.limits, perception.lidar.min_range);
+  ValidateFaultVariations(batch.faults, faults, p + "batch.faults", stack.vehicle.limits,
+                          perception.lidar.min_range);
+  // ---- end faults ----
 }
 
 double ThrustMax(const VehicleParams& vehicle) {
@@ -209,7 +214,9 @@ double MaxSpeedBound(const MissionConfig& mission) {
       }
       break;
   }
-  return 3.0 * (stick + mission.stack.wind_I.norm()) + 10.0;
+  // Injected gusts (faults) add to the wind the vehicle may drift with: 0 without any.
+  const double gusts = VehicleFaultsOf(mission.faults).MaxGustSpeed();
+  return 3.0 * (stick + mission.stack.wind_I.norm() + gusts) + 10.0;
 }
 
 }  // namespace hoverguard

@@ -22,6 +22,7 @@
 #include "sensing/local_map.h"
 #include "sensing/plane_extraction.h"
 #include "sensing/plane_tracker.h"
+#include "src/faults/fault_config.h"
 #include "src/mission/oracle_perception.h"
 #include "src/validation/vehicle_shape.h"
 #include "src/vehicle/flight_stack_config.h"
@@ -150,6 +151,12 @@ struct MissionVariation {
   // is flown once with each of these laws (registered names, control/avoidance_law.h), on the
   // same world, start, stick and noise (the draws above do not depend on the law).
   std::vector<std::string> laws;
+  // ---- faults (issue 14; src/faults/fault_config.h) ----
+  // `batch.faults:` a fault's field drawn per run, after every field above, from its own
+  // generator (mission_variation.h); checked against the mission's faults by
+  // MissionConfig::Validate.
+  std::vector<FaultVariation> faults;
+  // ---- end faults ----
   bool Any() const;
   // Throws std::invalid_argument naming "batch.<field>" for min > max or out-of-range values.
   void Validate(const std::string& path = "batch") const;
@@ -185,6 +192,10 @@ struct MissionConfig {
   std::uint64_t seed = 1;  // sensor noise and the random pilot derive their streams from it
   // When set, replaces the world file's seed (its generators' worlds change); batches set it.
   std::optional<std::uint64_t> world_seed;
+  // ---- faults (issue 14) ----
+  // Injected sensor and vehicle faults (src/faults/fault_config.h; none by default).
+  std::vector<FaultConfig> faults;
+  // ---- end faults ----
 
   // Actuator limits on, controller at 500 Hz (decimation 2 of the 1 kHz dynamics), 50 Hz log.
   static FlightStackConfig MissionFlightStack();
@@ -225,7 +236,7 @@ double PlaneReportRange(const MissionConfig& mission);
 // range, PlaneReportRange()) in lidar mode, PlaneReportRange() in oracle mode.
 double SensingRange(const MissionConfig& mission);
 // The speed bound the run uses: failure.max_speed_mps, or when it is 0,
-//   3 (v_stick + |wind|) + 10 m/s,
+//   3 (v_stick + |wind| + the injected gusts' sum of |wind_mps|) + 10 m/s,
 // v_stick the pilot's largest stick speed (careless: speed; random: max_speed; profile: the
 // largest |v_k|; section_v: its largest phase, 20 m/s). A vehicle
 // whose commanded speeds are bounded by v_stick cannot go 3x faster plus 10 m/s unless the

@@ -14,6 +14,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "sensing/beam_pattern.h"
+#include "src/faults/fault_reader.h"
 #include "src/mission/stick_profile_csv.h"
 #include "src/world/frames.h"
 #include "src/world/yaml_reader.h"
@@ -569,6 +570,7 @@ void ReadBatch(MapReader& top, MissionVariation& v) {
         r.ctx().Checked(item, [&] { names.Validate("batch"); return 0; });
       }
     }
+    ReadFaultVariations(r, &v.faults);  // batch.faults (issue 14, src/faults/fault_reader.h)
   });
 }
 
@@ -599,6 +601,7 @@ MissionConfig ReadMission(const Context& ctx, const YAML::Node& root, const std:
   ReadPerception(top, m.perception);
   ReadPilot(top, m, goal_node, base_dir);
   ReadBatch(top, m.batch);
+  ReadFaults(top, &m.faults);  // faults (issue 14, src/faults/fault_reader.h)
   Section(top, "validation", [&](MapReader& r) {
     ValidationConfig& v = m.validation;
     v.swept = Bool(r, "swept", v.swept);

@@ -111,6 +111,9 @@ nlohmann::json SummaryObject(const MissionResult& r) {
   s["validation"] = {{"steps", r.steps},
                      {"checked_steps", r.checked_steps},
                      {"clearance_queries", r.clearance_queries}};
+  // Injected faults (issue 14), only when the mission has any: a mission without faults writes
+  // the summary it always did.
+  if (!r.faults.empty()) s["faults"] = nlohmann::json::parse(FaultRecordsJson(r.faults));
   return s;
 }
 
@@ -175,6 +178,7 @@ std::string MissionSummaryText(const MissionResult& r) {
                   "its key range)\n", r.map_rejected_points);
     out << line;
   }
+  out << FaultRecordsText(r.faults);
   std::snprintf(line, sizeof line, "%.0fx real time (%.0f ms wall)\n", r.timing.real_time_factor,
                 r.timing.total_ms);
   out << line;

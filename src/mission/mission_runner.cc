@@ -44,6 +44,7 @@ LoopConfig MissionLoop(const MissionConfig& mission) {
   const double dt_control = stack.dt * stack.control_decimation;
   c.log_every = std::max(1L, std::lround(stack.log_interval / dt_control)) * stack.control_decimation;
   c.latency = mission.perception.latency;
+  c.vehicle_faults = VehicleFaultsOf(mission.faults);
   return c;
 }
 
@@ -92,6 +93,25 @@ void Summarise(const LoopState& state, const WorldModel& world, const PlaneScori
   r->contact_time_s = m.contact_time;
 }
 
+// What each injected fault did, from the loop's state (its perception's and statistics).
+void RecordFaults(const FaultyPerception& faulty, const LoopState& state, double flown_s,
+                  std::vector<FaultRecord>* records) {
+  const std::vector<FaultActivity>& activity = FaultyPerception::Activity(*state.perception);
+  std::size_t gust = 0, loss = 0;  // their indices in LoopConfig::vehicle_faults
+  for (std::size_t i = 0; i < faulty.faults().size(); ++i) {
+    FaultRecord r;
+    r.config = faulty.faults()[i];
+    r.applies = !EditsScans(r.config.kind) || faulty.TakesScans();
+    r.windows = faulty.Windows(i, flown_s);
+    r.activity = activity[i];
+    if (r.config.kind == FaultKind::kGust) r.steps_active = state.statistics.gust_steps.at(gust++);
+    if (r.config.kind == FaultKind::kThrustLoss) {
+      r.ticks_capped = state.statistics.thrust_loss_capped_ticks.at(loss++);
+    }
+    records->push_back(r);
+  }
+}
+
 }  // namespace
 
 void CheckMissionRunnable(const MissionConfig& mission) {
@@ -136,8 +156,14 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
         world, d_star + mission.perception.planes.range_margin, mission.perception.oracle,
         scene.get(), mission.perception.lidar);
   }
+  // Injected faults (issue 14): the perception seen through them.
+  std::unique_ptr<FaultyPerception> faulty;
+  if (!mission.faults.empty()) {
+    faulty = std::make_unique<FaultyPerception>(*perception, mission.faults, mission.duration,
+                                                DeriveSeed(mission.seed, 5));
+  }
   const PilotStick pilot(mission.pilot);
-  const ClosedLoop loop(mission.stack, config, pilot, *perception, *law, judge);
+  const ClosedLoop loop(mission.stack, config, pilot, faulty ? *faulty : *perception, *law, judge);
 
   MissionResult result;
   result.mission = mission.name;
@@ -176,6 +202,7 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
   timing.cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   timing.real_time_factor = timing.total_ms > 0 ? 1000.0 * result.duration / timing.total_ms : 0;
   Summarise(state, world, scoring.get(), &result);
+  if (faulty) RecordFaults(*faulty, state, result.duration, &result.faults);
   return result;
 }
 

@@ -20,7 +20,9 @@
 // position (docs/ARCHITECTURE.md: planes live in the world frame); a scan only refreshes n_i, c_i.
 //
 // Random streams, each from DeriveSeed(mission.seed, k): k = 1 lidar noise, k = 2 the random
-// pilot. Same mission and seed, same run, bit for bit.
+// pilot, k = 5 the injected faults (mission.faults: the perception wrapped in FaultyPerception,
+// src/faults/fault_perception.h, the gusts and thrust losses in LoopConfig::vehicle_faults).
+// Same mission and seed, same run, bit for bit.
 
 #include <cmath>
 #include <string>
@@ -29,6 +31,7 @@
 #include <Eigen/Core>
 
 #include "control/braking_envelope.h"
+#include "src/faults/fault_report.h"
 #include "src/loop/closed_loop.h"
 #include "src/loop/run_observer.h"
 #include "src/mission/collision_monitor.h"
@@ -89,6 +92,7 @@ struct MissionResult {
   long map_rejected_points = 0;
   long checked_steps = 0, clearance_queries = 0;  // collision monitor's work
   double mean_planes = 0.0;
+  std::vector<FaultRecord> faults;  // per mission.faults entry, what it did (empty: none)
   std::vector<TelemetrySample> telemetry;
 };
 

@@ -49,7 +49,7 @@ Eigen::Vector3d Draw(std::mt19937_64& rng, const UniformBox& b, const Eigen::Vec
 bool MissionVariation::Any() const {
   return world_seed || start_position.enabled || start_yaw_deg.enabled || goal_position.enabled ||
          pilot_speed.enabled || wind.enabled || lidar_range_sigma.enabled ||
-         lidar_dropout_probability.enabled || !perception_modes.empty();
+         lidar_dropout_probability.enabled || !perception_modes.empty() || !faults.empty();
 }
 
 void MissionVariation::Validate(const std::string& path) const {
@@ -105,6 +105,20 @@ MissionConfig MissionForRun(const MissionConfig& base, std::uint64_t batch_seed,
       Draw(rng, variation.lidar_range_sigma, m.perception.lidar.noise.range_sigma);
   m.perception.lidar.noise.dropout_probability = Draw(
       rng, variation.lidar_dropout_probability, m.perception.lidar.noise.dropout_probability);
+  // ---- faults (issue 14) ----
+  // Each batch.faults[j] draws faults[fault].<field> from its own generator, after the rest.
+  std::mt19937_64 fault_rng(DeriveSeed(run_seed, 4));
+  for (std::size_t j = 0; j < variation.faults.size(); ++j) {
+    const FaultVariation& v = variation.faults[j];
+    const double value = v.min + UniformUnit(fault_rng) * (v.max - v.min);
+    if (v.fault < 0 || static_cast<std::size_t>(v.fault) >= m.faults.size()) {
+      throw std::invalid_argument("batch.faults[" + std::to_string(j) + "].fault = " +
+                                  std::to_string(v.fault) + ": no such fault");
+    }
+    SetFaultField(&m.faults[static_cast<std::size_t>(v.fault)], v.field, value,
+                  "batch.faults[" + std::to_string(j) + "].field");
+  }
+  // ---- end faults ----
   if (!variation.perception_modes.empty()) {
     m.perception.mode = variation.perception_modes[static_cast<std::size_t>(index) %
                                                    variation.perception_modes.size()];

@@ -9,6 +9,9 @@
 // DeriveSeed(run_seed, 3), uniformly in each [min, max], in the order of MissionVariation's fields
 // (mission_config.h), every
 // field drawn whether enabled or not, so enabling one field does not change the others' draws.
+// The faults' variations (batch.faults) are drawn last, from their own generator seeded with
+// DeriveSeed(run_seed, 4), one uniform per item in order: faults[fault].<field> = min + u (max -
+// min).
 
 #include <cstdint>
 

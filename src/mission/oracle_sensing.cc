@@ -37,6 +37,13 @@ std::unique_ptr<PerceptionState> OracleSensing::Initial() const {
 
 PerceptionUpdate OracleSensing::Update(PerceptionState& state, double t, const Eigen::Vector3d& p_I,
                                        const Eigen::Quaterniond& q_IB) const {
+  return UpdateWithScanEdit(state, t, p_I, q_IB, {});
+}
+
+PerceptionUpdate OracleSensing::UpdateWithScanEdit(PerceptionState& state, double t,
+                                                   const Eigen::Vector3d& p_I,
+                                                   const Eigen::Quaterniond& q_IB,
+                                                   const ScanEdit& edit) const {
   OracleSensingState& s = static_cast<OracleSensingState&>(state);
   const auto a = std::chrono::steady_clock::now();
   PerceptionUpdate update = s.oracle.Update(t, p_I);
@@ -46,6 +53,7 @@ PerceptionUpdate OracleSensing::Update(PerceptionState& state, double t, const E
     std::mt19937_64 unused(0);  // no noise stage is enabled
     lidar_->Scan(*scene_, p_I, q_IB, t, unused, &s.scan);
     s.has_scan = true;
+    if (edit) edit(s.scan, *lidar_);
     update.returns = ScanReturns(s.scan, *lidar_);
   }
   return update;

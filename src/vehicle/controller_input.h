@@ -18,5 +18,12 @@ VelocityControllerInput ControllerInput(const FlightStackConfig& stack, const Ri
                                         const Eigen::Vector3d& xddot_I,
                                         const ExternalForceObserverState& observer,
                                         const VelocityReference& reference);
+// The same with the true F_e taken at `wind_I` instead of stack.wind_I (injected gusts:
+// src/vehicle/vehicle_faults.h).
+VelocityControllerInput ControllerInput(const FlightStackConfig& stack, const RigidBodyState& body,
+                                        const Eigen::Vector3d& xddot_I,
+                                        const ExternalForceObserverState& observer,
+                                        const VelocityReference& reference,
+                                        const Eigen::Vector3d& wind_I);
 
 }  // namespace hoverguard
