@@ -1,5 +1,5 @@
 #pragma once
-// Injected faults (the mission file's `faults:` list, worlds/README.md and README "Faults"):
+// Injected faults (the mission file's `faults:` list, README.md "Faults"):
 // each a kind, an interval [start_s, start_s + duration_s) (src/vehicle/vehicle_faults.h,
 // FaultIntervalContains) and its magnitude. Perception faults act through FaultyPerception
 // (fault_perception.h), vehicle faults through the loop's VehicleFaults:

@@ -4,9 +4,10 @@
 // the dynamics clock (stack.dt, RK4); at dynamics step k (t = k dt):
 //   1. the judge may end the run (RunJudge::Before: a goal reached);
 //   2. every perception_every steps, a perception update at the current pose (Perception),
-//      shown to the observers and queued;
-//   3. every control_every steps (a control tick): the queued updates whose time + latency has
-//      come (to within 1e-12 s) are delivered to the law; the pilot's stick (StickSource), the
+//      shown to the observers and queued (unless it is lost: an injected blackout);
+//   3. every control_every steps (a control tick): the queued updates whose time + latency (+
+//      the update's own delay, an injected latency spike) has come (to within 1e-12 s) are
+//      delivered to the law, in the order they were taken; the pilot's stick (StickSource), the
 //      law's reference (AvoidanceLaw::Evaluate), controller (8), the actuator limits; the
 //      observers' OnControl; every log_every steps the judge's clearance and the observers'
 //      OnLog; then (unless this is the last step) the force observer, the law, the controller's

@@ -79,7 +79,8 @@ struct CollisionMonitorState {
 class CollisionMonitor {
  public:
   // The acceleration bound is built from the vehicle (mass, gravity, aero) and the constant
-  // wind [m/s]. Throws std::invalid_argument for an invalid config, vehicle or wind.
+  // wind [m/s] (plus each step's StepMotion::gust_I: injected gusts). Throws
+  // std::invalid_argument for an invalid config, vehicle or wind.
   CollisionMonitor(const GroundTruth& truth, const ValidationConfig& config, const VehicleParams& vehicle,
                    const Eigen::Vector3d& wind_I);
 

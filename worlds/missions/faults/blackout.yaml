@@ -1,6 +1,8 @@
-# The default mission (../forest.yaml, lidar) with a perception blackout: no scan is taken for
-# 1.5 s from t = 3 s, at the default 4 m/s among the trunks (README "Faults"). The law flies on
-# the planes it had; `hoverguard run` records the 15 scans dropped in summary.json's "faults".
+# A perception blackout: no update for 2 s from start_s.
+# The default mission (../forest.yaml: a careless pilot 60 m north at 4 m/s among the trunks)
+# with oracle perception and one injected fault (README "Faults"). `hoverguard batch` varies the
+# forest, the start, the goal and the stick as the default mission does, and draws the fault's
+# start per run (recorded in runs.jsonl's "drawn"); the README's envelope changes its magnitude.
 name: forest_blackout
 world: ../../forest.yaml
 duration: 40
@@ -8,8 +10,16 @@ seed: 1
 start: {position: [0, 0, -2], yaw: 0}
 goal: {position: [60, 0, -2], radius: 2, stop: true}
 pilot: {kind: careless, speed: 4}
-perception: {mode: lidar}
+perception: {mode: oracle}
 faults:
   - kind: blackout
-    start_s: 3        # [s]
-    duration_s: 1.5   # [s]
+    start_s: 3        # [s] (drawn in [2, 12] in a batch)
+    duration_s: 2     # [s]
+batch:
+  world_seed: true
+  start_position: {min: [0, -2, -2], max: [0, 2, -2]}
+  goal_position: {min: [60, -10, -2], max: [60, 10, -2]}
+  pilot_speed: {min: 3, max: 4.5}
+  lidar_range_sigma: {min: 0.01, max: 0.03}
+  faults:
+    - {fault: 0, field: start_s, min: 2, max: 12}

@@ -1,0 +1,27 @@
+# Latency spikes: each update for 10 s from start_s reaches the law 0.5 s late.
+# The default mission (../forest.yaml: a careless pilot 60 m north at 4 m/s among the trunks)
+# with oracle perception and one injected fault (README "Faults"). `hoverguard batch` varies the
+# forest, the start, the goal and the stick as the default mission does, and draws the fault's
+# start per run (recorded in runs.jsonl's "drawn"); the README's envelope changes its magnitude.
+name: forest_latency_spike
+world: ../../forest.yaml
+duration: 40
+seed: 1
+start: {position: [0, 0, -2], yaw: 0}
+goal: {position: [60, 0, -2], radius: 2, stop: true}
+pilot: {kind: careless, speed: 4}
+perception: {mode: oracle}
+faults:
+  - kind: latency_spike
+    start_s: 3        # [s]
+    duration_s: 10    # [s]
+    latency_s: 0.5    # [s] added to perception.latency
+    probability: 1    # per update
+batch:
+  world_seed: true
+  start_position: {min: [0, -2, -2], max: [0, 2, -2]}
+  goal_position: {min: [60, -10, -2], max: [60, 10, -2]}
+  pilot_speed: {min: 3, max: 4.5}
+  lidar_range_sigma: {min: 0.01, max: 0.03}
+  faults:
+    - {fault: 0, field: start_s, min: 2, max: 12}
