@@ -70,6 +70,23 @@ TEST(FaultFile, ReadsEveryKind) {
   EXPECT_TRUE(Parse(WallMission("")).faults.empty());
 }
 
+// The example missions (worlds/missions/faults/, README "Faults"): the default mission with one
+// fault each, its start drawn per batch run.
+TEST(FaultFile, TheExampleMissionsLoad) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kRoot + "/worlds/missions/faults")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const MissionConfig m = LoadMission(entry.path().string());
+    ASSERT_EQ(m.faults.size(), 1u);
+    EXPECT_EQ(m.name, "forest_" + std::string(FaultKindName(m.faults[0].kind)));
+    ASSERT_EQ(m.batch.faults.size(), 1u);
+    EXPECT_EQ(m.batch.faults[0].field, "start_s");
+    ++count;
+  }
+  EXPECT_EQ(count, 7);
+}
+
 TEST(FaultFile, RefusesBadFaultsNamingTheFieldAndValue) {
   const auto error = [](const std::string& faults) { return ParseError(WallMission(faults)); };
   const std::string f = "faults:\n  - {kind: blackout, start_s: 1, duration_s: 1}\n";
