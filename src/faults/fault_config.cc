@@ -16,13 +16,16 @@ struct KindInfo {
 const std::vector<KindInfo>& Kinds() {
   static const std::vector<KindInfo> kinds = {
       {FaultKind::kBlackout, "blackout", {"start_s", "duration_s"}},
-      {FaultKind::kDropoutBurst, "dropout_burst",
+      {FaultKind::kDropoutBurst,
+       "dropout_burst",
        {"start_s", "duration_s", "rate_hz", "burst_s", "probability"}},
       {FaultKind::kSpurious, "spurious", {"start_s", "duration_s", "probability", "max_range_m"}},
       {FaultKind::kFrozen, "frozen", {"start_s", "duration_s"}},
-      {FaultKind::kLatencySpike, "latency_spike",
+      {FaultKind::kLatencySpike,
+       "latency_spike",
        {"start_s", "duration_s", "latency_s", "probability"}},
-      {FaultKind::kGust, "gust",
+      {FaultKind::kGust,
+       "gust",
        {"start_s", "duration_s", "wind_mps[0]", "wind_mps[1]", "wind_mps[2]"}},
       {FaultKind::kThrustLoss, "thrust_loss", {"start_s", "duration_s", "loss_percent"}},
   };
@@ -85,7 +88,9 @@ FaultKind ParseFaultKind(const std::string& path, const std::string& text) {
   throw std::invalid_argument(path + " = \"" + text + "\": must be one of " + Joined(names));
 }
 
-bool IsVehicleFault(FaultKind kind) { return kind == FaultKind::kGust || kind == FaultKind::kThrustLoss; }
+bool IsVehicleFault(FaultKind kind) {
+  return kind == FaultKind::kGust || kind == FaultKind::kThrustLoss;
+}
 bool EditsScans(FaultKind kind) {
   return kind == FaultKind::kDropoutBurst || kind == FaultKind::kSpurious;
 }
@@ -97,7 +102,8 @@ double FaultField(const FaultConfig& fault, const std::string& name, const std::
   return *KindField(&copy, name, path);
 }
 
-void SetFaultField(FaultConfig* fault, const std::string& name, double value, const std::string& path) {
+void SetFaultField(FaultConfig* fault, const std::string& name, double value,
+                   const std::string& path) {
   *KindField(fault, name, path) = value;
 }
 
@@ -124,7 +130,8 @@ void FaultConfig::Validate(const std::string& path) const {
       RequireProbability(path + ".probability", probability);
       break;
     case FaultKind::kGust:
-      for (int i = 0; i < 3; ++i) RequireFinite(path + ".wind_mps[" + std::to_string(i) + "]", wind_mps[i]);
+      for (int i = 0; i < 3; ++i)
+        RequireFinite(path + ".wind_mps[" + std::to_string(i) + "]", wind_mps[i]);
       break;
     case FaultKind::kThrustLoss:
       RequireInRange(path + ".loss_percent", loss_percent, 0.0, 100.0);
@@ -145,7 +152,8 @@ void ValidateFaults(const std::vector<FaultConfig>& faults, const std::string& p
     f.Validate(p);
     if (f.kind == FaultKind::kSpurious && !(f.max_range_m > lidar_min_range)) {
       throw std::invalid_argument(p + ".max_range_m = " + FormatValue(f.max_range_m) +
-                                  ": must be > the lidar's min_range " + FormatValue(lidar_min_range));
+                                  ": must be > the lidar's min_range " +
+                                  FormatValue(lidar_min_range));
     }
     if (f.kind == FaultKind::kThrustLoss) {
       if (!limits.enabled) {
@@ -155,10 +163,10 @@ void ValidateFaults(const std::vector<FaultConfig>& faults, const std::string& p
       }
       scale *= 1.0 - f.loss_percent / 100.0;
       if (scale * limits.thrust_max < limits.thrust_min) {
-        throw std::invalid_argument(p + ".loss_percent = " + FormatValue(f.loss_percent) +
-                                    ": leaves thrust_max " + FormatValue(scale * limits.thrust_max) +
-                                    " N below vehicle.limits.thrust_min " +
-                                    FormatValue(limits.thrust_min) + " N");
+        throw std::invalid_argument(
+            p + ".loss_percent = " + FormatValue(f.loss_percent) + ": leaves thrust_max " +
+            FormatValue(scale * limits.thrust_max) + " N below vehicle.limits.thrust_min " +
+            FormatValue(limits.thrust_min) + " N");
       }
     }
   }
@@ -195,7 +203,8 @@ void ValidateFaultVariations(const std::vector<FaultVariation>& variations,
       throw std::invalid_argument(p + ".min = " + FormatValue(v.min) + ": must be <= " + p +
                                   ".max = " + FormatValue(v.max));
     }
-    for (const auto& [end, value] : {std::pair<const char*, double>{"min", v.min}, {"max", v.max}}) {
+    for (const auto& [end, value] :
+         {std::pair<const char*, double>{"min", v.min}, {"max", v.max}}) {
       std::vector<FaultConfig> drawn = faults;
       SetFaultField(&drawn[static_cast<std::size_t>(v.fault)], v.field, value, p + ".field");
       try {

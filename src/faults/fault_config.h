@@ -30,7 +30,15 @@
 
 namespace hoverguard {
 
-enum class FaultKind { kBlackout, kDropoutBurst, kSpurious, kFrozen, kLatencySpike, kGust, kThrustLoss };
+enum class FaultKind {
+  kBlackout,
+  kDropoutBurst,
+  kSpurious,
+  kFrozen,
+  kLatencySpike,
+  kGust,
+  kThrustLoss
+};
 const char* FaultKindName(FaultKind kind);  // "blackout", "dropout_burst", ...
 // Throws std::invalid_argument "<path> = "<text>": must be one of ..." for an unknown name.
 FaultKind ParseFaultKind(const std::string& path, const std::string& text);
@@ -49,7 +57,7 @@ struct FaultConfig {
   double latency_s = 0.5;    // latency_spike: [s] in (0, 60], added to the mission's latency
   Eigen::Vector3d wind_mps = Eigen::Vector3d::Zero();  // gust: [m/s] NED, finite
   GustShape shape = GustShape::kStep;                  // gust
-  double loss_percent = 50.0;  // thrust_loss: [%] in [0, 100)
+  double loss_percent = 50.0;                          // thrust_loss: [%] in [0, 100)
   // Throws std::invalid_argument naming "<path>.<field>" and the value.
   void Validate(const std::string& path) const;
 };
@@ -61,7 +69,8 @@ const std::vector<std::string>& FaultFieldNames(FaultKind kind);
 // A field by its name; std::invalid_argument "<path> = "<name>": not a parameter of kind <kind>
 // (its parameters: ...)" for another.
 double FaultField(const FaultConfig& fault, const std::string& name, const std::string& path);
-void SetFaultField(FaultConfig* fault, const std::string& name, double value, const std::string& path);
+void SetFaultField(FaultConfig* fault, const std::string& name, double value,
+                   const std::string& path);
 
 // Every fault of `faults` (path "faults[i]"), with what needs the mission: a spurious max range
 // above the lidar's min_range, thrust losses against the vehicle's limits.
@@ -74,8 +83,8 @@ VehicleFaults VehicleFaultsOf(const std::vector<FaultConfig>& faults);
 // What a batch varies in a fault (the `batch:` section's `faults:` list, mission_variation.h):
 // faults[fault].<field> drawn uniformly in [min, max] per run.
 struct FaultVariation {
-  int fault = 0;           // index into the mission's faults
-  std::string field;       // one of FaultFieldNames(kind)
+  int fault = 0;                // index into the mission's faults
+  std::string field;            // one of FaultFieldNames(kind)
   double min = 0.0, max = 0.0;  // finite, min <= max, both valid values of the field
 };
 // Throws std::invalid_argument naming "<path>[j].<field>": a fault index out of range, a field

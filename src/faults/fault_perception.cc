@@ -52,10 +52,11 @@ void InjectReturns(const FaultConfig& f, std::mt19937_64& rng, const Lidar& lida
   const std::vector<Eigen::Vector3f>& directions = lidar.directions_S();
   for (std::size_t i = 0; i < scan.size(); ++i) {
     if (!Happens(rng, f.probability)) continue;
-    const double truth = std::isfinite(scan.true_range[i]) ? scan.true_range[i] : lidar.config().max_range;
+    const double truth =
+        std::isfinite(scan.true_range[i]) ? scan.true_range[i] : lidar.config().max_range;
     const double top = std::min(f.max_range_m, truth);
     const double u = UniformUnit(rng);  // drawn for every chosen ray, so the stream is fixed
-    if (!(top > min_range)) continue;  // a surface within min_range blocks the beam
+    if (!(top > min_range)) continue;   // a surface within min_range blocks the beam
     const float range = static_cast<float>(min_range + u * (top - min_range));
     if (!HasReturn(scan.status[i])) ++scan.return_count;
     scan.status[i] = ReturnStatus::kSpurious;
@@ -68,7 +69,8 @@ void InjectReturns(const FaultConfig& f, std::mt19937_64& rng, const Lidar& lida
 
 }  // namespace
 
-std::vector<TimeWindow> DrawBurstWindows(const FaultConfig& fault, double horizon_s, std::uint64_t seed) {
+std::vector<TimeWindow> DrawBurstWindows(const FaultConfig& fault, double horizon_s,
+                                         std::uint64_t seed) {
   std::vector<TimeWindow> windows;
   std::mt19937_64 rng(seed);
   const double end = fault.start_s + fault.duration_s;
@@ -112,7 +114,8 @@ std::unique_ptr<PerceptionState> FaultyPerception::Initial() const {
   return s;
 }
 
-PerceptionUpdate FaultyPerception::Update(PerceptionState& state, double t, const Eigen::Vector3d& p_I,
+PerceptionUpdate FaultyPerception::Update(PerceptionState& state, double t,
+                                          const Eigen::Vector3d& p_I,
                                           const Eigen::Quaterniond& q_IB) const {
   FaultyPerceptionState& s = static_cast<FaultyPerceptionState&>(state);
   const std::size_t n = faults_.size();
@@ -160,8 +163,10 @@ PerceptionUpdate FaultyPerception::Update(PerceptionState& state, double t, cons
       const ScanEdit edit = [&](LidarScan& scan, const Lidar& lidar) {
         for (std::size_t i = 0; i < n; ++i) {
           if (!active[i]) continue;
-          if (faults_[i].kind == FaultKind::kDropoutBurst) DropReturns(faults_[i], s.rng, scan, s.activity[i]);
-          if (faults_[i].kind == FaultKind::kSpurious) InjectReturns(faults_[i], s.rng, lidar, scan, s.activity[i]);
+          if (faults_[i].kind == FaultKind::kDropoutBurst)
+            DropReturns(faults_[i], s.rng, scan, s.activity[i]);
+          if (faults_[i].kind == FaultKind::kSpurious)
+            InjectReturns(faults_[i], s.rng, lidar, scan, s.activity[i]);
         }
       };
       update = inner_.UpdateWithScanEdit(*s.inner, t, p_I, q_IB, edit);
@@ -174,7 +179,8 @@ PerceptionUpdate FaultyPerception::Update(PerceptionState& state, double t, cons
   }
 
   for (std::size_t i = 0; i < n; ++i) {  // 4. latency spikes
-    if (active[i] && faults_[i].kind == FaultKind::kLatencySpike && Happens(s.rng, faults_[i].probability)) {
+    if (active[i] && faults_[i].kind == FaultKind::kLatencySpike &&
+        Happens(s.rng, faults_[i].probability)) {
       update.delay += faults_[i].latency_s;
       ++s.activity[i].updates_delayed;
     }

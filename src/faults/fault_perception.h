@@ -41,7 +41,8 @@ struct FaultActivity {
 // The windows in which a dropout burst fault's bursts are active, up to horizon_s: onsets of a
 // Poisson process of rate rate_hz from start_s (exponential gaps -ln(1 - u) / rate_hz, u from
 // UniformUnit), each lasting burst_s, both cut at the fault's end.
-std::vector<TimeWindow> DrawBurstWindows(const FaultConfig& fault, double horizon_s, std::uint64_t seed);
+std::vector<TimeWindow> DrawBurstWindows(const FaultConfig& fault, double horizon_s,
+                                         std::uint64_t seed);
 
 class FaultyPerception : public Perception {
  public:

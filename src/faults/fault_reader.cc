@@ -11,21 +11,25 @@ namespace {
 using namespace strict_yaml;
 
 // Every parameter key any kind has (wind_mps and shape for gusts).
-const std::vector<std::string> kAllKeys = {"start_s",   "duration_s",  "rate_hz",
-                                           "burst_s",   "probability", "max_range_m",
-                                           "latency_s", "wind_mps",    "shape",
-                                           "loss_percent"};
+const std::vector<std::string> kAllKeys = {"start_s",     "duration_s",  "rate_hz",   "burst_s",
+                                           "probability", "max_range_m", "latency_s", "wind_mps",
+                                           "shape",       "loss_percent"};
 
 // The keys a kind reads, with whether each must be given.
 std::vector<std::pair<std::string, bool>> KindKeys(FaultKind kind) {
   switch (kind) {
     case FaultKind::kBlackout:
-    case FaultKind::kFrozen: return {{"start_s", true}, {"duration_s", true}};
+    case FaultKind::kFrozen:
+      return {{"start_s", true}, {"duration_s", true}};
     case FaultKind::kDropoutBurst:
-      return {{"start_s", true}, {"duration_s", true}, {"rate_hz", true}, {"burst_s", true},
+      return {{"start_s", true},
+              {"duration_s", true},
+              {"rate_hz", true},
+              {"burst_s", true},
               {"probability", false}};
     case FaultKind::kSpurious:
-      return {{"start_s", true}, {"duration_s", true}, {"probability", true}, {"max_range_m", false}};
+      return {
+          {"start_s", true}, {"duration_s", true}, {"probability", true}, {"max_range_m", false}};
     case FaultKind::kLatencySpike:
       return {{"start_s", true}, {"duration_s", true}, {"latency_s", true}, {"probability", false}};
     case FaultKind::kGust:
@@ -37,20 +41,23 @@ std::vector<std::pair<std::string, bool>> KindKeys(FaultKind kind) {
 }
 
 FaultConfig ReadFault(const Context& ctx, const YAML::Node& node, const std::string& field) {
-  if (!node.IsMap()) ctx.FailValue(node, field, "expected a mapping with `kind` and its parameters");
+  if (!node.IsMap())
+    ctx.FailValue(node, field, "expected a mapping with `kind` and its parameters");
   MapReader r(ctx, node, field);
   FaultConfig f;
   const auto kind = r.Take("kind");
   if (!kind) {
     ctx.Fail(node.Mark(), r.Field("kind"),
-             r.Field("kind") + ": missing (blackout, dropout_burst, spurious, frozen, "
-                               "latency_spike, gust or thrust_loss)");
+             r.Field("kind") +
+                 ": missing (blackout, dropout_burst, spurious, frozen, "
+                 "latency_spike, gust or thrust_loss)");
   }
   const std::string kind_text = String(ctx, *kind, r.Field("kind"));
   f.kind = ctx.Checked(*kind, [&] { return ParseFaultKind(r.Field("kind"), kind_text); });
   const std::vector<std::pair<std::string, bool>> keys = KindKeys(f.kind);
   for (const std::string& key : kAllKeys) {
-    const auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& k) { return k.first == key; });
+    const auto it =
+        std::find_if(keys.begin(), keys.end(), [&](const auto& k) { return k.first == key; });
     if (it == keys.end()) {
       if (const auto extra = r.Take(key)) {
         ctx.FailValue(*extra, r.Field(key),
@@ -72,7 +79,10 @@ FaultConfig ReadFault(const Context& ctx, const YAML::Node& node, const std::str
     }
   }
   r.Finish();
-  ctx.Checked(node, [&] { f.Validate(field); return 0; });
+  ctx.Checked(node, [&] {
+    f.Validate(field);
+    return 0;
+  });
   return f;
 }
 
@@ -95,12 +105,14 @@ void ReadFaultVariations(MapReader& batch, std::vector<FaultVariation>* variatio
   if (!node) return;
   const std::string field = batch.Field("faults");
   if (!node->IsSequence() || node->size() == 0) {
-    batch.ctx().FailValue(*node, field, "expected a non-empty sequence of {fault, field, min, max}");
+    batch.ctx().FailValue(*node, field,
+                          "expected a non-empty sequence of {fault, field, min, max}");
   }
   for (std::size_t i = 0; i < node->size(); ++i) {
     const YAML::Node item = (*node)[i];
     const std::string item_field = field + "[" + std::to_string(i) + "]";
-    if (!item.IsMap()) batch.ctx().FailValue(item, item_field, "expected a mapping {fault, field, min, max}");
+    if (!item.IsMap())
+      batch.ctx().FailValue(item, item_field, "expected a mapping {fault, field, min, max}");
     MapReader r(batch.ctx(), item, item_field);
     FaultVariation v;
     for (const char* key : {"fault", "field", "min", "max"}) {

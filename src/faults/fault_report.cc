@@ -25,17 +25,22 @@ nlohmann::json ConfigObject(const FaultConfig& f) {
 std::vector<std::pair<const char*, long>> Counts(const FaultRecord& r) {
   const FaultActivity& a = r.activity;
   switch (r.config.kind) {
-    case FaultKind::kBlackout: return {{"updates_dropped", a.updates_dropped}};
+    case FaultKind::kBlackout:
+      return {{"updates_dropped", a.updates_dropped}};
     case FaultKind::kDropoutBurst:
       return {{"bursts", static_cast<long>(r.windows.size())},
               {"scans_affected", a.scans_affected},
               {"returns_dropped", a.returns_dropped}};
     case FaultKind::kSpurious:
       return {{"scans_affected", a.scans_affected}, {"returns_injected", a.returns_injected}};
-    case FaultKind::kFrozen: return {{"updates_repeated", a.updates_repeated}};
-    case FaultKind::kLatencySpike: return {{"updates_delayed", a.updates_delayed}};
-    case FaultKind::kGust: return {{"steps_active", r.steps_active}};
-    case FaultKind::kThrustLoss: return {{"ticks_capped", r.ticks_capped}};
+    case FaultKind::kFrozen:
+      return {{"updates_repeated", a.updates_repeated}};
+    case FaultKind::kLatencySpike:
+      return {{"updates_delayed", a.updates_delayed}};
+    case FaultKind::kGust:
+      return {{"steps_active", r.steps_active}};
+    case FaultKind::kThrustLoss:
+      return {{"ticks_capped", r.ticks_capped}};
   }
   return {};
 }

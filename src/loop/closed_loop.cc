@@ -162,7 +162,8 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
       vehicle.xdot_I = xdot;
       vehicle.xddot_I = xddot;
       vehicle.q_IB = body.q_IB;
-      while (!s.pending.empty() && s.pending.front().time + config_.latency + s.pending.front().delay <= t + 1e-12) {
+      while (!s.pending.empty() &&
+             s.pending.front().time + config_.latency + s.pending.front().delay <= t + 1e-12) {
         law_.Deliver(*s.law, s.pending.front(), vehicle);
         s.pending.pop_front();
       }

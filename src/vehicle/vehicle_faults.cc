@@ -59,7 +59,8 @@ void VehicleFaults::Validate(const std::string& path, const ActuatorLimits& limi
   for (std::size_t i = 0; i < gusts.size(); ++i) {
     const std::string p = path + ".gusts[" + std::to_string(i) + "]";
     CheckInterval(p, gusts[i].start_s, gusts[i].duration_s);
-    for (int k = 0; k < 3; ++k) RequireFinite(p + ".wind_I[" + std::to_string(k) + "]", gusts[i].wind_I[k]);
+    for (int k = 0; k < 3; ++k)
+      RequireFinite(p + ".wind_I[" + std::to_string(k) + "]", gusts[i].wind_I[k]);
   }
   double scale = 1.0;  // every loss at once: the lowest thrust_max the run may see
   for (std::size_t i = 0; i < thrust_losses.size(); ++i) {
@@ -68,11 +69,13 @@ void VehicleFaults::Validate(const std::string& path, const ActuatorLimits& limi
     CheckInterval(p, loss.start_s, loss.duration_s);
     RequireInRange(p + ".fraction", loss.fraction, 0.0, 1.0);
     if (loss.fraction >= 1.0) {
-      throw std::invalid_argument(p + ".fraction = " + FormatValue(loss.fraction) + ": must be < 1");
+      throw std::invalid_argument(p + ".fraction = " + FormatValue(loss.fraction) +
+                                  ": must be < 1");
     }
     if (!limits.enabled) {
-      throw std::invalid_argument(p + ".fraction = " + FormatValue(loss.fraction) +
-                                  ": a thrust loss lowers limits.thrust_max, and the limits are off");
+      throw std::invalid_argument(
+          p + ".fraction = " + FormatValue(loss.fraction) +
+          ": a thrust loss lowers limits.thrust_max, and the limits are off");
     }
     scale *= 1.0 - loss.fraction;
     if (scale * limits.thrust_max < limits.thrust_min) {

@@ -30,7 +30,8 @@ const char* GustShapeName(GustShape shape);  // "step", "one_minus_cosine"
 struct WindGust {
   double start_s = 0.0;     // [s] >= 0
   double duration_s = 1.0;  // [s] > 0
-  Eigen::Vector3d wind_I = Eigen::Vector3d::Zero();  // [m/s] NED, finite: added to the mission's wind
+  Eigen::Vector3d wind_I =
+      Eigen::Vector3d::Zero();  // [m/s] NED, finite: added to the mission's wind
   GustShape shape = GustShape::kStep;
   Eigen::Vector3d At(double t) const;  // [m/s] the added wind at t (zero outside the interval)
 };

@@ -65,11 +65,15 @@ struct DeliveryLog {
 };
 class RecordingLaw : public AvoidanceLaw {
  public:
-  RecordingLaw(std::unique_ptr<AvoidanceLaw> inner, DeliveryLog* log) : inner_(std::move(inner)), log_(log) {}
+  RecordingLaw(std::unique_ptr<AvoidanceLaw> inner, DeliveryLog* log)
+      : inner_(std::move(inner)), log_(log) {}
   std::string name() const override { return inner_->name(); }
   LawNeeds needs() const override { return inner_->needs(); }
-  std::unique_ptr<AvoidanceLawState> Initial(const LawVehicleState& v) const override { return inner_->Initial(v); }
-  void Deliver(AvoidanceLawState& s, const PerceivedObstacles& o, const LawVehicleState& v) const override {
+  std::unique_ptr<AvoidanceLawState> Initial(const LawVehicleState& v) const override {
+    return inner_->Initial(v);
+  }
+  void Deliver(AvoidanceLawState& s, const PerceivedObstacles& o,
+               const LawVehicleState& v) const override {
     log_->taken.push_back(o.time);
     log_->delivered.push_back(v.t);
     log_->returns.push_back(o.returns.valid ? o.returns.points_L.size() : 0);
@@ -139,8 +143,9 @@ struct FaultLoop {
     scene_config.threads = 1;
     if (lidar || returns) scene = std::make_unique<EmbreeScene>(world, scene_config);
     if (lidar) {
-      base = std::make_unique<LidarSensing>(*scene, mission.perception, mission.avoidance.chi.d_star,
-                                            DeriveSeed(mission.seed, 1), returns);
+      base =
+          std::make_unique<LidarSensing>(*scene, mission.perception, mission.avoidance.chi.d_star,
+                                         DeriveSeed(mission.seed, 1), returns);
     } else {
       base = std::make_unique<OracleSensing>(
           world, mission.avoidance.chi.d_star + mission.perception.planes.range_margin,
@@ -319,7 +324,8 @@ TEST(DropoutBurst, AppliesToTheOraclesReturnsWithItsProbability) {
   const FaultActivity& a = FaultyPerception::Activity(*s.perception)[0];
   EXPECT_EQ(a.scans_affected, 1);
   EXPECT_EQ(static_cast<long>(kept) + a.returns_dropped, static_cast<long>(all));
-  EXPECT_NEAR(static_cast<double>(kept) / static_cast<double>(all), 0.5, 0.02);  // thousands of rays
+  EXPECT_NEAR(static_cast<double>(kept) / static_cast<double>(all), 0.5,
+              0.02);  // thousands of rays
   EXPECT_EQ(r.perceived[0].returns.points_L, q.perceived[0].returns.points_L);
 }
 

@@ -28,7 +28,8 @@ const std::string kRoot = HOVERGUARD_SOURCE_DIR;
 std::string WallMission(const std::string& extra) {
   return "world: wall.yaml\nduration: 6\nseed: 3\nstart: {position: [-12, 0, -2]}\n"
          "goal: {position: [20, 0, -2]}\npilot: {kind: careless, speed: 4}\n"
-         "perception: {mode: oracle}\n" + extra;
+         "perception: {mode: oracle}\n" +
+         extra;
 }
 
 MissionConfig Parse(const std::string& yaml) {
@@ -90,55 +91,78 @@ TEST(FaultFile, TheExampleMissionsLoad) {
 TEST(FaultFile, RefusesBadFaultsNamingTheFieldAndValue) {
   const auto error = [](const std::string& faults) { return ParseError(WallMission(faults)); };
   const std::string f = "faults:\n  - {kind: blackout, start_s: 1, duration_s: 1}\n";
+  EXPECT_NE(error(f + "  - {kind: blackout, start_s: 1, duration_s: 0}\n").find("inline.yaml:10:"),
+            std::string::npos);
   EXPECT_NE(error(f + "  - {kind: blackout, start_s: 1, duration_s: 0}\n")
-                .find("inline.yaml:10:"), std::string::npos);
-  EXPECT_NE(error(f + "  - {kind: blackout, start_s: 1, duration_s: 0}\n")
-                .find("faults[1].duration_s = 0"), std::string::npos);
+                .find("faults[1].duration_s = 0"),
+            std::string::npos);
   EXPECT_NE(error("faults:\n  - {kind: blackout, start_s: -1, duration_s: 1}\n")
-                .find("faults[0].start_s = -1"), std::string::npos);
+                .find("faults[0].start_s = -1"),
+            std::string::npos);
   EXPECT_NE(error("faults:\n  - {kind: storm, start_s: 1, duration_s: 1}\n")
-                .find("faults[0].kind = \"storm\": must be one of blackout"), std::string::npos);
+                .find("faults[0].kind = \"storm\": must be one of blackout"),
+            std::string::npos);
   EXPECT_NE(error("faults:\n  - {start_s: 1, duration_s: 1}\n").find("faults[0].kind: missing"),
             std::string::npos);
   EXPECT_NE(error("faults:\n  - {kind: frozen, start_s: 1}\n")
-                .find("faults[0].duration_s: missing (required for kind frozen)"), std::string::npos);
+                .find("faults[0].duration_s: missing (required for kind frozen)"),
+            std::string::npos);
   EXPECT_NE(error("faults:\n  - {kind: blackout, start_s: 1, duration_s: 1, loss_percent: 5}\n")
                 .find("faults[0].loss_percent = 5: not a parameter of kind blackout"),
             std::string::npos);
   EXPECT_NE(error("faults:\n  - {kind: blackout, start_s: 1, duration_s: 1, colour: red}\n")
-                .find("colour"), std::string::npos);
+                .find("colour"),
+            std::string::npos);
   EXPECT_NE(error("faults:\n  - {kind: spurious, start_s: 1, duration_s: 1, probability: 1.5}\n")
-                .find("faults[0].probability = 1.5"), std::string::npos);
+                .find("faults[0].probability = 1.5"),
+            std::string::npos);
   EXPECT_NE(error("faults:\n  - {kind: spurious, start_s: 1, duration_s: 1, probability: 0.1, "
-                  "max_range_m: 0.3}\n").find("faults[0].max_range_m = 0.3: must be > the lidar's min_range"),
+                  "max_range_m: 0.3}\n")
+                .find("faults[0].max_range_m = 0.3: must be > the lidar's min_range"),
             std::string::npos);
   EXPECT_NE(error("faults:\n  - {kind: dropout_burst, start_s: 0, duration_s: 1, rate_hz: 1000, "
-                  "burst_s: 0.1}\n").find("faults[0].rate_hz = 1000"), std::string::npos);
-  EXPECT_NE(error("faults:\n  - {kind: latency_spike, start_s: 0, duration_s: 1, latency_s: 0}\n")
-                .find("faults[0].latency_s = 0"), std::string::npos);
-  EXPECT_NE(error("faults:\n  - {kind: gust, start_s: 0, duration_s: 1, wind_mps: [1, 2]}\n")
-                .find("faults[0].wind_mps"), std::string::npos);
-  EXPECT_NE(error("faults:\n  - {kind: gust, start_s: 0, duration_s: 1, wind_mps: [1, 2, 3], "
-                  "shape: square}\n").find("faults[0].shape"), std::string::npos);
-  EXPECT_NE(error("faults:\n  - {kind: thrust_loss, start_s: 0, duration_s: 1, loss_percent: 100}\n")
-                .find("faults[0].loss_percent = 100: must be < 100"), std::string::npos);
-  EXPECT_NE(error("vehicle: {limits: {enabled: false}}\nfaults:\n  - {kind: thrust_loss, start_s: 0, "
-                  "duration_s: 1, loss_percent: 10}\n").find("faults[0].loss_percent = 10: a thrust "
-                                                             "loss lowers"), std::string::npos);
-  EXPECT_NE(error("vehicle: {limits: {thrust_min: 20}}\nfaults:\n  - {kind: thrust_loss, start_s: 0, "
-                  "duration_s: 1, loss_percent: 80}\n").find("below vehicle.limits.thrust_min"),
+                  "burst_s: 0.1}\n")
+                .find("faults[0].rate_hz = 1000"),
             std::string::npos);
+  EXPECT_NE(error("faults:\n  - {kind: latency_spike, start_s: 0, duration_s: 1, latency_s: 0}\n")
+                .find("faults[0].latency_s = 0"),
+            std::string::npos);
+  EXPECT_NE(error("faults:\n  - {kind: gust, start_s: 0, duration_s: 1, wind_mps: [1, 2]}\n")
+                .find("faults[0].wind_mps"),
+            std::string::npos);
+  EXPECT_NE(error("faults:\n  - {kind: gust, start_s: 0, duration_s: 1, wind_mps: [1, 2, 3], "
+                  "shape: square}\n")
+                .find("faults[0].shape"),
+            std::string::npos);
+  EXPECT_NE(
+      error("faults:\n  - {kind: thrust_loss, start_s: 0, duration_s: 1, loss_percent: 100}\n")
+          .find("faults[0].loss_percent = 100: must be < 100"),
+      std::string::npos);
+  EXPECT_NE(
+      error("vehicle: {limits: {enabled: false}}\nfaults:\n  - {kind: thrust_loss, start_s: 0, "
+            "duration_s: 1, loss_percent: 10}\n")
+          .find("faults[0].loss_percent = 10: a thrust "
+                "loss lowers"),
+      std::string::npos);
+  EXPECT_NE(
+      error("vehicle: {limits: {thrust_min: 20}}\nfaults:\n  - {kind: thrust_loss, start_s: 0, "
+            "duration_s: 1, loss_percent: 80}\n")
+          .find("below vehicle.limits.thrust_min"),
+      std::string::npos);
   EXPECT_NE(error("faults: {kind: blackout}\n").find("faults = a mapping: expected a sequence"),
             std::string::npos);
   EXPECT_NE(error("faults:\n  - {kind: blackout, start_s: .inf, duration_s: 1}\n")
-                .find("faults[0].start_s"), std::string::npos);
+                .find("faults[0].start_s"),
+            std::string::npos);
 }
 
 TEST(FaultFile, RefusesBadBatchVariations) {
-  const std::string f = "faults:\n  - {kind: thrust_loss, start_s: 1, duration_s: 1, loss_percent: 20}\n";
+  const std::string f =
+      "faults:\n  - {kind: thrust_loss, start_s: 1, duration_s: 1, loss_percent: 20}\n";
   const auto error = [&](const std::string& batch) { return ParseError(WallMission(f + batch)); };
   EXPECT_NE(error("batch:\n  faults:\n    - {fault: 1, field: start_s, min: 0, max: 1}\n")
-                .find("batch.faults[0].fault = 1: the mission has 1 fault(s)"), std::string::npos);
+                .find("batch.faults[0].fault = 1: the mission has 1 fault(s)"),
+            std::string::npos);
   EXPECT_NE(error("batch:\n  faults:\n    - {fault: 0, field: rate_hz, min: 0, max: 1}\n")
                 .find("batch.faults[0].field = \"rate_hz\": not a parameter of kind thrust_loss"),
             std::string::npos);
@@ -149,7 +173,8 @@ TEST(FaultFile, RefusesBadBatchVariations) {
                 .find("batch.faults[0].max = 100: faults[0].loss_percent = 100: must be < 100"),
             std::string::npos);
   EXPECT_NE(error("batch:\n  faults:\n    - {fault: 0, field: loss_percent, min: 10}\n")
-                .find("batch.faults[0].max: missing"), std::string::npos);
+                .find("batch.faults[0].max: missing"),
+            std::string::npos);
 }
 
 TEST(FaultSummary, RecordsWhatEachFaultDidAndIsTheSameForTheSameSeed) {
@@ -199,17 +224,19 @@ std::map<long, nlohmann::json> Lines(const std::string& dir) {
 }
 
 TEST(FaultBatch, DrawsEachRunsFaultsAndRecordsThemTheSameWithAnyJobs) {
-  const fs::path dir = fs::temp_directory_path() / ("hoverguard_fault_batch_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("hoverguard_fault_batch_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string mission = (dir / "m.yaml").string();
-  std::ofstream(mission) << "world: " << kRoot << "/worlds/wall.yaml\n"
-                         << "duration: 3\nstart: {position: [-8, 0, -2]}\ngoal: {position: [20, 0, -2]}\n"
-                         << "pilot: {kind: careless, speed: 4}\nperception: {mode: oracle}\n"
-                         << "faults:\n  - {kind: blackout, start_s: 1, duration_s: 0.5}\n"
-                         << "  - {kind: gust, start_s: 0.5, duration_s: 1, wind_mps: [0, 2, 0]}\n"
-                         << "batch:\n  faults:\n    - {fault: 0, field: duration_s, min: 0.2, max: 1.5}\n"
-                         << "    - {fault: 1, field: \"wind_mps[1]\", min: -4, max: 4}\n";
+  std::ofstream(mission)
+      << "world: " << kRoot << "/worlds/wall.yaml\n"
+      << "duration: 3\nstart: {position: [-8, 0, -2]}\ngoal: {position: [20, 0, -2]}\n"
+      << "pilot: {kind: careless, speed: 4}\nperception: {mode: oracle}\n"
+      << "faults:\n  - {kind: blackout, start_s: 1, duration_s: 0.5}\n"
+      << "  - {kind: gust, start_s: 0.5, duration_s: 1, wind_mps: [0, 2, 0]}\n"
+      << "batch:\n  faults:\n    - {fault: 0, field: duration_s, min: 0.2, max: 1.5}\n"
+      << "    - {fault: 1, field: \"wind_mps[1]\", min: -4, max: 4}\n";
   BatchOptions o;
   o.mission_path = mission;
   o.runs = 4;
@@ -240,7 +267,8 @@ TEST(FaultBatch, DrawsEachRunsFaultsAndRecordsThemTheSameWithAnyJobs) {
     EXPECT_EQ(line["faults"][0]["parameters"]["duration_s"], drawn[0]["duration_s"]);
     const double end = 1.0 + run.faults[0].duration_s;
     long expected = 0;
-    for (int k = 10; k <= 30; ++k) expected += FaultIntervalContains(1.0, run.faults[0].duration_s, k * 0.1);
+    for (int k = 10; k <= 30; ++k)
+      expected += FaultIntervalContains(1.0, run.faults[0].duration_s, k * 0.1);
     EXPECT_EQ(line["faults"][0]["updates_dropped"].get<long>(), expected) << end;
   }
   std::sort(durations.begin(), durations.end());
