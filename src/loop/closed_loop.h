@@ -4,11 +4,13 @@
 // the dynamics clock (stack.dt, RK4); at dynamics step k (t = k dt):
 //   1. the judge may end the run (RunJudge::Before: a goal reached);
 //   2. every perception_every steps, a perception update at the current pose (Perception),
-//      shown to the observers and queued;
-//   3. every control_every steps (a control tick): the queued updates whose time + latency has
-//      come (to within 1e-12 s) are delivered to the law; every flow_every steps, when the law
+//      shown to the observers and queued (unless it is lost: an injected blackout);
+//   3. every control_every steps (a control tick): the queued updates whose time + latency (+
+//      the update's own delay, an injected latency spike) has come (to within 1e-12 s) are
+//      delivered to the law, in the order they were taken; every flow_every steps, when the law
 //      reads the normal flow (needs().normal_flow), the perception measures it for the law's
-//      FlowPlanes at the current state and the law is given it (DeliverFlow); the pilot's stick (StickSource), the
+//      FlowPlanes at the current state and the law is given it (DeliverFlow); the pilot's
+//      stick (StickSource), the
 //      law's reference (AvoidanceLaw::Evaluate), controller (8), the actuator limits; the
 //      observers' OnControl; every log_every steps the judge's clearance and the observers'
 //      OnLog; then (unless this is the last step) the force observer, the law, the controller's
@@ -42,6 +44,7 @@
 #include "src/loop/stick_source.h"
 #include "src/vehicle/flight_stack_config.h"
 #include "src/vehicle/rigid_body_dynamics.h"
+#include "src/vehicle/vehicle_faults.h"
 
 namespace hoverguard {
 
@@ -54,6 +57,11 @@ struct LoopConfig {
   // measurements (used when the law reads the normal flow; its perception must measure it).
   long flow_every = 1;
   bool time_stages = true;    // measure LoopTiming (wall clock, a few calls per step)
+  // Injected gusts and thrust losses (src/vehicle/vehicle_faults.h; none by default): the wind
+  // of each dynamics step is Wind(stack.wind_I, t) at its start (also the true F_e the
+  // controller may be given, and StepMotion::gust_I), the actuator limits of each control tick
+  // Limits(stack.vehicle.limits, t).
+  VehicleFaults vehicle_faults;
 };
 
 // The largest sigma_i (LawOutput::sigma_max) and |x_dot_r| over the control ticks, when and
@@ -86,6 +94,9 @@ struct LoopStatistics {
   double max_speed_sq = 0.0;      // [m^2/s^2] largest |x_dot|^2 over step starts (and a failed
                                   // step's end, if finite)
   AvoidanceExtremes extremes;
+  // Per LoopConfig::vehicle_faults entry (sized by Initial): the dynamics steps each gust acted
+  // on, and the control ticks at which each active thrust loss cut the commanded thrust.
+  std::vector<long> gust_steps, thrust_loss_capped_ticks;
   double max_tilt_deg() const;    // acos(min_b3_z) in degrees
   double max_speed() const;       // [m/s] sqrt(max_speed_sq)
 };

@@ -27,6 +27,9 @@ struct StepMotion {
   double thrust = 0.0;  // [N] the thrust applied over the step (ActuatorInput::thrust)
   Eigen::Vector3d w0_B = Eigen::Vector3d::Zero();      // angular velocity at the start [rad/s]
   Eigen::Vector3d torque_B = Eigen::Vector3d::Zero();  // torque held over the step [N m]
+  // [m/s] wind beyond the stack's constant wind_I over the step: injected gusts
+  // (src/vehicle/vehicle_faults.h), zero otherwise.
+  Eigen::Vector3d gust_I = Eigen::Vector3d::Zero();
 };
 
 enum class StepVerdict {

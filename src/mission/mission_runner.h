@@ -21,7 +21,10 @@
 //
 // Random streams, each from DeriveSeed(mission.seed, k): k = 1 lidar noise, k = 2 the random
 // pilot, k = 4 the optical-flow sensor's noise (perception.flow: optical_flow, flow_sensing.h:
-// phi_perp per plane at perception.optical_flow.rate_hz, on control ticks). Same mission and seed, same run, bit for bit.
+// phi_perp per plane at perception.optical_flow.rate_hz, on control ticks), k = 5 the injected
+// faults (mission.faults: the perception wrapped in FaultyPerception,
+// src/faults/fault_perception.h, the gusts and thrust losses in LoopConfig::vehicle_faults).
+// Same mission and seed, same run, bit for bit.
 
 #include <cmath>
 #include <functional>
@@ -31,6 +34,7 @@
 #include <Eigen/Core>
 
 #include "control/braking_envelope.h"
+#include "src/faults/fault_report.h"
 #include "src/loop/closed_loop.h"
 #include "src/loop/run_observer.h"
 #include "src/mission/collision_monitor.h"
@@ -91,6 +95,7 @@ struct MissionResult {
   long map_rejected_points = 0;
   long checked_steps = 0, clearance_queries = 0;  // collision monitor's work
   double mean_planes = 0.0;
+  std::vector<FaultRecord> faults;  // per mission.faults entry, what it did (empty: none)
   std::vector<TelemetrySample> telemetry;
 };
 
