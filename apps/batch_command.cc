@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/exit_codes.h"
 #include "src/batch/batch_merge.h"
 #include "src/batch/batch_report.h"
 #include "src/batch/batch_runner.h"
@@ -74,7 +75,7 @@ int RunBatchCommand(BatchCommandOptions& o) {
     result = RunBatch(o.batch, [&](const BatchProgress& p) { printer(p); });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return exit_codes::ExitCodeFor(e);
   }
   const nlohmann::json s = nlohmann::json::parse(result.summary_json);
   const nlohmann::json& all = s["all"];
@@ -97,15 +98,15 @@ int RunBatchCommand(BatchCommandOptions& o) {
       WriteJUnit(o.junit, "hoverguard batch " + o.batch.mission_path, BatchJUnitCases(o.batch, result));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
-      return 2;
+      return exit_codes::ExitCodeFor(e);
     }
   }
   if (o.assert_no_collision && (!result.collided.empty() || !result.failed.empty())) {
     std::fprintf(stderr, "error: %zu of %zu runs collided and %zu failed (--assert-no-collision)\n",
                  result.collided.size(), result.runs.size(), result.failed.size());
-    return 3;
+    return exit_codes::kAssertionFailed;
   }
-  return 0;
+  return exit_codes::kOk;
 }
 
 }  // namespace
@@ -116,11 +117,14 @@ void AddBatchCommand(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand("batch", "Fly many varied runs of a mission (Monte Carlo)");
   cmd->footer(
       "Exit codes: 0 every run done (collisions and failed runs are counted in summary.json); 2 "
-      "bad input (nothing written); 3 under --assert-no-collision, a run collided or failed.");
+      "bad input (nothing written); 3 under --assert-no-collision, a run collided or failed; 5 an "
+      "output file could not be written (disk full: the journal keeps every finished run, "
+      "--resume completes the batch).");
   cmd->add_option("mission", o->batch.mission_path, "the mission file; its `batch:` section says what varies")
       ->required();
-  cmd->add_option("--runs", o->batch.runs, "number of runs")->required();
-  cmd->add_option("--jobs", o->batch.jobs, "parallel runs (default: the number of cores)");
+  o->batch.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));  // before --jobs shows it
+  cmd->add_option("--runs", o->batch.runs, "number of runs")->required()->default_str("");
+  cmd->add_option("--jobs", o->batch.jobs, "parallel runs (the default is the number of cores)");
   cmd->add_option("--seed", o->batch.seed, "batch seed S: run i's seed derives from (S, i)");
   cmd->add_option("--law", o->batch.law,
                   "fly every run with this law (replaces avoidance.law and batch.laws)");
@@ -130,7 +134,6 @@ void AddBatchCommand(CLI::App& app, int& exit_code) {
                 "exit 3 when any run collided or failed (diverged, bound_violated, exception)");
   cmd->add_option("--junit", o->junit, "also write a JUnit XML report, one test case per run");
   cmd->add_option("--shard", o->shard, "run the K-th of M disjoint slices of the runs (K/M)");
-  o->batch.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   std::error_code error;  // the replay commands name this very binary
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
   o->batch.hoverguard_binary = error ? "hoverguard" : self.string();
@@ -141,6 +144,8 @@ void AddMergeCommand(CLI::App& app, int& exit_code) {
   auto dirs = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("merge", "Combine the shards of one batch into one result");
+  cmd->footer("Exit codes: 0 merged; 2 bad input (not shards of one batch, missing runs, OUT not "
+              "empty: nothing written); 5 an output file could not be written.");
   cmd->add_option("dirs", *dirs, "the shards' output directories")->required();
   cmd->add_option("--out", *out, "the merged batch's directory (new or empty)")->required();
   cmd->callback([dirs, out, &exit_code] {
@@ -148,10 +153,10 @@ void AddMergeCommand(CLI::App& app, int& exit_code) {
       const MergeResult r = MergeShards(*dirs, *out);
       std::printf("merged %zu shards into %s: %ld runs, %ld collisions, %ld failures\n",
                   dirs->size(), out->c_str(), r.runs, r.collisions, r.failures);
-      exit_code = 0;
+      exit_code = exit_codes::kOk;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
-      exit_code = 2;
+      exit_code = exit_codes::ExitCodeFor(e);
     }
   });
 }

@@ -10,6 +10,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "apps/exit_codes.h"
 #include "control/parameter_checks.h"
 #include "src/paper/paper_report.h"
 
@@ -62,7 +63,7 @@ int RunPaper(const PaperOptions& options) {
   WritePaperOutputs(reports, stack, options.out_dir);
   spdlog::info("simulated in {:.3f} s; wrote {}/summary.json, <sim>.csv and <sim>.png", seconds,
                options.out_dir);
-  return 0;
+  return exit_codes::kOk;
 }
 
 }  // namespace

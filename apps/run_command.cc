@@ -8,6 +8,7 @@
 #include <string>
 
 #include "apps/data_paths.h"
+#include "apps/exit_codes.h"
 #include "src/mission/mission_loader.h"
 #include "src/mission/mission_report.h"
 #include "src/mission/mission_runner.h"
@@ -72,11 +73,11 @@ int Run(const RunOptions& options) {
     world = LoadWorld(mission.world_file, report, mission.world_seed);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return exit_codes::kBadInput;
   }
   if (const std::string problem = PrepareOutput(options.out_dir); !problem.empty()) {
     std::fprintf(stderr, "error: --out %s\n", problem.c_str());
-    return 2;
+    return exit_codes::kBadInput;
   }
   MissionResult result;
   try {
@@ -84,7 +85,7 @@ int Run(const RunOptions& options) {
     WriteMissionOutputs(result, options.out_dir);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "error: %s: %s\n", options.mission.c_str(), e.what());
-    return 2;
+    return exit_codes::kBadInput;
   }
   std::printf("mission \"%s\" in %s, law %s\n%s", result.mission.c_str(),
               mission.world_file.c_str(), mission.avoidance.law.c_str(),
@@ -95,10 +96,10 @@ int Run(const RunOptions& options) {
     std::fprintf(stderr, "error: %s: the run failed (%s) at t = %.3f s: %s\n",
                  options.mission.c_str(), FailureKindName(result.failure.kind),
                  result.failure.time, result.failure.message.c_str());
-    return 4;
+    return exit_codes::kRunFailed;
   }
-  if (result.collided && options.assert_no_collision) return 3;
-  return 0;
+  if (result.collided && options.assert_no_collision) return exit_codes::kAssertionFailed;
+  return exit_codes::kOk;
 }
 
 }  // namespace
@@ -109,10 +110,10 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
   run->footer(
       "Exit codes: 0 a completed run (collided or not); 2 bad input (mission, world, --out); 3 a "
       "collision under --assert-no-collision; 4 a failed run (diverged, bound_violated or "
-      "exception: summary.failure), whose summary and telemetry up to the failure are written.");
+      "exception: summary.failure), whose summary and telemetry up to the failure are written; 5 an "
+      "output file could not be written.");
   run->add_option("mission", options->mission,
-                  "the mission file (YAML, schema: " + SchemaPath() + "); default: " +
-                      DefaultMissionPath());
+                  "the mission file (YAML, schema: " + SchemaPath() + ")");
   run->add_option("--out", options->out_dir, "output directory (created if missing)");
   run->add_option("--seed", options->seed, "overrides the mission's seed");
   run->add_option("--perception", options->perception, "overrides the mission's: lidar or oracle");

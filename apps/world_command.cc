@@ -6,6 +6,7 @@
 #include <string>
 
 #include "apps/data_paths.h"
+#include "apps/exit_codes.h"
 #include "src/validation/ground_truth.h"
 #include "src/world/world_loader.h"
 
@@ -46,7 +47,7 @@ int RunWorld(const std::string& file) {
     world = LoadWorld(file, report);
   } catch (const WorldLoadError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return exit_codes::kBadInput;
   }
   std::printf("world \"%s\" from %s: seed %llu, loaded in %.1f ms\n", report.name.c_str(),
               file.c_str(), static_cast<unsigned long long>(report.seed), 1e3 * report.seconds);
@@ -93,9 +94,9 @@ int RunWorld(const std::string& file) {
     PrintTopology(world);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "error: %s: %s\n", file.c_str(), e.what());
-    return 2;
+    return exit_codes::kBadInput;
   }
-  return 0;
+  return exit_codes::kOk;
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/output/output_error.h"
+
 namespace hoverguard {
 namespace {
 
@@ -180,7 +182,7 @@ void RunsJournal::Append(const std::string& line) {
   if (error != 0) {
     // Cut back a partial line, which would otherwise glue onto the next one and corrupt the file.
     if (::ftruncate(fd_, static_cast<off_t>(end_)) != 0) { /* the next load reports it torn */ }
-    ThrowSystemError(path_, "cannot append to the runs journal", error);
+    throw OutputError(path_ + ": cannot append to the runs journal: " + std::strerror(error));
   }
   end_ += static_cast<long long>(record.size());
 }

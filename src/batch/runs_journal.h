@@ -59,7 +59,7 @@ class RunsJournal {
   // Appends `line` + '\n' in one write, then fsyncs, so the line survives the process being
   // killed (or the machine losing power) once Append returns. Thread-safe. Throws
   // std::invalid_argument when `line` contains '\n' or is not a JSON object with an integer
-  // "index" and a string "law" (it could not be read back), and std::runtime_error naming the path when the write or
+  // "index" and a string "law" (it could not be read back), and OutputError (src/output/output_error.h) naming the path when the write or
   // fsync fails; the file is then cut back to its previous end, so it holds no partial line.
   void Append(const std::string& line);
 

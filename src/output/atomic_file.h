@@ -6,7 +6,8 @@
 
 namespace hoverguard {
 
-// Throws std::runtime_error naming the path when it cannot be written; no .tmp is left behind.
+// Throws OutputError (output_error.h, a std::runtime_error) naming the path and the system's
+// reason when it cannot be written; no .tmp is left behind.
 void WriteFileAtomically(const std::string& path, const std::string& text);
 
 }  // namespace hoverguard

@@ -18,3 +18,9 @@ target_compile_definitions(batch_command_test PRIVATE
   HOVERGUARD_BINARY="$<TARGET_FILE:hoverguard>" HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
 target_include_directories(batch_command_test PRIVATE ${HOVERGUARD_ROOT})
 add_dependencies(batch_command_test hoverguard)
+hoverguard_add_test(exit_codes_test exit_codes_test.cc hoverguard_world)
+target_sources(exit_codes_test PRIVATE ${HOVERGUARD_ROOT}/apps/exit_codes.cc)
+target_compile_definitions(exit_codes_test PRIVATE HOVERGUARD_BINARY="$<TARGET_FILE:hoverguard>"
+  HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}" HOVERGUARD_VERSION="${PROJECT_VERSION}")
+target_include_directories(exit_codes_test PRIVATE ${HOVERGUARD_ROOT})
+add_dependencies(exit_codes_test hoverguard)

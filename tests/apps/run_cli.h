@@ -19,8 +19,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr
 };
 
-inline CommandResult RunCli(const std::string& arguments) {
-  const std::string command = std::string(HOVERGUARD_BINARY) + " " + arguments + " 2>&1";
+// Runs a /bin/sh command line (stderr is joined to stdout).
+inline CommandResult RunShell(const std::string& command_line) {
+  const std::string command = "{ " + command_line + "; } 2>&1";
   CommandResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return result;
@@ -29,6 +30,10 @@ inline CommandResult RunCli(const std::string& arguments) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+inline CommandResult RunCli(const std::string& arguments) {
+  return RunShell(std::string(HOVERGUARD_BINARY) + " " + arguments);
 }
 
 // An empty path under the temporary directory, named after the test (removed if it existed).
