@@ -19,6 +19,10 @@ add_compile_options(-fno-semantic-interposition)
 
 option(HOVERGUARD_BUILD_TESTS "Build the GoogleTest suite and benchmarks" ON)
 
+# Instrumented builds, each in its own build folder: ASan + UBSan, and the libFuzzer harnesses.
+include(cmake/Sanitizers.cmake)
+include(cmake/Fuzzing.cmake)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # Headers are included by their path from the repository root: "control/chi_function.h".

@@ -62,7 +62,10 @@ MergeResult MergeShards(const std::vector<std::string>& shard_dirs, const std::s
     if (static_cast<long>(load.lines.size()) != expected) {
       throw std::runtime_error("merge: " + journal + " holds runs of other shards or laws");
     }
-    for (const auto& [key, line] : load.lines) runs[key] = line;
+    for (const auto& [key, line] : load.lines) {
+      RequireRunRecord(journal, key.index, key.law, line);
+      runs[key] = line;
+    }
     // The shards' own timing, summed.
     std::ifstream summary((fs::path(shard_dirs[i]) / "summary.json").string());
     if (summary) {

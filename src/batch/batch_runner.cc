@@ -258,6 +258,7 @@ BatchResult RunBatch(const BatchOptions& options,
   result.torn_lines = journal.loaded().torn_tail ? 1 : 0;
   std::map<RunKey, BatchRun> finished;
   for (const auto& [key, line] : journal.loaded().lines) {
+    RequireRunRecord(journal.path(), key.index, key.law, line);
     const nlohmann::json j = nlohmann::json::parse(line);
     if (key.index < 0 || key.index >= options.runs ||
         key.index % options.shard_count != options.shard_index - 1) {

@@ -292,4 +292,16 @@ std::string ByLawTable(const std::string& summary_json) {
   return out;
 }
 
+void RequireRunRecord(const std::string& journal, long index, const std::string& law,
+                      const std::string& line) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    (void)j.at("collided").get<bool>();
+    (void)BatchSummaryJson({line}, "", 0, 1, {law}, BatchTiming{});
+  } catch (const std::exception& e) {  // nlohmann's type errors, BatchSummaryJson's own
+    throw std::runtime_error(journal + ": run " + std::to_string(index) + " (law " + law +
+                             "): its line is not a complete run record: " + e.what());
+  }
+}
+
 }  // namespace hoverguard

@@ -42,6 +42,13 @@ std::string BatchSummaryJson(const std::vector<std::string>& run_lines, const st
                              std::uint64_t seed, long runs_expected,
                              const std::vector<std::string>& laws, const BatchTiming& timing);
 
+// Throws std::runtime_error "JOURNAL: run I (law L): its line is not a complete run record: ..."
+// when `line` (a runs.jsonl line of that key) lacks a field BatchSummaryJson reads or holds one
+// of the wrong type: --resume and merge check every line they take from a journal, so that a
+// hand-edited or damaged journal is refused as bad input (found by tests/fuzz/).
+void RequireRunRecord(const std::string& journal, long index, const std::string& law,
+                      const std::string& line);
+
 // The by_law table of a summary (BatchSummaryJson's text) for the terminal: one row per law with
 // runs, collisions and the rate's Wilson interval, failures, clearance p5/p50, goal rate, median
 // time to goal, mean intent RMS, intervention share and RMS jerk, the largest max tilt, stuck rate,

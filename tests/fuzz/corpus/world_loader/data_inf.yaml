@@ -1,0 +1,3 @@
+objects:
+  - type: forest
+    density: .inf

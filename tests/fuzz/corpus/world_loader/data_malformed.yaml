@@ -1,0 +1,4 @@
+objects:
+  - type: box
+    size: [1, 2
+  - type: ground

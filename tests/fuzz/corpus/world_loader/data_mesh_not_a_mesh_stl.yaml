@@ -1,0 +1,3 @@
+objects:
+  - type: mesh
+    path: not_a_mesh.stl

@@ -1,0 +1,3 @@
+objects:
+  - type: mesh
+    path: truncated.ply

@@ -1,0 +1,3 @@
+objects:
+  - type: mesh
+    path: no_such_mesh.obj

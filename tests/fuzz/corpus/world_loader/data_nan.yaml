@@ -1,0 +1,3 @@
+objects:
+  - type: box
+    position: [0, .nan, 0]

@@ -1,0 +1,3 @@
+objects:
+  - type: sphere
+    radius: "0.5"

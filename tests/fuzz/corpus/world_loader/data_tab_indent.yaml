@@ -1,0 +1,3 @@
+objects:
+  - type: box
+	size: [1, 1, 1]

@@ -1,0 +1,3 @@
+name: typo
+object:
+  - type: box

@@ -1,0 +1,3 @@
+objects:
+  - type: box
+  - type: pyramid

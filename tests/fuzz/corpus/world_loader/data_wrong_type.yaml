@@ -1,0 +1,3 @@
+objects:
+  - type: cylinder
+    radius: wide

@@ -1,0 +1,48 @@
+#pragma once
+// Shared by the fuzz harnesses (tests/fuzz/README.md): where the source tree is, and a private
+// scratch directory for inputs that must be files.
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace hoverguard::fuzz {
+
+// The repository the harness was built from (worlds/, meshes/ for relative paths).
+inline std::string SourceDir() { return HOVERGUARD_SOURCE_DIR; }
+
+// A directory of this process's own under /dev/shm (else the temporary directory), created once.
+inline const std::string& ScratchDir() {
+  static const std::string dir = [] {
+    std::filesystem::path base = "/dev/shm";
+    std::error_code error;
+    if (!std::filesystem::is_directory(base, error)) base = std::filesystem::temp_directory_path();
+    const std::filesystem::path d = base / ("hoverguard_fuzz_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d.string();
+  }();
+  return dir;
+}
+
+inline void WriteBytes(const std::string& path, const std::uint8_t* data, std::size_t size) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  if (!out) {
+    std::fprintf(stderr, "fuzz harness: cannot write %s\n", path.c_str());
+    std::abort();
+  }
+}
+
+// A property the code under test broke (not an input it refused): reported as a crash.
+[[noreturn]] inline void Broken(const std::string& what) {
+  std::fprintf(stderr, "fuzz harness: property broken: %s\n", what.c_str());
+  std::abort();
+}
+
+}  // namespace hoverguard::fuzz
