@@ -7,6 +7,7 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
@@ -96,6 +97,13 @@ void PrepareDirectory(const BatchOptions& options, const BatchManifest& manifest
   const fs::path dir(options.out_dir);
   std::error_code error;
   const bool exists = fs::exists(dir, error);
+  // A batch killed while writing its manifest leaves only batch.json.tmp (WriteFileAtomically's
+  // temporary; found by tests/batch/kill_resume_test.cc): --resume starts that batch afresh.
+  if (options.resume && exists && !fs::exists(dir / "batch.json", error) &&
+      fs::is_regular_file(dir / "batch.json.tmp", error) &&
+      std::distance(fs::directory_iterator(dir, error), fs::directory_iterator()) == 1) {
+    fs::remove(dir / "batch.json.tmp", error);
+  }
   if (options.resume && exists && !fs::is_empty(dir, error)) {
     const BatchManifest found = ReadManifest((dir / "batch.json").string());
     if (!found.SameBatchAs(manifest) || found.shard_index != manifest.shard_index) {

@@ -9,3 +9,11 @@ hoverguard_add_test(run_metrics_test run_metrics_test.cc hoverguard_batch)
 # The paired comparison of laws (batch.laws): pairing, journal, resume, merge, by_law, JUnit.
 hoverguard_add_test(paired_laws_test paired_laws_test.cc hoverguard_batch nlohmann_json::nlohmann_json)
 target_compile_definitions(paired_laws_test PRIVATE HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
+# Kill and disk faults on the real binary: SIGKILL at random moments, then --resume; a full disk.
+foreach(name kill_resume disk_full)
+  hoverguard_add_test(${name}_test ${name}_test.cc nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name}_test PRIVATE HOVERGUARD_BINARY="$<TARGET_FILE:hoverguard>"
+    HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
+  target_include_directories(${name}_test PRIVATE ${HOVERGUARD_ROOT})
+  add_dependencies(${name}_test hoverguard)
+endforeach()

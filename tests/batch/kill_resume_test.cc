@@ -1,0 +1,97 @@
+// A batch killed with SIGKILL at random (seeded) moments, then completed with --resume, ends
+// with the same runs as an uninterrupted batch: the same runs.jsonl lines, byte for byte but for
+// each run's `timing` (its wall and CPU ms) and in another order (a batch appends runs as they
+// finish), and the same summary.json, byte for byte but for its `timing` block. runs_journal.h's
+// promise (fsync per line, a torn tail cut) end to end, on the real binary with oracle
+// perception (tests/batch/data/oracle_wall.yaml: 6 s runs), in about 40 s.
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/batch/batch_process.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace hoverguard::testing;
+
+const std::string kMission = std::string(HOVERGUARD_SOURCE_DIR) + "/tests/batch/data/oracle_wall.yaml";
+constexpr int kRuns = 20;
+
+std::vector<std::string> BatchArguments(const std::string& out, bool resume) {
+  std::vector<std::string> a = {"batch", kMission, "--runs", std::to_string(kRuns), "--seed", "5",
+                                "--jobs", "2", "--out", out};
+  if (resume) a.push_back("--resume");
+  return a;
+}
+
+std::string Scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("hoverguard_kill_resume_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir.string();
+}
+
+TEST(KillResume, RandomKillsResumeToTheUninterruptedBatch) {
+  const std::string reference = Scratch("reference");
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(WaitHoverguard(StartHoverguard(BatchArguments(reference, false), reference + ".log")), 0)
+      << ReadFile(reference + ".log");
+  const double full_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::vector<std::string> reference_lines = SortedLines(reference + "/runs.jsonl");
+  ASSERT_EQ(reference_lines.size(), static_cast<std::size_t>(kRuns));
+  const std::string reference_summary = SummaryWithoutTiming(reference + "/summary.json");
+
+  // Kill moments uniform over the whole process's life (start-up, manifest, runs, summary) and a
+  // little after it; one or two kills per trial, each followed by a resume that may be killed.
+  std::mt19937_64 random(14);
+  std::uniform_real_distribution<double> moment(0.0, 1.2 * full_s);
+  std::uniform_int_distribution<int> kills_per_trial(1, 2);
+  int killed_mid_run = 0;  // trials where a kill left a journal with some, not all, runs
+  constexpr int kTrials = 20;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const std::string out = Scratch("trial_" + std::to_string(trial));
+    const int kills = kills_per_trial(random);
+    for (int k = 0; k < kills; ++k) {
+      const pid_t pid = StartHoverguard(BatchArguments(out, k > 0), out + ".log");
+      std::this_thread::sleep_for(std::chrono::duration<double>(moment(random)));
+      ::kill(pid, SIGKILL);
+      const int code = WaitHoverguard(pid);
+      ASSERT_TRUE(code == 128 + SIGKILL || code == 0)
+          << "trial " << trial << " kill " << k << ": exit " << code << "\n" << ReadFile(out + ".log");
+      const std::size_t lines = SortedLines(out + "/runs.jsonl").size();
+      killed_mid_run += code != 0 && lines > 0 && lines < static_cast<std::size_t>(kRuns);
+    }
+    const int code = WaitHoverguard(StartHoverguard(BatchArguments(out, true), out + ".log"));
+    ASSERT_EQ(code, 0) << "trial " << trial << ": the resume failed\n" << ReadFile(out + ".log");
+    EXPECT_EQ(SortedLines(out + "/runs.jsonl"), reference_lines) << "trial " << trial;
+    EXPECT_EQ(SummaryWithoutTiming(out + "/summary.json"), reference_summary) << "trial " << trial;
+    fs::remove_all(out);
+    fs::remove(out + ".log");
+  }
+  // The seeded moments must have hit the runs themselves, not only start-up and the end.
+  EXPECT_GE(killed_mid_run, 5);
+  fs::remove_all(fs::path(reference).parent_path());
+}
+
+// The narrowest window: killed between batch.json.tmp and its rename, the directory holds only
+// the temporary manifest. --resume must start the batch, not refuse the directory.
+TEST(KillResume, KilledWhileWritingTheManifestResumes) {
+  const std::string out = Scratch("manifest_only_tmp");
+  fs::create_directories(out);
+  std::ofstream(out + "/batch.json.tmp") << "{\"mission\": ";
+  const int code = WaitHoverguard(StartHoverguard(BatchArguments(out, true), out + ".log"));
+  ASSERT_EQ(code, 0) << ReadFile(out + ".log");
+  EXPECT_EQ(SortedLines(out + "/runs.jsonl").size(), static_cast<std::size_t>(kRuns));
+  fs::remove_all(fs::path(out).parent_path());
+}
+
+}  // namespace
