@@ -18,6 +18,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev     # tests, benchmarks
   dpkg-dev file                                  # cpack -G DEB (dpkg-shlibdeps), tests/install
   slurmctld slurmd slurm-client munge python3    # tests/slurm: a real one-node Slurm
+  clang-16 libclang-rt-16-dev                    # .ci/run: ASan + UBSan build, libFuzzer harnesses
 )
 
 missing=()
