@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/exit_codes.h"
 #include "src/batch/batch_runner.h"
 #include "src/batch/sweep_runner.h"
 
@@ -72,11 +73,11 @@ void AddSweepCommand(CLI::App& app, int& exit_code) {
       });
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
-      exit_code = 2;
+      exit_code = exit_codes::ExitCodeFor(e);
       return;
     }
     PrintResult(result);
-    exit_code = 0;
+    exit_code = exit_codes::kOk;
   });
 
   auto dirs = std::make_shared<std::vector<std::string>>();
@@ -89,10 +90,10 @@ void AddSweepCommand(CLI::App& app, int& exit_code) {
   merge->callback([dirs, out, bootstrap, &exit_code] {
     try {
       PrintResult(MergeSweepShards(*dirs, *out, *bootstrap));
-      exit_code = 0;
+      exit_code = exit_codes::kOk;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
-      exit_code = 2;
+      exit_code = exit_codes::ExitCodeFor(e);
     }
   });
 }

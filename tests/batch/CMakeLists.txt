@@ -21,3 +21,11 @@ target_compile_definitions(sweep_command_test PRIVATE
   HOVERGUARD_BINARY="$<TARGET_FILE:hoverguard>" HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
 target_include_directories(sweep_command_test PRIVATE ${HOVERGUARD_ROOT})
 add_dependencies(sweep_command_test hoverguard)
+# Kill and disk faults on the real binary: SIGKILL at random moments, then --resume; a full disk.
+foreach(name kill_resume disk_full)
+  hoverguard_add_test(${name}_test ${name}_test.cc nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name}_test PRIVATE HOVERGUARD_BINARY="$<TARGET_FILE:hoverguard>"
+    HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
+  target_include_directories(${name}_test PRIVATE ${HOVERGUARD_ROOT})
+  add_dependencies(${name}_test hoverguard)
+endforeach()
