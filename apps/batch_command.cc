@@ -15,6 +15,7 @@
 #include "src/batch/batch_runner.h"
 #include "src/batch/batch_summary.h"
 #include "src/batch/junit_writer.h"
+#include "src/report/batch_replays.h"
 
 namespace hoverguard {
 namespace {
@@ -24,6 +25,7 @@ struct BatchCommandOptions {
   std::string shard = "1/1";
   std::string junit;
   bool assert_no_collision = false;
+  bool no_report = false;  // skip DIR/report.html and the replays
 };
 
 // A progress bar on a terminal, a plain line every 10% (and at the end) otherwise.
@@ -92,6 +94,19 @@ int RunBatchCommand(BatchCommandOptions& o) {
               all["min_clearance_m"]["min"].dump().c_str(), result.wall_s, result.peak_rss_mb);
   std::printf("%s%s", ByLawTable(result.summary_json).c_str(),
               CollidedAndFailedLines(o.batch, result).c_str());
+  if (!o.no_report) {
+    try {
+      std::vector<std::string> lines;
+      for (const BatchRun& run : result.runs) lines.push_back(run.line);
+      const BatchReportOutcome report = WriteBatchReport(o.batch, lines);
+      std::printf("wrote %s (%zu replays under %s/replays)\n", report.report_path.c_str(),
+                  report.replays.size(), o.batch.out_dir.c_str());
+      for (const std::string& m : report.mismatches) std::fprintf(stderr, "warning: replay %s\n", m.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: report: %s\n", e.what());
+      return 2;
+    }
+  }
   if (!o.junit.empty()) {
     try {
       WriteJUnit(o.junit, "hoverguard batch " + o.batch.mission_path, BatchJUnitCases(o.batch, result));
@@ -128,6 +143,9 @@ void AddBatchCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--resume", o->batch.resume, "complete the missing runs of the batch in --out");
   cmd->add_flag("--assert-no-collision", o->assert_no_collision,
                 "exit 3 when any run collided or failed (diverged, bound_violated, exception)");
+  cmd->add_flag("--no-report", o->no_report,
+                "do not write DIR/report.html nor re-fly the collided and the five "
+                "lowest-clearance runs into DIR/replays/ (3D replays)");
   cmd->add_option("--junit", o->junit, "also write a JUnit XML report, one test case per run");
   cmd->add_option("--shard", o->shard, "run the K-th of M disjoint slices of the runs (K/M)");
   o->batch.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));

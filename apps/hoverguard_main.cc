@@ -8,6 +8,7 @@
 
 #include "apps/batch_command.h"
 #include "apps/paper_command.h"
+#include "apps/replay_command.h"
 #include "apps/run_command.h"
 #include "apps/world_command.h"
 
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   hoverguard::AddRunCommand(app, exit_code);
   hoverguard::AddBatchCommand(app, exit_code);
   hoverguard::AddMergeCommand(app, exit_code);
+  hoverguard::AddReplayCommand(app, exit_code);
   if (argc < 2) {  // no subcommand: show what there is
     std::cerr << app.help();
     return 2;

@@ -12,6 +12,7 @@
 #include "src/mission/mission_report.h"
 #include "src/mission/mission_runner.h"
 #include "src/mission/mission_variation.h"
+#include "src/report/run_replay.h"
 #include "src/world/world_loader.h"
 
 namespace hoverguard {
@@ -26,6 +27,7 @@ struct RunOptions {
   bool assert_no_collision = false;
   std::optional<std::uint64_t> batch_seed;  // with run_index: replay run i of a batch
   std::optional<long> run_index;
+  bool replay = false;  // also DIR/replay.html, replay.json and the run's PNG figures
 };
 
 // Creates DIR and proves it writable before anything is simulated; returns "" or the reason.
@@ -80,8 +82,15 @@ int Run(const RunOptions& options) {
   }
   MissionResult result;
   try {
-    result = RunMission(mission, world);
-    WriteMissionOutputs(result, options.out_dir);
+    if (options.replay) {
+      const RecordedRun run = FlyRecorded(mission, world);
+      result = run.result;
+      WriteMissionOutputs(result, options.out_dir);
+      WriteRunReplay(options.out_dir, mission, result, world, run.recording);
+    } else {
+      result = RunMission(mission, world);
+      WriteMissionOutputs(result, options.out_dir);
+    }
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "error: %s: %s\n", options.mission.c_str(), e.what());
     return 2;
@@ -91,6 +100,10 @@ int Run(const RunOptions& options) {
               MissionSummaryText(result).c_str());
   std::printf("wrote %s/telemetry.csv and %s/summary.json\n", options.out_dir.c_str(),
               options.out_dir.c_str());
+  if (options.replay) {
+    std::printf("wrote %s/replay.html (open it in a browser; offline), replay.json, "
+                "run_timeseries.png and run_map.png\n", options.out_dir.c_str());
+  }
   if (!result.completed) {
     std::fprintf(stderr, "error: %s: the run failed (%s) at t = %.3f s: %s\n",
                  options.mission.c_str(), FailureKindName(result.failure.kind),
@@ -123,6 +136,10 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
                   "with --run-index: replay run i of `hoverguard batch --seed S` bit for bit");
   run->add_option("--run-index", options->run_index, "the run of the batch to replay (0-based)")
       ->check(CLI::NonNegativeNumber);
+  run->add_flag("--replay", options->replay,
+                "also write DIR/replay.html (a self-contained 3D replay with timeline and plots), "
+                "DIR/replay.json (`hoverguard replay DIR` rebuilds the page from it) and the "
+                "PNG figures run_timeseries.png and run_map.png");
   run->add_flag("--assert-no-collision", options->assert_no_collision,
                 "exit with code 3 when the run collided (a failed run exits 4 regardless)");
   run->callback([options, &exit_code] { exit_code = Run(*options); });

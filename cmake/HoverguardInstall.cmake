@@ -20,7 +20,7 @@ include(CMakePackageConfigHelpers)
 set(hoverguard_shared_members
   hoverguard_parameter_checks hoverguard_control hoverguard_world hoverguard_sensing hoverguard_validation hoverguard_vehicle
   hoverguard_output hoverguard_loop hoverguard_paper hoverguard_mission hoverguard_mission_io
-  hoverguard_batch_support hoverguard_batch)
+  hoverguard_batch_support hoverguard_batch hoverguard_report)
 foreach(member IN LISTS hoverguard_shared_members)
   if(NOT TARGET ${member})
     message(FATAL_ERROR "HoverguardInstall.cmake: no target ${member} (update the member list)")

@@ -1,0 +1,60 @@
+#include "src/report/batch_replays.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "src/mission/mission_loader.h"
+#include "src/mission/mission_report.h"
+#include "src/output/atomic_file.h"
+#include "src/report/run_replay.h"
+#include "src/world/world_loader.h"
+
+namespace hoverguard {
+
+BatchReportOutcome WriteBatchReport(const BatchOptions& options,
+                                    const std::vector<std::string>& run_lines) {
+  namespace fs = std::filesystem;
+  BatchReportOutcome outcome;
+  const MissionConfig base =
+      WithLawOverride(LoadMission(options.mission_path), options.law.value_or(""));
+  std::map<std::pair<long, std::string>, nlohmann::json> line_of;
+  for (const std::string& line : run_lines) {
+    nlohmann::json run = nlohmann::json::parse(line);
+    line_of[{run["index"].get<long>(), run["law"].get<std::string>()}] = std::move(run);
+  }
+  for (BatchReplayLink link : SelectRunsToReplay(run_lines)) {
+    const std::string name = "run_" + std::to_string(link.index) + "_" + link.law;
+    const fs::path dir = fs::path(options.out_dir) / "replays" / name;
+    fs::create_directories(dir);
+    const MissionConfig mission = MissionForBatchRun(base, options.seed, link.index, link.law);
+    WorldLoadReport report;
+    const WorldModel world = LoadWorld(mission.world_file, report, mission.world_seed);
+    const RecordedRun run = FlyRecorded(mission, world);
+    WriteRunReplay(dir.string(), mission, run.result, world, run.recording);
+    WriteFileAtomically((dir / "summary.json").string(), MissionSummaryJson(run.result));
+    const nlohmann::json& batch_line = line_of.at({link.index, link.law});
+    const double batch_clearance = batch_line.value("min_clearance_m", nlohmann::json()).is_number()
+                                       ? batch_line["min_clearance_m"].get<double>()
+                                       : INFINITY;
+    if (batch_line.value("collided", false) != run.result.collided ||
+        batch_clearance != run.result.min_clearance_m) {
+      outcome.mismatches.push_back(name + ": re-flown collided " +
+                                   (run.result.collided ? "true" : "false") + ", min clearance " +
+                                   std::to_string(run.result.min_clearance_m) +
+                                   " m; the batch's line says otherwise");
+    }
+    link.href = "replays/" + name + "/replay.html";
+    outcome.replays.push_back(link);
+  }
+  outcome.report_path = (fs::path(options.out_dir) / "report.html").string();
+  WriteFileAtomically(outcome.report_path,
+                      BatchPageHtml("batch of " + options.mission_path + ", seed " +
+                                        std::to_string(options.seed) + ", " +
+                                        std::to_string(run_lines.size()) + " runs",
+                                    run_lines, outcome.replays));
+  return outcome;
+}
+
+}  // namespace hoverguard
