@@ -16,6 +16,8 @@ PACKAGES=(
   libboost-dev                                   # lidar noise (Boost.Random, header-only)
   libfcl-dev                                     # ground-truth clearance and collisions
   libgtest-dev libgmock-dev libbenchmark-dev     # tests, benchmarks
+  libjs-three                                    # replay pages: three.js r111, inlined
+  chromium                                       # tests/report: the pages in headless Chromium
   dpkg-dev file                                  # cpack -G DEB (dpkg-shlibdeps), tests/install
   slurmctld slurmd slurm-client munge python3    # tests/slurm: a real one-node Slurm
 )

@@ -107,6 +107,8 @@ std::string BatchPageHtml(const std::string& title, const std::vector<std::strin
                             "max_tilt_deg", "stuck"}) {
       row[key] = run.contains(key) ? run[key] : json(nullptr);
     }
+    // 64-bit seeds as text: JavaScript's numbers are doubles.
+    if (row["seed"].is_number_integer()) row["seed"] = row["seed"].dump();
     row["obstacle"] = run.contains("collision") && run["collision"].is_object()
                           ? run["collision"].value("obstacle", "")
                           : "";

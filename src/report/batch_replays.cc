@@ -22,7 +22,8 @@ BatchReportOutcome WriteBatchReport(const BatchOptions& options,
   std::map<std::pair<long, std::string>, nlohmann::json> line_of;
   for (const std::string& line : run_lines) {
     nlohmann::json run = nlohmann::json::parse(line);
-    line_of[{run["index"].get<long>(), run["law"].get<std::string>()}] = std::move(run);
+    std::pair<long, std::string> key{run["index"].get<long>(), run["law"].get<std::string>()};
+    line_of[std::move(key)] = std::move(run);
   }
   for (BatchReplayLink link : SelectRunsToReplay(run_lines)) {
     const std::string name = "run_" + std::to_string(link.index) + "_" + link.law;

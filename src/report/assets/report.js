@@ -55,7 +55,7 @@
   let bars = 0, dots = 0;
   {
     const c = document.getElementById('hg-histogram'), x = c.getContext('2d');
-    const lo = clearances.length ? Math.min(0, ...clearances) : 0, hi = clearances.length ? Math.max(...clearances) : 1;
+    const lo = clearances.length ? Math.min(...clearances) : 0, hi = clearances.length ? Math.max(...clearances) : 1;
     const bins = Math.max(5, Math.min(40, Math.ceil(Math.sqrt(clearances.length))));
     const width = (hi - lo) / bins || 1;
     const counts = new Array(bins).fill(0);
@@ -69,7 +69,7 @@
     const c = document.getElementById('hg-scatter'), x = c.getContext('2d');
     const pts = data.runs.filter((r) => typeof r.min_clearance_m === 'number' && typeof r.max_speed_mps === 'number');
     const xs = pts.map((r) => r.min_clearance_m), ys = pts.map((r) => r.max_speed_mps);
-    const a = axes(x, c, xs.length ? Math.min(0, ...xs) : 0, xs.length ? Math.max(...xs) : 1, 0, ys.length ? Math.max(...ys) : 1, 'minimum clearance [m]', 'largest speed [m/s]');
+    const a = axes(x, c, xs.length ? Math.min(...xs) : 0, xs.length ? Math.max(...xs) : 1, 0, ys.length ? Math.max(...ys) : 1, 'minimum clearance [m]', 'largest speed [m/s]');
     for (const r of pts) {
       x.fillStyle = r.collided ? '#d03030' : '#3f7fbf';
       x.beginPath(); x.arc(a.px(r.min_clearance_m), a.py(r.max_speed_mps), 3.5, 0, 2 * Math.PI); x.fill();
@@ -81,7 +81,7 @@
   const columns = ['index', 'law', 'perception_mode', 'seed', 'completed', 'failure', 'collided', 'obstacle',
     'min_clearance_m', 'min_clearance_time_s', 'max_speed_mps', 'goal_reached', 'time_to_goal_s', 'stuck',
     'intervention_fraction', 'max_tilt_deg'];
-  const textColumns = new Set(['law', 'perception_mode', 'failure', 'obstacle']);
+  const textColumns = new Set(['law', 'perception_mode', 'seed', 'failure', 'obstacle']);
   const table = document.getElementById('hg-runs');
   const replayOf = new Map(data.replays.map((r) => [r.index + '/' + r.law, r.href]));
   let sortKey = 'index', ascending = true;
