@@ -12,7 +12,15 @@
 //   obstacles  [{id, name, kind, source_triangles, vertices: f32 xyz, indices: u32}]
 //   frames     {count, t: f64, p, v, stick, ref: f32 xyz, q: f32 wxyz, clearance, thrust,
 //              tilt_deg, sigma_sum: f32 (NaN: none), intervening: u8,
-//              sigma_start: u32 count+1 offsets into sigma_id: i32, sigma: f32}
+//              sigma_start: u32 count+1 offsets into sigma_id: i32, sigma: f32,
+//              nearest_id: i32 (-1: nothing within reach), ground_clearance,
+//              obstacle_clearance: f32 [m] the shape's bounding sphere to the ground (ground
+//              and terrain sheets) and to the nearest other obstacle, apart (NaN: none within
+//              validation.clearance_radius); from the judge's geometry after the run}
+//   outcome    why the run ended: {kind: "goal_reached" | "collided" | "failed" | "stuck" |
+//              "timeout" | "no_goal", t, ...; stuck: position_m (absolute NED), goal_distance_m, nearest_object_id,
+//              nearest_object (stuck: no progress for 5 s while the stick pushes toward the
+//              goal, src/batch/run_metrics.h)}
 //   scans      {count, t: f64, origin: f32 xyz, point_start: u32 count+1 into
 //              points_cm: i16 xyz [cm] from the scan's origin, returns_total: u32,
 //              plane_start: u32 count+1 into plane_id: i32, plane_n, plane_contact: f32 xyz}

@@ -104,8 +104,10 @@ void WriteRunFigures(const std::string& dir, const MissionConfig& mission,
   map.title = series.title + ": top down";
   map.x_label = "east [m]";
   const Eigen::Vector2d extent = near.sizes();
-  map.width_px = 1000;
-  map.height_px = std::clamp(static_cast<int>(1000.0 * extent.y() / std::max(1.0, extent.x())), 400, 1400);
+  // Near equal scales: the plot area (the figure less ~150 px of margins) shaped like the extent.
+  const double aspect = extent.y() / std::max(1.0, extent.x());  // north / east
+  map.height_px = aspect >= 1.0 ? 1400 : std::clamp(static_cast<int>(150 + 1000 * aspect), 400, 1400);
+  map.width_px = aspect >= 1.0 ? std::clamp(static_cast<int>(150 + 1250 / aspect), 500, 1400) : 1150;
   map.panels = {{"north [m]", {path, obstacles, start, goal, event}, {}}};
   WriteFigurePng(map, dir + "/run_map.png");
 }

@@ -123,7 +123,7 @@ TEST_F(ReplayBrowserTest, ForestReplayShowsTheRecordedRunAndSeeksToTheTelemetry)
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(s["position_m"][a].get<double>(), expected[a], 1e-4) << t;
     // Not blank: a good part of the canvas differs from the background.
     EXPECT_GT(s["canvas_non_background"].get<double>(), 0.05 * s["canvas_pixels"].get<double>());
-    ASSERT_EQ(s["plots"].size(), 5u);
+    ASSERT_EQ(s["plots"].size(), 6u);
     for (const nlohmann::json& plot : s["plots"]) EXPECT_GT(plot["drawn_pixels"].get<long>(), 50) << plot.dump();
     std::printf("replay page built in %.0f ms (Chromium, swiftshader)\n", s["build_ms"].get<double>());
     EXPECT_LT(s["build_ms"].get<double>(), 10000.0);

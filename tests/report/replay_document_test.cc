@@ -168,6 +168,50 @@ TEST(ReplayDocumentTest, MinimumClearanceEventNamesTheNearestObstacle) {
   EXPECT_NEAR(doc["event"]["p"][0].get<double>() + origin_x, 0.0, 1e-9);
 }
 
+std::vector<float> Floats(const nlohmann::json& field) {
+  const std::vector<std::uint8_t> bytes = Base64Decode(field.get<std::string>(), "f");
+  std::vector<float> v(bytes.size() / 4);
+  std::memcpy(v.data(), bytes.data(), bytes.size());
+  return v;
+}
+
+TEST(ReplayDocumentTest, GroundAndObstacleClearanceApartAddUpToTheJudges) {
+  const MissionConfig mission = IntoTheWall(true);
+  WorldModel world = WallWorld();
+  world.objects.push_back(MakeGroundPlane("ground", 0.0, 200.0));
+  world.objects.back().id = 1;
+  const RecordedRun run = FlyRecorded(mission, world);
+  const nlohmann::json doc = nlohmann::json::parse(
+      ReplayDocumentJson(mission, run.result, world, run.recording));
+  const std::vector<float> ground = Floats(doc["frames"]["ground_clearance"]);
+  const std::vector<float> other = Floats(doc["frames"]["obstacle_clearance"]);
+  const std::vector<std::uint8_t> id_bytes = Base64Decode(doc["frames"]["nearest_id"], "id");
+  std::vector<std::int32_t> nearest(id_bytes.size() / 4);
+  std::memcpy(nearest.data(), id_bytes.data(), id_bytes.size());
+  ASSERT_EQ(ground.size(), run.recording.frames.size());
+  long compared = 0;
+  for (std::size_t i = 0; i < ground.size(); ++i) {
+    const ReplayFrame& f = run.recording.frames[i];
+    // Analytic: the ground is z = 0, the wall's face x = 0; the sphere's radius 0.35 m.
+    EXPECT_NEAR(ground[i], -f.p_I.z() - 0.35, 1e-5);
+    if (-f.p_I.x() - 0.35 <= mission.validation.clearance_radius - 1e-6) {
+      EXPECT_NEAR(other[i], -f.p_I.x() - 0.35, 1e-5);
+      EXPECT_EQ(nearest[i], -f.p_I.x() < -f.p_I.z() ? 0 : 1);
+    } else if (-f.p_I.x() - 0.35 > mission.validation.clearance_radius + 0.35 + 1e-6) {
+      EXPECT_TRUE(std::isnan(other[i]));
+    }
+    if (std::isfinite(f.clearance)) {  // the judge's is the smaller of the two
+      EXPECT_NEAR(std::min(ground[i], std::isnan(other[i]) ? INFINITY : other[i]), f.clearance, 1e-5);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
+  // Not reached within 6 s, still moving: a timeout, with the distance left.
+  EXPECT_EQ(doc["outcome"]["kind"], "timeout");
+  EXPECT_NEAR(doc["outcome"]["goal_distance_m"].get<double>(),
+              (run.recording.frames.back().p_I - mission.goal.p_I).norm(), 1e-9);
+}
+
 TEST(ReplayDocumentTest, RefusesTruncatedAndMalformedDocumentsNamingTheField) {
   const MissionConfig mission = IntoTheWall(true);
   mission.Validate();

@@ -31,8 +31,10 @@
     n: fr.count, t: f64(fr.t), p: f32(fr.p), v: f32(fr.v), q: f32(fr.q), stick: f32(fr.stick),
     ref: f32(fr.ref), clearance: f32(fr.clearance), thrust: f32(fr.thrust), tilt: f32(fr.tilt_deg),
     sigmaSum: f32(fr.sigma_sum), intervening: u8(fr.intervening), sigmaStart: u32(fr.sigma_start),
-    sigmaId: i32(fr.sigma_id), sigma: f32(fr.sigma),
+    sigmaId: i32(fr.sigma_id), sigma: f32(fr.sigma), nearestId: i32(fr.nearest_id),
+    groundClearance: f32(fr.ground_clearance), obstacleClearance: f32(fr.obstacle_clearance),
   };
+  const nameOf = new Map(doc.obstacles.map((o) => [o.id, o.name]));
   const sc = doc.scans;
   const S = {
     n: sc.count, t: f64(sc.t), origin: f32(sc.origin), pointStart: u32(sc.point_start),
@@ -231,6 +233,11 @@
     if (arrow.visible) { arrow.setDirection(new THREE.Vector3(x / len, y / len, z / len)); arrow.setLength(len, Math.min(0.3, 0.4 * len), Math.min(0.15, 0.2 * len)); }
   }
 
+  const metres = (v) => (isNaN(v) ? '—' : v.toFixed(2) + ' m');
+  const oc = doc.outcome || { kind: '?' };
+  const outcomeText = 'outcome: ' + oc.kind.replace('_', ' ') +
+    (oc.kind === 'stuck' ? ' at t = ' + oc.t.toFixed(1) + ' s, ' + oc.goal_distance_m.toFixed(1) + ' m from the goal, before ' + oc.nearest_object
+      : oc.kind === 'timeout' && oc.goal_distance_m !== null ? ' (' + oc.goal_distance_m.toFixed(1) + ' m from the goal)' : '');
   let current = 0, shownScan = -2;
   const info = document.getElementById('hg-info');
   function show(i) {
@@ -278,12 +285,14 @@
       'mission ' + run.mission + ', law ' + run.law + ', ' + run.perception_mode + ', seed ' + run.seed + '\n' +
       't = ' + t.toFixed(2) + ' s   position NED (' + (origin[0] + at.x).toFixed(2) + ', ' + (origin[1] + at.y).toFixed(2) + ', ' + (origin[2] + at.z).toFixed(2) + ') m\n' +
       'speed ' + speed[current].toFixed(2) + ' m/s   clearance ' + (isNaN(clearance) ? '—' : clearance.toFixed(2) + ' m') +
+      ' (ground ' + metres(F.groundClearance[current]) + ', obstacles ' + metres(F.obstacleClearance[current]) + ')\n' +
+      'nearest: ' + (F.nearestId[current] >= 0 ? nameOf.get(F.nearestId[current]) + ' (object ' + F.nearestId[current] + ')' : 'nothing within reach') +
       '   tilt ' + F.tilt[current].toFixed(1) + '°   thrust ' + F.thrust[current].toFixed(1) + ' N\n' +
       '|Σσᵢnᵢ| ' + F.sigmaSum[current].toFixed(3) + ' m/s' + (F.intervening[current] ? '   (law intervening)' : '') + '\n' +
       (s >= 0 ? 'scan at t = ' + S.t[s].toFixed(2) + ' s: ' + S.returnsTotal[s] + ' returns (' + (S.pointStart[s + 1] - S.pointStart[s]) + ' drawn), ' + (S.planeStart[s + 1] - S.planeStart[s]) + ' planes\n' : 'no scan yet\n') +
       lines.join('\n') + (lines.length ? '\n' : '') +
       (ev.kind === 'collision' ? 'COLLISION at t = ' + ev.t.toFixed(3) + ' s with ' + ev.object_name + ' (object ' + ev.object_id + ')'
-        : ev.kind === 'min_clearance' ? 'min clearance ' + ev.clearance_m.toFixed(3) + ' m at t = ' + ev.t.toFixed(2) + ' s, ' + ev.object_name : 'nothing came within the clearance radius');
+        : ev.kind === 'min_clearance' ? 'min clearance ' + ev.clearance_m.toFixed(3) + ' m at t = ' + ev.t.toFixed(2) + ' s, ' + ev.object_name : 'nothing came within the clearance radius') + '\n' + outcomeText;
     scrub.value = String(current);
     timeLabel.textContent = t.toFixed(2) + ' / ' + (F.n ? F.t[F.n - 1] : 0).toFixed(2) + ' s';
     if (follow.checked) {
@@ -329,7 +338,7 @@
 
   // ---- linked plots ----
   const plotSpecs = [
-    ['clearance [m]', F.clearance], ['speed [m/s]', speed], ['|Σσᵢnᵢ| [m/s]', F.sigmaSum],
+    ['clearance [m]', F.clearance], ['clearance to obstacles, ground apart [m]', F.obstacleClearance], ['speed [m/s]', speed], ['|Σσᵢnᵢ| [m/s]', F.sigmaSum],
     ['tilt [deg]', F.tilt], ['thrust [N]', F.thrust],
   ];
   const plotsDiv = document.getElementById('hg-plots');
