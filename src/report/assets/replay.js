@@ -338,7 +338,7 @@
 
   // ---- linked plots ----
   const plotSpecs = [
-    ['clearance [m]', F.clearance], ['clearance to obstacles, ground apart [m]', F.obstacleClearance], ['speed [m/s]', speed], ['|Σσᵢnᵢ| [m/s]', F.sigmaSum],
+    ['clearance [m]', F.clearance], ['obstacle clearance [m]', F.obstacleClearance], ['speed [m/s]', speed], ['|Σσᵢnᵢ| [m/s]', F.sigmaSum],
     ['tilt [deg]', F.tilt], ['thrust [N]', F.thrust],
   ];
   const plotsDiv = document.getElementById('hg-plots');
