@@ -3,6 +3,7 @@
 # The page's own assets (assets/) and three.js with its OrbitControls (Debian's libjs-three,
 # r111, a classic script: inlined as is, no bundler) are compiled in (embed_assets.cmake).
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
 find_file(HOVERGUARD_THREE_JS three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH
           DOC "three.js r111 (Debian libjs-three)")
 find_file(HOVERGUARD_ORBIT_CONTROLS_JS OrbitControls.js
@@ -53,4 +54,5 @@ target_include_directories(hoverguard_report PUBLIC ${HOVERGUARD_ROOT}
 target_link_libraries(hoverguard_report
   PUBLIC hoverguard_mission
   PUBLIC hoverguard_batch
-  PRIVATE hoverguard_output hoverguard_mission_io hoverguard_world nlohmann_json::nlohmann_json)
+  PRIVATE hoverguard_output hoverguard_mission_io hoverguard_world nlohmann_json::nlohmann_json
+    Threads::Threads)

@@ -3,7 +3,7 @@
 // alone with the replay recorder (deterministic: run (i, law) is MissionForBatchRun of the
 // batch's mission, seed and index, src/batch/batch_runner.h), each written to
 // DIR/replays/run_<index>_<law>/ (replay.json, replay.html, the PNG figures, summary.json),
-// then DIR/report.html (batch_page.h) linking them.
+// then DIR/report.html (batch_page.h) linking them. The replays fly on options.jobs threads.
 
 #include <string>
 #include <vector>
