@@ -71,6 +71,7 @@
 
   // Obstacles: the judge's triangles (decimated for display when large).
   let obstaclesDrawn = 0, trianglesDrawn = 0;
+  const obstacleMeshes = [];
   const worldBox = new THREE.Box3();
   const palette = [0x8fa3b8, 0x9bb08a, 0xb59f86, 0x8aa7a5, 0xa48fb0, 0xb0a070];
   for (const o of doc.obstacles) {
@@ -82,8 +83,9 @@
     const m = new THREE.Mesh(g, new THREE.MeshLambertMaterial({
       color: ground ? 0x3a4438 : palette[o.id % palette.length], side: THREE.DoubleSide,
       transparent: ground, opacity: ground ? 0.55 : 1.0 }));
-    m.userData = { id: o.id, name: o.name };
+    m.userData = { id: o.id, name: o.name, ground };
     ned.add(m);
+    obstacleMeshes.push(m);
     obstaclesDrawn++;
     trianglesDrawn += o.indices.length ? u32(o.indices).length / 3 : 0;
     if (!ground) { g.computeBoundingBox(); worldBox.union(g.boundingBox); }
@@ -115,6 +117,28 @@
     s.position.copy(axisOrigin.clone().addScaledVector(d, axisLength + 0.8));
     ned.add(s);
   });
+
+  // X-ray (key x): obstacles translucent, to see inside rooms and buildings. On at the start when
+  // an obstacle roofs the start (its box holds the start's north/east and reaches above it).
+  const xrayBox = document.getElementById('hg-xray');
+  function setXray(on) {
+    xrayBox.checked = on;
+    for (const m of obstacleMeshes) {
+      if (m.userData.ground) continue;
+      m.material.transparent = on; m.material.opacity = on ? 0.3 : 1.0; m.material.depthWrite = !on;
+      m.material.needsUpdate = true;
+    }
+  }
+  let roofed = false;
+  if (F.n) {
+    for (const m of obstacleMeshes) {
+      if (m.userData.ground) continue;
+      const b = m.geometry.boundingBox || (m.geometry.computeBoundingBox(), m.geometry.boundingBox);
+      if (F.p[0] >= b.min.x && F.p[0] <= b.max.x && F.p[1] >= b.min.y && F.p[1] <= b.max.y && b.min.z < F.p[2]) roofed = true;
+    }
+  }
+  setXray(roofed);
+  xrayBox.onchange = () => setXray(xrayBox.checked);
 
   // Trajectory, coloured by speed or by intervention.
   const trajGeometry = new THREE.BufferGeometry();
@@ -332,6 +356,7 @@
     else if (e.key === '+' || e.key === '=') { speedSelect.selectedIndex = Math.min(speedSelect.options.length - 1, speedSelect.selectedIndex + 1); }
     else if (e.key === '-') { speedSelect.selectedIndex = Math.max(0, speedSelect.selectedIndex - 1); }
     else if (e.key === 'f') { follow.checked = !follow.checked; }
+    else if (e.key === 'x') { setXray(!xrayBox.checked); }
     else if (e.key === 'c') { colourSelect.selectedIndex = 1 - colourSelect.selectedIndex; colourSelect.onchange(); }
     else if (e.key === 'e') { document.getElementById('hg-event').onclick(); }
   });
@@ -459,7 +484,7 @@
     obstacles: obstaclesDrawn, triangles: trianglesDrawn, frames: F.n, scans: S.n,
     planes: S.n ? S.planeStart[S.n] : 0, points: S.n ? S.pointStart[S.n] : 0,
     seek: hash ? Number(hash[1]) : null, frame: current, t: F.n ? F.t[current] : null, position_m: p,
-    canvas_pixels: w * h, canvas_non_background: nonBackground,
+    xray: xrayBox.checked, canvas_pixels: w * h, canvas_non_background: nonBackground,
     plots: plots.map((pl) => ({ name: pl.name, drawn_pixels: pl.drawnPixels })),
     build_ms: performance.now() - started, errors,
   };
