@@ -12,6 +12,7 @@
 #include "apps/batch_command.h"
 #include "apps/exit_codes.h"
 #include "apps/paper_command.h"
+#include "apps/replay_command.h"
 #include "apps/run_command.h"
 #include "apps/sweep_command.h"
 #include "apps/world_command.h"
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
   hoverguard::AddBatchCommand(app, exit_code);
   hoverguard::AddMergeCommand(app, exit_code);
   hoverguard::AddSweepCommand(app, exit_code);
+  hoverguard::AddReplayCommand(app, exit_code);
   AddHelpCommand(app, exit_code);
   if (argc < 2) {  // no subcommand: show what there is
     std::cerr << app.help();
