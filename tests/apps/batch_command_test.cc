@@ -143,7 +143,7 @@ TEST_P(BundledBatch, TensOfFullStackRunsDoNotCollide) {
   const int runs = name == std::string("corridor") ? 10 : 12;  // the corridor costs 4x per run
   const CommandResult r =
       RunCli("batch " + kRoot + "/worlds/missions/" + name + ".yaml --runs " +
-             std::to_string(runs) + " --jobs 2 --seed 1 --assert-no-collision --out " + out);
+             std::to_string(runs) + " --jobs 2 --seed 1 --assert-no-collision --no-report --out " + out);  // the report: tests/report
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json s = nlohmann::json::parse(ReadText(out + "/summary.json"));
   EXPECT_EQ(s["all"]["runs"].get<long>(), runs);
