@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -16,7 +17,7 @@ using hoverguard::testing::CommandResult;
 using hoverguard::testing::RunCli;
 
 fs::path TempPath(const std::string& name) {
-  const fs::path path = fs::temp_directory_path() / ("hoverguard_cli_" + name);
+  const fs::path path = fs::temp_directory_path() / ("hoverguard_cli_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(path);
   return path;
 }

@@ -8,6 +8,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 const std::string kMission = std::string(HOVERGUARD_SOURCE_DIR) + "/tests/batch/data/oracle_wall.yaml";
 
 std::string FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hoverguard_batch_test_" + name);
+  const fs::path dir = fs::temp_directory_path() / ("hoverguard_batch_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(dir);
   return dir.string();
 }
@@ -274,7 +275,7 @@ TEST(BatchRunner, CollisionsAreCountedWithAWilsonInterval) {
 // The oracle wall with a speed bound of 4 m/s and sticks of 2-8 m/s: the runs with a fast stick
 // fail (bound_violated) within a second, the others fly their 6 s.
 std::string FailingMission() {
-  const std::string path = (fs::temp_directory_path() / "hoverguard_batch_test_failing.yaml").string();
+  const std::string path = (fs::temp_directory_path() / ("hoverguard_batch_test_failing_" + std::to_string(::getpid()) + ".yaml")).string();
   std::ofstream(path) << "name: failing\nworld: " << HOVERGUARD_SOURCE_DIR
                       << "/worlds/wall.yaml\nduration: 6\nstart: {position: [-12, 0, -2], yaw: 0}\n"
                          "goal: {position: [10, 0, -2], radius: 1}\npilot: {kind: careless, speed: 4}\n"

@@ -532,7 +532,7 @@ TEST(PairedLaws, JournalsWrittenBeforeLawsExistedResumeAndMergeAsBatchesOfHua) {
 // checks the mechanics on real flights (draws, seeds, journal) — after the loop's law registry
 // lands, "none" flies without avoidance and its outcomes will differ from hua's.
 TEST(PairedLaws, RealFlightsOfTwoLawsShareTheirDraws) {
-  const std::string path = (fs::temp_directory_path() / "hoverguard_paired_real.yaml").string();
+  const std::string path = (fs::temp_directory_path() / ("hoverguard_paired_real_" + std::to_string(::getpid()) + ".yaml")).string();
   {
     std::ifstream in(kRoot + "/tests/batch/data/oracle_wall.yaml");
     std::ofstream out(path);

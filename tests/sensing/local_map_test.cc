@@ -1,6 +1,7 @@
 #include "sensing/local_map.h"
 
 #include <algorithm>
+#include <string>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <random>
 #include <stdexcept>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -229,7 +231,7 @@ TEST(LocalMap, WritesABinaryTreeOctovisCanRead) {
   const Eigen::Isometry3d T = Pose({0, 0, -1});
   const auto scan = ScanBoxes(T, boxes);
   map.InsertScan(T, scan.points_L, scan.miss_directions_S, 100.0);
-  const std::string path = (std::filesystem::temp_directory_path() / "hoverguard_local_map.bt").string();
+  const std::string path = (std::filesystem::temp_directory_path() / ("hoverguard_local_map_" + std::to_string(::getpid()) + ".bt")).string();
   map.WriteBinary(path);
   octomap::OcTree tree(0.1);
   ASSERT_TRUE(tree.readBinary(path));

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>
@@ -41,7 +42,7 @@ LidarScan TestScan() {
 }
 
 std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("hoverguard_scan_export_test_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("hoverguard_scan_export_test_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
 // The returns as the file should hold them, in ray order.
