@@ -152,7 +152,7 @@ TEST(CbfCompositeLaw, ClosedFormQpMeetsTheBarrierConditionWithEquality) {
     }
     const bool within = t.a_unclamped.cwiseAbs().maxCoeff() <= 3.0;
     clamped += !within;
-    if (within) EXPECT_EQ(t.a, t.a_unclamped);
+    if (within) { EXPECT_EQ(t.a, t.a_unclamped); }
     EXPECT_LE(t.a.cwiseAbs().maxCoeff(), 3.0);
   }
   EXPECT_GT(active, 40);

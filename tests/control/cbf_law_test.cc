@@ -160,11 +160,6 @@ TEST(CbfLaw, NoObstacleLeavesThePrefilteredStick) {
 }
 
 // Behaviour on the canonical scenes (vehicle radius 0.5 m: d_s = 1 m), kinematic flight.
-law_scenes::FlightOptions Long(double duration) {
-  law_scenes::FlightOptions o;
-  o.duration = duration;
-  return o;
-}
 
 TEST(CbfLaw, WallHeadOnStopsAtDsWithoutOvershoot) {
   const CbfLaw law = DefaultLaw();

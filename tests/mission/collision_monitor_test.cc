@@ -252,7 +252,7 @@ TEST(CollisionMonitorTest, AnOpenSheetHasNoInsideAndItsCrossingIsAContact) {
     const Vector3d p1 = p - Vector3d(0.004, 0, 0);  // 4 m/s toward -x
     hit = monitor.CheckStep(&state, Step(k * 1e-3, 1e-3, p, p1), &event);
     p = p1;
-    if (!hit) EXPECT_GT(state.min_clearance, 0.0);
+    if (!hit) { EXPECT_GT(state.min_clearance, 0.0); }
   }
   ASSERT_TRUE(hit);
   EXPECT_NEAR(p.x(), 0.35, 0.004 + 1e-9);
@@ -392,7 +392,7 @@ TEST(CollisionMonitorTest, SkipRuleMatchesEveryStepChecksAtTheEdgeOfTheAccelerat
     EXPECT_EQ(every.checked, every.steps);
     EXPECT_LT(skip.checked, every.checked / 4);
     EXPECT_GT(skip.max_bound, 8.0 * 9.81 + 2 * 9.81);  // beyond the old fixed 6 g
-    if (gap > 0.0) EXPECT_NEAR(skip.min_clearance, gap, 0.03);
+    if (gap > 0.0) { EXPECT_NEAR(skip.min_clearance, gap, 0.03); }
   }
 }
 

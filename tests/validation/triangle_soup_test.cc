@@ -334,7 +334,7 @@ TEST_P(TriangleSoup, TopologyIsProvenOnlyForClosedConsistentlyWoundParts) {
     EXPECT_EQ(topo.TrustedComponents(), m.trusted_components);
     EXPECT_EQ(topo.FlippedComponents(), m.flipped_components);
     // Flat shading repeats every vertex per face: welding must join them.
-    if (m.name != "quad") EXPECT_LT(topo.welded_vertices, static_cast<int>(m.mesh.vertices_I.size()));
+    if (m.name != "quad") { EXPECT_LT(topo.welded_vertices, static_cast<int>(m.mesh.vertices_I.size())); }
   }
   const Model house = House(offset, false);
   const GroundTruth truth(WorldOf(house));
@@ -372,8 +372,8 @@ TEST_P(TriangleSoup, ClearanceMatchesBruteForceAndInsideOnlyInProvenParts) {
       insides += o.inside;
       // A bounded query agrees: the object is reported iff within the radius or p is inside.
       const ClearanceResult bounded = truth.Clearance(p, 1.0);
-      if (std::abs(brute - 1.0) > 1e-7) EXPECT_EQ(bounded.obstacles.size() == 1, brute < 1.0 || o.inside);
-      if (!bounded.obstacles.empty()) EXPECT_NEAR(bounded.obstacles[0].distance, brute, tol);
+      if (std::abs(brute - 1.0) > 1e-7) { EXPECT_EQ(bounded.obstacles.size() == 1, brute < 1.0 || o.inside); }
+      if (!bounded.obstacles.empty()) { EXPECT_NEAR(bounded.obstacles[0].distance, brute, tol); }
     }
     EXPECT_GT(checked, 300);
     if (m.trusted_components > 0 || m.kind == ObjectKind::kHeightfield) {
@@ -404,7 +404,7 @@ TEST_P(TriangleSoup, SphereAndCapsuleCollideExactlyWhenBruteForceSaysSo) {
           EXPECT_LE((c.contacts[0].point_I - p).norm(), r + 1e-9);
           EXPECT_NEAR(BruteDistance(m.mesh, c.contacts[0].point_I), 0.0, 1e-8);
         }
-        if (c.collides && c.contacts[0].shape_inside) EXPECT_EQ(inside, Truth::kInside);
+        if (c.collides && c.contacts[0].shape_inside) { EXPECT_EQ(inside, Truth::kInside); }
         (c.collides ? hits : misses)++;
       }
       // Capsule of a random attitude: segment distance <= r.
@@ -417,8 +417,8 @@ TEST_P(TriangleSoup, SphereAndCapsuleCollideExactlyWhenBruteForceSaysSo) {
         // A capsule with no triangle near is inside a proven part iff its centre is.
         EXPECT_EQ(c.collides, ds <= r || inside == Truth::kInside) << p.transpose();
         const double own = truth.ShapeClearance(capsule, p, q, 10.0);
-        if (ds < 10.0 && inside == Truth::kOutside) EXPECT_NEAR(own, ds - r, 1e-8);
-        if (inside == Truth::kInside) EXPECT_LT(own, 0.0);
+        if (ds < 10.0 && inside == Truth::kOutside) { EXPECT_NEAR(own, ds - r, 1e-8); }
+        if (inside == Truth::kInside) { EXPECT_LT(own, 0.0); }
       }
     }
     EXPECT_GT(hits, 10);
@@ -439,7 +439,7 @@ TEST_P(TriangleSoup, SweptSphereCollidesExactlyWhenItsChordComesWithinTheRadius)
       if (std::abs(d - r) < 1e-7 || ExpectedInside(m, 0.5 * (p0 + p1)) != Truth::kOutside) continue;
       const CollisionCheck c = truth.SweptCollide(VehicleShape::Sphere(r), p0, p1);
       EXPECT_EQ(c.collides, d <= r);
-      if (c.collides) EXPECT_NEAR(c.contacts[0].distance, d, 1e-8);
+      if (c.collides) { EXPECT_NEAR(c.contacts[0].distance, d, 1e-8); }
     }
   }
 }
