@@ -227,6 +227,10 @@ void PlaneExtractionParams::Validate(const std::string& path) const {
   }
   RequireNonNegative(path + ".min_grown_extent", min_grown_extent);
   RequirePositive(path + ".core_depth", core_depth);
+  RequireNonNegative(path + ".core_radius", core_radius);
+  RequirePositive(path + ".contact_reach", contact_reach);
+  RequireInRange(path + ".axis_max_turn_deg", axis_max_turn_deg, 0.0, 90.0);
+  RequireInRange(path + ".axis_spread_angle_deg", axis_spread_angle_deg, 0.0, 90.0);
   RequireInRange(path + ".axis_curvature_ratio", axis_curvature_ratio, 0.0, 1.0);
   RequireAtLeast(path + ".min_axis_points", min_axis_points, 6);
   if (!(std::isfinite(axis_refine_scale) && axis_refine_scale >= 1.0)) {
@@ -288,7 +292,7 @@ struct PlaneExtractor::Impl {
   std::vector<int> point_cell, sorted_points;
   std::vector<int> obstacle_start, obstacle_count, obstacle_points;
   UnionFind uf;
-  std::vector<int> scratch, cap;
+  std::vector<int> scratch, cap, local_core;
   pcl::Indices pcl_indices;
 
   template <typename Vec>
@@ -997,22 +1001,22 @@ struct PlaneExtractor::Impl {
     const PlaneExtractionParams& P = params;
     std::vector<int>& core = cap;
     core.clear();
+    int nearest = -1;
     for (int i : ball) {
-      if (range[i] <= r0 + P.core_depth) core.push_back(i);
+      if (range[i] <= r0 + P.core_depth) {
+        core.push_back(i);
+        if (nearest < 0 || range[i] < range[nearest]) nearest = i;
+      }
     }
-    Eigen::Vector3d q = Eigen::Vector3d::Zero();
-    for (int i : core) q += Point(i);
-    q /= static_cast<double>(core.size());
-    Eigen::Vector3d n = -q.normalized();
     plane->spread_axis = pca != nullptr ? Eigen::Vector3d(pca->axes.col(2)) : Eigen::Vector3d::Zero();
-    if (pca != nullptr && static_cast<int>(ball.size()) >= P.min_axis_points) {
-      // Along a trunk's generator or a box's edge the normal at the closest point is
-      // perpendicular to it: remove the core direction's component along the axis (the core's
-      // vertical extent follows the tilted rings, the axis does not).
+    const bool with_axis = pca != nullptr && static_cast<int>(ball.size()) >= P.min_axis_points;
+    bool axis_rejected = false;
+    Eigen::Vector3d a = Eigen::Vector3d::Zero();
+    const std::vector<int>* edge_points = &ball;  // the larger ball when there is one
+    if (with_axis) {
       // The axis from a ball axis_refine_scale (2) x as large (on the same obstacle): the
       // generator's direction from a 1 m ball errs by 2-4 deg, which tilts the normal by as much.
-      Eigen::Vector3d a = Axis(ball, *pca);
-      const std::vector<int>* edge_points = &ball;  // the larger ball when there is one
+      a = Axis(ball, *pca);
       if (axis_seed >= 0 && P.axis_refine_scale > 1.0) {
         std::vector<int>& big = axis_scratch;
         Neighbourhood(axis_seed, P.axis_refine_scale * axis_radius, &big);
@@ -1028,27 +1032,79 @@ struct PlaneExtractor::Impl {
           }
         }
       }
-      axis_seed = -1;
+    }
+    axis_seed = -1;
+    // The core near the nearest point m: across the axis within core_radius of m (the axis'
+    // core), or within core_radius of m (the local core). At a rim or an edge the surface seen
+    // almost head-on has a nearly flat range, so the whole core spreads along it to one side of
+    // the edge (0.2-0.5 m at 2 m) and its mean, hence the normal, leans toward that face (9-18 deg
+    // at a window's jamb); on a trunk the core is symmetric about m across the axis and the axis'
+    // core keeps it.
+    std::vector<int>& local = local_core;
+    local.clear();
+    if (P.core_radius > 0.0 && nearest >= 0) {
+      const Eigen::Vector3d m = Point(nearest);
+      const double r2 = P.core_radius * P.core_radius;
+      const bool across = a.squaredNorm() > 0.5;
+      std::size_t kept = 0;
+      for (int i : core) {
+        Eigen::Vector3d x = Point(i) - m;
+        if (x.squaredNorm() <= r2) local.push_back(i);
+        if (across) x -= x.dot(a) * a;
+        if (x.squaredNorm() <= r2) core[kept++] = i;
+      }
+      core.resize(kept);
+    } else {
+      local = core;
+    }
+    const auto mean_of = [&](const std::vector<int>& pts) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (int i : pts) sum += Point(i);
+      return Eigen::Vector3d(sum / static_cast<double>(pts.size()));
+    };
+    const Eigen::Vector3d q = mean_of(core);
+    Eigen::Vector3d n = -q.normalized();
+    if (with_axis) {
+      // Along a trunk's generator or a box's edge the normal at the closest point is
+      // perpendicular to it: remove the core direction's component along the axis (the core's
+      // vertical extent follows the tilted rings, the axis does not).
       if (a.squaredNorm() > 0.5) plane->spread_axis = a;
+      // The removal turns n by asin|<n, a>|: on a trunk or an edge seen from beside its core is
+      // symmetric along the axis about the vehicle's foot and that is a few degrees. More is no
+      // axis of this surface (a window's corner: two rims and the pane in one ball, where the
+      // quadric's flattest direction lay along the wall and removing it turned the normal by
+      // 9-18 deg): then no axis, and the tangent plane at the local core (below).
+      // (A trunk's axis is also the ball's direction of largest spread, within
+      // axis_spread_angle_deg; such an axis is kept, whatever the turn.)
+      const bool along_spread = std::abs(a.dot(pca->axes.col(2))) >= std::cos(P.axis_spread_angle_deg * kDegToRad);
+      if (!along_spread && std::abs(n.dot(a)) > std::sin(P.axis_max_turn_deg * kDegToRad)) {
+        a = Eigen::Vector3d::Zero();
+        axis_rejected = true;
+      }
       const Eigen::Vector3d np = n - n.dot(a) * a;
       if (np.norm() > 0.5) n = np.normalized();
       // A box's edge: the tangent plane from its two faces' planes instead (see EdgeFit).
       if (P.edge_fit && a.squaredNorm() > 0.5 && EdgeFit(*edge_points, a, q, n, plane)) return *plane;
     }
-    const auto core_depth = [&](const Eigen::Vector3d& normal) {
+    const auto core_depth = [&](const Eigen::Vector3d& normal, const std::vector<int>& pts) {
       double depth = 0.0;
-      for (int i : core) depth -= normal.dot(Point(i));
-      return depth / static_cast<double>(core.size()) - P.core_bias;
+      for (int i : pts) depth -= normal.dot(Point(i));
+      return depth / static_cast<double>(pts.size()) - P.core_bias;
     };
-    double d = core_depth(n);
+    double d = core_depth(n, core);
     // With the axis' component removed the contact moves along the axis to the vehicle's foot
     // on it (a trunk's generator at the vehicle's height): only where the surface reaches. Past
     // a surface's end (an eave's edge or a wall's top seen from above, a ground ring whose
     // "axis" is its tangent) the foot lies in the air, metres from every point, with a normal
     // up to 140 deg off: then the tangent plane at the core itself.
-    if (!NearAnyPoint(ball, -d * n, 2.0 * FitRadius(d))) {
-      n = -q.normalized();
-      d = core_depth(n);
+    // The contact must also lie on the data (within contact_reach of a point): at a window's
+    // corner (two rims and the jamb in one ball) or an eave's corner the quadric's direction of
+    // least curvature is no axis of the surface, and removing it tilted the normal by 14-20 deg
+    // with a contact 0.15-0.35 m off every point. Then, too, the tangent plane at the local core.
+    if (axis_rejected || !NearAnyPoint(ball, -d * n, std::min(2.0 * FitRadius(d), P.contact_reach))) {
+      const Eigen::Vector3d ql = mean_of(local);
+      n = -ql.normalized();
+      d = core_depth(n, local);
     }
     plane->kind = SurfaceKind::kCurved;
     plane->n = n;

@@ -186,6 +186,14 @@ struct PlaneExtractionParams {
   double min_grown_extent = 0.15;  // [m] >= 0: a grown patch narrower than this (sqrt of PCA's
                                    // middle eigenvalue: a thin trunk's front strip) is curved
   double core_depth = 0.1;         // [m] > 0: the core is the points within this of the nearest range
+  double core_radius = 0.0;        // [m] >= 0: ... and within this of the nearest point across
+                                   // the axis (anywhere without one); 0: no such limit
+  double contact_reach = 0.15;     // [m] > 0: a curved plane's contact (the foot on its axis)
+                                   // farther than this from every point of its ball: no axis
+  double axis_max_turn_deg = 6.0;  // [deg] in [0, 90]: removing the axis' component may turn the
+                                   // core's normal by at most this; more: no axis, unless
+  double axis_spread_angle_deg = 20.0;  // [deg] in [0, 90]: ... it lies within this of the
+                                   // ball's direction of largest spread (a trunk's generator)
   double axis_curvature_ratio = 1.0;  // [-] in [0, 1]: a neighbourhood is cylinder-like (has an
                                       // axis) when its least curvature is below this x the other
   int min_axis_points = 10;           // >= 6: fewer points in the ball: no axis is estimated
