@@ -1077,7 +1077,13 @@ struct PlaneExtractor::Impl {
       // (A trunk's axis is also the ball's direction of largest spread, within
       // axis_spread_angle_deg; such an axis is kept, whatever the turn.)
       const bool along_spread = std::abs(a.dot(pca->axes.col(2))) >= std::cos(P.axis_spread_angle_deg * kDegToRad);
-      if (!along_spread && std::abs(n.dot(a)) > std::sin(P.axis_max_turn_deg * kDegToRad)) {
+      // (An axis within 45 deg of the line of sight, turning n by more than 45 deg, is a ground
+      // ring seen edge-on, whose removal gives the ground's normal: kept.)
+      const double turn = std::abs(n.dot(a));
+      // (Nor on a patch of fewer than 4 min_planar_points points: the ground's near patch, whose
+      // level-ring axis removal brings the normal to the vertical.)
+      if (!along_spread && turn > std::sin(P.axis_max_turn_deg * kDegToRad) && turn < M_SQRT1_2 &&
+          static_cast<int>(ball.size()) >= 4 * P.min_planar_points) {
         a = Eigen::Vector3d::Zero();
         axis_rejected = true;
       }

@@ -55,7 +55,11 @@
 //       c = <p, n> - d; where that contact (the foot on the axis) lies farther than 2 x the fit
 //       radius from every point of the ball (past a surface's end: an eave's edge or a wall's top
 //       seen from above, a ground ring whose "axis" is its tangent), the tangent plane at the
-//       core itself, n = -q/|q|. The axis is refined from a ball axis_refine_scale (2) x as large when
+//       core itself, n = -q/|q|; likewise when removing the axis would turn n by more than
+//       axis_max_turn_deg and less than 45 deg, the axis is not the ball's direction of largest
+//       spread (within axis_spread_angle_deg) and the ball has >= 4 min_planar_points points (a
+//       window's corner: two rims and the pane in one ball, whose quadric's flattest direction
+//       lay along the wall: 9-18 deg of normal error). The axis is refined from a ball axis_refine_scale (2) x as large when
 //       that agrees within axis_refine_angle_deg (5 deg): a thin trunk's generator from few
 //       rings errs by 2-4 deg.
 //       A box's edge (edge_fit): when that larger ball's points, seen across the axis, split into
@@ -188,7 +192,7 @@ struct PlaneExtractionParams {
   double core_depth = 0.1;         // [m] > 0: the core is the points within this of the nearest range
   double core_radius = 0.0;        // [m] >= 0: ... and within this of the nearest point across
                                    // the axis (anywhere without one); 0: no such limit
-  double contact_reach = 0.15;     // [m] > 0: a curved plane's contact (the foot on its axis)
+  double contact_reach = 100.0;     // [m] > 0: a curved plane's contact (the foot on its axis)
                                    // farther than this from every point of its ball: no axis
   double axis_max_turn_deg = 6.0;  // [deg] in [0, 90]: removing the axis' component may turn the
                                    // core's normal by at most this; more: no axis, unless

@@ -30,9 +30,9 @@ struct Approach {
   const char* name;
   Eigen::Vector3d start, goal;  // house frame (NED, south-west corner at the origin)
   // Lidar plane scores reached (p95 and false planes, the worst over every variant, rounded up;
-  // the target is 5 deg): not yet at the window, the door and the corner, where the nearest
-  // surface is a rim or an edge whose tangent plane comes from the core of a few rings
-  // (sensing/README.md).
+  // the target is 5 deg): not yet at the window, the door, the corner and the eave, where the
+  // nearest surface is a rim or an edge whose tangent plane comes from the core of a few rings
+  // (sensing/README.md; before the axis test of step 4: window 18.5, door 16.5, corner 55 deg).
   double angle_p95_deg, distance_p95_m;
   long false_planes;
 };
@@ -42,9 +42,9 @@ struct Approach {
 // (57-60 false planes), door 19-132 (10-12), corner 76-121 (14-16), eave 7-50 (0-1), garden
 // wall 136-143 (4-22).
 const Approach kApproaches[] = {
-    {"window", {-15, 4, -1.6}, {25, 4, -1.6}, 18.5, 0.20, 0},         // head-on at the recessed window
-    {"door", {5, 23, -1.2}, {5, -15, -1.2}, 16.5, 0.21, 0},           // head-on at the recessed door
-    {"corner", {22, 20, -2.0}, {-10, -12, -2.0}, 55.0, 0.39, 9},      // into the north-east outside corner
+    {"window", {-15, 4, -1.6}, {25, 4, -1.6}, 6.8, 0.08, 0},         // head-on at the recessed window
+    {"door", {5, 23, -1.2}, {5, -15, -1.2}, 6.8, 0.12, 0},           // head-on at the recessed door
+    {"corner", {22, 20, -2.0}, {-10, -12, -2.0}, 13.5, 0.09, 0},      // into the north-east outside corner
     {"eave", {5, -15, -2.4}, {5, 23, -2.4}, 8.0, 0.21, 0},            // at the west wall, 0.55 m under the eave
     {"garden_front", {-15, 12, -1.0}, {20, 12, -1.0}, 1.5, 0.06, 0},  // the one-sided quad, from its front
     {"garden_back", {10, 12, -1.0}, {-20, 12, -1.0}, 1.5, 0.06, 0},   // ... and from behind
