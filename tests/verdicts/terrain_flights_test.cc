@@ -100,7 +100,7 @@ TEST_P(TerrainFlight, IsJudgedRightAndCommandsWithinTheBound) {
       // plane at the nearest point seen. Measured: p95 7.1 deg, 0.099 m at 3 m/s; 9.4 deg,
       // 0.094 m at 6 and 10 m/s (before connected growth and contacts kept near their points:
       // 8.8 deg, 0.10 m; 33 deg, 0.28 m).
-      EXPECT_LE(e.angle_p95_deg, 10.0);
+      EXPECT_LE(e.angle_p95_deg, 9.5);  // measured 7.13 / 9.35 deg (the rim axis test: same)
       EXPECT_LE(e.distance_p95_m, 0.1);
     }
   }
