@@ -65,7 +65,7 @@ TEST(LawRegistry, RefusesAnUnknownLawNamingIt) {
 }
 
 TEST(LawRegistry, RefusesAParameterOfAnotherLaw) {
-  for (const char* law : {"hua", "none"}) {
+  for (const std::string law : {"hua", "none"}) {
     MissionConfig mission = TowardTheWall(law);
     mission.avoidance.law_parameters = {{"margin", "0.5"}};
     const std::string error = Refusal(mission);
