@@ -33,7 +33,8 @@ constexpr int kRuns = 12;
 
 std::string BatchCommand(const std::string& out, bool resume) {
   return std::string(HOVERGUARD_BINARY) + " batch " + kMission + " --runs " + std::to_string(kRuns) +
-         " --seed 9 --jobs 2 --out " + out + (resume ? " --resume" : "");
+         " --seed 9 --jobs 2 --no-report --out " + out +  // the journal's test: no replays
+         (resume ? " --resume" : "");
 }
 
 class DiskFull : public ::testing::Test {

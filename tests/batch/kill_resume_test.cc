@@ -27,7 +27,7 @@ constexpr int kRuns = 20;
 
 std::vector<std::string> BatchArguments(const std::string& out, bool resume) {
   std::vector<std::string> a = {"batch", kMission, "--runs", std::to_string(kRuns), "--seed", "5",
-                                "--jobs", "2", "--out", out};
+                                "--jobs", "2", "--no-report", "--out", out};  // the journal's test
   if (resume) a.push_back("--resume");
   return a;
 }
