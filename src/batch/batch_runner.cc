@@ -7,7 +7,6 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
-#include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
@@ -28,6 +27,7 @@
 #include "src/mission/mission_runner.h"
 #include "src/mission/mission_variation.h"
 #include "src/output/atomic_file.h"
+#include "src/output/job_directory.h"
 #include "src/world/world_loader.h"
 
 namespace hoverguard {
@@ -95,16 +95,7 @@ double PeakRssMb() {
 // Refuses what must not be touched before anything is written.
 void PrepareDirectory(const BatchOptions& options, const BatchManifest& manifest) {
   const fs::path dir(options.out_dir);
-  std::error_code error;
-  const bool exists = fs::exists(dir, error);
-  // A batch killed while writing its manifest leaves only batch.json.tmp (WriteFileAtomically's
-  // temporary; found by tests/batch/kill_resume_test.cc): --resume starts that batch afresh.
-  if (options.resume && exists && !fs::exists(dir / "batch.json", error) &&
-      fs::is_regular_file(dir / "batch.json.tmp", error) &&
-      std::distance(fs::directory_iterator(dir, error), fs::directory_iterator()) == 1) {
-    fs::remove(dir / "batch.json.tmp", error);
-  }
-  if (options.resume && exists && !fs::is_empty(dir, error)) {
+  if (PrepareJobDirectory(options.out_dir, "batch.json", options.resume, "batch")) {
     const BatchManifest found = ReadManifest((dir / "batch.json").string());
     if (!found.SameBatchAs(manifest) || found.shard_index != manifest.shard_index) {
       std::string diff = found.Difference(manifest);
@@ -117,16 +108,6 @@ void PrepareDirectory(const BatchOptions& options, const BatchManifest& manifest
     }
     return;
   }
-  if (exists) {
-    if (!fs::is_directory(dir, error)) throw std::runtime_error(options.out_dir + ": not a directory");
-    if (!fs::is_empty(dir, error)) {
-      throw std::runtime_error(options.out_dir +
-                               ": not empty (use --resume to complete the batch it holds, or "
-                               "another directory)");
-    }
-  }
-  fs::create_directories(dir, error);
-  if (error) throw std::runtime_error(options.out_dir + ": cannot create directory: " + error.message());
   WriteManifest((dir / "batch.json").string(), manifest);
 }
 

@@ -23,6 +23,7 @@
 #include "src/mission/mission_runner.h"
 #include "src/mission/mission_variation.h"
 #include "src/output/atomic_file.h"
+#include "src/output/job_directory.h"
 #include "src/world/world_loader.h"
 
 namespace hoverguard {
@@ -126,10 +127,7 @@ nlohmann::json SameSweep(nlohmann::json j) {
 }
 
 void PrepareDirectory(const SweepOptions& options, const std::string& manifest) {
-  const fs::path dir(options.out_dir);
-  std::error_code error;
-  const bool exists = fs::exists(dir, error);
-  if (options.resume && exists && !fs::is_empty(dir, error)) {
+  if (PrepareJobDirectory(options.out_dir, "sweep.json", options.resume, "sweep")) {
     const nlohmann::json found = ReadSweepManifest(options.out_dir);
     if (found != nlohmann::json::parse(manifest)) {
       throw std::runtime_error(options.out_dir +
@@ -138,17 +136,7 @@ void PrepareDirectory(const SweepOptions& options, const std::string& manifest) 
     }
     return;
   }
-  if (exists) {
-    if (!fs::is_directory(dir, error)) throw std::runtime_error(options.out_dir + ": not a directory");
-    if (!fs::is_empty(dir, error)) {
-      throw std::runtime_error(options.out_dir +
-                               ": not empty (use --resume to complete the sweep it holds, or "
-                               "another directory)");
-    }
-  }
-  fs::create_directories(dir, error);
-  if (error) throw std::runtime_error(options.out_dir + ": cannot create directory: " + error.message());
-  WriteFileAtomically((dir / "sweep.json").string(), manifest);
+  WriteFileAtomically((fs::path(options.out_dir) / "sweep.json").string(), manifest);
 }
 
 EnvelopeInput MakeEnvelopeInput(const SweepOptions& options, const SweepPlan& plan) {

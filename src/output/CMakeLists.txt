@@ -10,6 +10,7 @@ add_library(hoverguard_output
   csv_writer.cc
   figure_writer.cc
   atomic_file.cc
+  job_directory.cc
 )
 target_include_directories(hoverguard_output PUBLIC ${HOVERGUARD_ROOT})
 target_link_libraries(hoverguard_output PRIVATE PkgConfig::PLPLOT)
