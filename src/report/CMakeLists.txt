@@ -51,6 +51,9 @@ add_library(hoverguard_report
 )
 target_include_directories(hoverguard_report PUBLIC ${HOVERGUARD_ROOT}
   PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+# The embedded three.js is one 850 kB literal: GCC and Clang take it; Clang's -Wpedantic notes
+# that the standard only requires 64 kB.
+target_compile_options(hoverguard_report PRIVATE -Wno-overlength-strings)
 target_link_libraries(hoverguard_report
   PUBLIC hoverguard_mission
   PUBLIC hoverguard_batch
