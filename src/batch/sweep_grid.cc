@@ -205,7 +205,7 @@ SweepMissionText SplitSweepSection(const std::string& text, const std::string& p
   out.mission_yaml = blanked;
   for (auto it = section.begin(); it != section.end(); ++it) {
     const std::string field = it->first.as<std::string>();
-    const YAML::Node& v = it->second;
+    const YAML::Node v = it->second;  // a copy: it->second lives in a temporary
     const std::string origin = path + ":" + std::to_string(v.Mark().line + 1) + ": sweep." + field;
     std::vector<std::string> items;
     if (v.IsSequence()) {
