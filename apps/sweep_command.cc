@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "apps/exit_codes.h"
 #include "src/batch/batch_runner.h"
 #include "src/batch/sweep_runner.h"
+#include "src/report/sweep_replays.h"
 
 namespace hoverguard {
 namespace {
@@ -19,6 +21,7 @@ struct SweepCommandOptions {
   SweepOptions sweep;
   std::string shard = "1/1";
   bool no_attribution = false;
+  bool no_report = false;  // skip DIR/report.html and the replays
 };
 
 void PrintResult(const SweepResult& r) {
@@ -31,6 +34,15 @@ void PrintResult(const SweepResult& r) {
                 "50%%):\n%s",
                 r.critical_text.c_str());
   }
+}
+
+// SweepOptions::report: DIR/report.html and its replays (src/report/sweep_replays.h).
+void WriteReportAndSay(const SweepOptions& options, const SweepPlan& plan,
+                       const std::string& envelope_json, const std::map<RunKey, std::string>& lines) {
+  const SweepReportOutcome report = WriteSweepReport(options, plan, envelope_json, lines);
+  std::printf("wrote %s (%zu replays under %s/replays)\n", report.report_path.c_str(),
+              report.replays.size(), options.out_dir.c_str());
+  for (const std::string& m : report.mismatches) std::fprintf(stderr, "warning: replay %s\n", m.c_str());
 }
 
 }  // namespace
@@ -50,6 +62,7 @@ void AddSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--vary", o->sweep.vary,
                   "FIELD=A,B,C or FIELD=START:STOP:STEP (repeatable; replaces the file's axis)")
       ->allow_extra_args(false);  // one FIELD=VALUES per --vary: a positional after it stays one
+  o->sweep.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   cmd->add_option("--jobs", o->sweep.jobs, "parallel runs (default: the number of cores)");
   cmd->add_option("--seed", o->sweep.seed, "sweep seed S: run i of every cell derives from (S, i)");
   cmd->add_flag("--resume", o->sweep.resume, "complete the missing runs of the sweep in --out");
@@ -58,12 +71,14 @@ void AddSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--bootstrap", o->sweep.bootstrap, "bootstrap refits per critical speed (1000)");
   cmd->add_flag("--no-attribution", o->no_attribution,
                 "do not re-fly collided lidar runs with oracle perception");
-  o->sweep.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  cmd->add_flag("--no-report", o->no_report,
+                "do not write DIR/report.html and the replays of each curve's first collision");
   cmd->callback([o, &exit_code] {
     SweepResult result;
     try {
       ParseShard(o->shard, &o->sweep.shard_index, &o->sweep.shard_count);
       o->sweep.attribute = !o->no_attribution;
+      if (!o->no_report) o->sweep.report = WriteReportAndSay;
       result = RunSweep(o->sweep, [](const SweepProgress& p) {
         const long step = std::max(1L, p.total / 10);
         if (p.done == p.total || p.done % step == 0) {
@@ -87,9 +102,13 @@ void AddSweepCommand(CLI::App& app, int& exit_code) {
   merge->add_option("dirs", *dirs, "the shards' output directories")->required();
   merge->add_option("--out", *out, "the merged sweep's directory (new or empty)")->required();
   merge->add_option("--bootstrap", *bootstrap, "bootstrap refits per critical speed (1000)");
-  merge->callback([dirs, out, bootstrap, &exit_code] {
+  auto no_report = std::make_shared<bool>(false);
+  merge->add_flag("--no-report", *no_report,
+                  "do not write DIR/report.html and the replays of each curve's first collision");
+  merge->callback([dirs, out, bootstrap, no_report, &exit_code] {
     try {
-      PrintResult(MergeSweepShards(*dirs, *out, *bootstrap));
+      PrintResult(MergeSweepShards(*dirs, *out, *bootstrap,
+                                   *no_report ? decltype(SweepOptions::report){} : WriteReportAndSay));
       exit_code = exit_codes::kOk;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());

@@ -158,7 +158,7 @@ void Finish(const SweepOptions& options, const std::map<RunKey, std::string>& li
   result->envelope_csv = envelope.csv;
   result->envelope_json = envelope.json;
   result->critical_text = envelope.text;
-  if (options.report) options.report(options.out_dir, envelope.json);
+  if (options.report) options.report(options, result->plan, envelope.json, lines);
   result->runs = static_cast<long>(lines.size());
   for (const auto& [key, line] : lines) {
     const nlohmann::json j = nlohmann::json::parse(line);
@@ -168,6 +168,17 @@ void Finish(const SweepOptions& options, const std::map<RunKey, std::string>& li
 }
 
 }  // namespace
+
+WorldModel LoadSweepCellWorld(const SweepPlan& plan, long cell, const MissionConfig& run) {
+  const std::optional<std::string>& yaml = plan.world_yaml.at(static_cast<std::size_t>(cell));
+  if (!yaml) {
+    WorldLoadReport report;
+    return LoadWorld(run.world_file, report, run.world_seed);
+  }
+  const std::string base_dir = fs::path(run.world_file).parent_path().string();
+  return LoadWorldFromString(*yaml, run.world_file + " (sweep cell " + std::to_string(cell) + ")",
+                             base_dir.empty() ? "." : base_dir, nullptr, run.world_seed);
+}
 
 SweepResult RunSweep(const SweepOptions& options,
                      const std::function<void(const SweepProgress&)>& progress) {
@@ -187,21 +198,11 @@ SweepResult RunSweep(const SweepOptions& options,
   std::vector<WorldLoadFunction> loaders(static_cast<std::size_t>(cells));
   for (long c = 0; c < cells; ++c) {
     const MissionConfig& m = plan.cells[c];
-    const std::optional<std::string>& yaml = plan.world_yaml[c];
-    const std::string source = m.world_file + (yaml ? " (sweep cell " + std::to_string(c) + ")" : "");
-    const std::string base_dir = fs::path(m.world_file).parent_path().string();
-    auto load = [yaml, source, base_dir](const MissionConfig& run) {
-      if (!yaml) {
-        WorldLoadReport report;
-        return LoadWorld(run.world_file, report, run.world_seed);
-      }
-      return LoadWorldFromString(*yaml, source, base_dir.empty() ? "." : base_dir, nullptr,
-                                 run.world_seed);
-    };
+    auto load = [&plan, c](const MissionConfig& run) { return LoadSweepCellWorld(plan, c, run); };
     if (m.batch.world_seed) {
       loaders[c] = load;
     } else {
-      const std::string key = yaml.value_or("");
+      const std::string key = plan.world_yaml[c].value_or("");
       if (!shared_by_text.count(key)) shared_by_text[key] = std::make_shared<WorldModel>(load(m));
       shared[c] = shared_by_text[key];
     }
@@ -303,7 +304,7 @@ SweepResult RunSweep(const SweepOptions& options,
 }
 
 SweepResult MergeSweepShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
-                             int bootstrap) {
+                             int bootstrap, const decltype(SweepOptions::report)& report) {
   if (shard_dirs.empty()) throw std::runtime_error("sweep merge: no shard directory given");
   std::vector<nlohmann::json> manifests;
   for (const std::string& dir : shard_dirs) manifests.push_back(ReadSweepManifest(dir));
@@ -333,6 +334,7 @@ SweepResult MergeSweepShards(const std::vector<std::string>& shard_dirs, const s
   options.runs = first["runs"].get<long>();
   options.out_dir = out_dir;
   options.bootstrap = bootstrap;
+  options.report = report;
   SweepResult result;
   result.plan = PlanSweep(options);
   if (HashFile(options.mission_path) != first["mission_hash"].get<std::string>()) {

@@ -24,6 +24,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,8 @@
 #include "src/batch/sweep_grid.h"
 
 namespace hoverguard {
+
+struct SweepPlan;
 
 struct SweepOptions {
   std::string mission_path;
@@ -45,9 +48,12 @@ struct SweepOptions {
   bool attribute = true;          // re-fly collided lidar runs with oracle perception
   int bootstrap = 1000;           // >= 1 bootstrap refits per critical speed
   FlyFunction fly;                // empty: RunMission (tests inject a fake)
-  // Called with DIR and envelope.json's text once the envelope files are written: the hook for a
-  // sweep's DIR/report.html (the replay issue's report; empty: none is written).
-  std::function<void(const std::string& dir, const std::string& envelope_json)> report;
+  // Called once the envelope files are written, with these options, the plan, envelope.json's
+  // text and every run's line: the hook for DIR/report.html (src/report/sweep_replays.h; empty:
+  // none is written).
+  std::function<void(const SweepOptions& options, const SweepPlan& plan,
+                     const std::string& envelope_json, const std::map<RunKey, std::string>& lines)>
+      report;
   void Validate() const;          // throws SweepInputError naming the option
 };
 
@@ -64,6 +70,11 @@ struct SweepPlan {
   long total_runs = 0;                     // cells x runs x laws (before sharding)
 };
 SweepPlan PlanSweep(const SweepOptions& options);
+
+// The world that `run`, a mission of cell `cell` (MissionForBatchRun(plan.cells[cell], ...)),
+// flies in: the cell's world text when the sweep changes it (density, count), else its mission's
+// world file, generated with the run's world seed. Throws WorldLoadError.
+WorldModel LoadSweepCellWorld(const SweepPlan& plan, long cell, const MissionConfig& run);
 
 struct SweepProgress {
   long done = 0, total = 0, collisions = 0, failures = 0;
@@ -86,7 +97,9 @@ SweepResult RunSweep(const SweepOptions& options,
 // The shards of one sweep (each --shard K/M's DIR) combined into out_dir (new or empty): its
 // runs.jsonl by key, sweep.json as shard 1/1, the envelope files. Throws std::runtime_error for
 // shards of different sweeps, a missing or repeated shard, or a shard with missing runs.
+// `report`: as SweepOptions::report.
 SweepResult MergeSweepShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
-                             int bootstrap = 1000);
+                             int bootstrap = 1000,
+                             const decltype(SweepOptions::report)& report = {});
 
 }  // namespace hoverguard

@@ -1,5 +1,5 @@
 # Seeing a run: the replay recorder (a run observer), the replay document and its
-# self-contained HTML page, the batch report page and the PNG figures of a run.
+# self-contained HTML page, the batch and sweep report pages and the PNG figures of a run.
 # The page's own assets (assets/) and three.js with its OrbitControls (Debian's libjs-three,
 # r111, a classic script: inlined as is, no bundler) are compiled in (embed_assets.cmake).
 find_package(nlohmann_json 3 REQUIRED)
@@ -20,6 +20,8 @@ set(_assets
   "kReplayJs=${CMAKE_CURRENT_SOURCE_DIR}/assets/replay.js"
   "kReportHtml=${CMAKE_CURRENT_SOURCE_DIR}/assets/report.html"
   "kReportJs=${CMAKE_CURRENT_SOURCE_DIR}/assets/report.js"
+  "kSweepHtml=${CMAKE_CURRENT_SOURCE_DIR}/assets/sweep.html"
+  "kSweepJs=${CMAKE_CURRENT_SOURCE_DIR}/assets/sweep.js"
   "kThreeJs=${HOVERGUARD_THREE_JS}"
   "kOrbitControlsJs=${HOVERGUARD_ORBIT_CONTROLS_JS}")
 set(_asset_files)
@@ -47,6 +49,9 @@ add_library(hoverguard_report
   batch_page.cc
   run_replay.cc
   batch_replays.cc
+  replay_threads.cc
+  sweep_page.cc
+  sweep_replays.cc
   "${_asset_header}"
 )
 target_include_directories(hoverguard_report PUBLIC ${HOVERGUARD_ROOT}

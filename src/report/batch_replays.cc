@@ -1,17 +1,15 @@
 #include "src/report/batch_replays.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <filesystem>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "src/mission/mission_loader.h"
 #include "src/mission/mission_report.h"
 #include "src/output/atomic_file.h"
+#include "src/report/replay_threads.h"
 #include "src/report/run_replay.h"
 #include "src/world/world_loader.h"
 
@@ -33,46 +31,29 @@ BatchReportOutcome WriteBatchReport(const BatchOptions& options,
   // do not depend on the thread: the same files whatever the thread count).
   std::vector<BatchReplayLink> links = SelectRunsToReplay(run_lines);
   std::vector<std::string> mismatch(links.size());
-  std::vector<std::exception_ptr> failure(links.size());
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t k = next++; k < links.size(); k = next++) {
-      try {
-        BatchReplayLink& link = links[k];
-        const std::string name = "run_" + std::to_string(link.index) + "_" + link.law;
-        const fs::path dir = fs::path(options.out_dir) / "replays" / name;
-        fs::create_directories(dir);
-        const MissionConfig mission = MissionForBatchRun(base, options.seed, link.index, link.law);
-        WorldLoadReport report;
-        const WorldModel world = LoadWorld(mission.world_file, report, mission.world_seed);
-        const RecordedRun run = FlyRecorded(mission, world);
-        WriteRunReplay(dir.string(), mission, run.result, world, run.recording);
-        WriteFileAtomically((dir / "summary.json").string(), MissionSummaryJson(run.result));
-        const nlohmann::json& line = line_of.at({link.index, link.law});
-        const double batch_clearance = line.contains("min_clearance_m") && line["min_clearance_m"].is_number()
-                                           ? line["min_clearance_m"].get<double>()
-                                           : INFINITY;
-        if (line.value("collided", false) != run.result.collided ||
-            batch_clearance != run.result.min_clearance_m) {
-          mismatch[k] = name + ": re-flown collided " + (run.result.collided ? "true" : "false") +
-                        ", min clearance " + std::to_string(run.result.min_clearance_m) +
-                        " m; the batch's line says otherwise";
-        }
-        link.href = "replays/" + name + "/replay.html";
-      } catch (...) {
-        failure[k] = std::current_exception();
-      }
+  RunReplayTasks(links.size(), options.jobs, [&](std::size_t k) {
+    BatchReplayLink& link = links[k];
+    const std::string name = "run_" + std::to_string(link.index) + "_" + link.law;
+    const fs::path dir = fs::path(options.out_dir) / "replays" / name;
+    fs::create_directories(dir);
+    const MissionConfig mission = MissionForBatchRun(base, options.seed, link.index, link.law);
+    WorldLoadReport report;
+    const WorldModel world = LoadWorld(mission.world_file, report, mission.world_seed);
+    const RecordedRun run = FlyRecorded(mission, world);
+    WriteRunReplay(dir.string(), mission, run.result, world, run.recording);
+    WriteFileAtomically((dir / "summary.json").string(), MissionSummaryJson(run.result));
+    const nlohmann::json& line = line_of.at({link.index, link.law});
+    const double batch_clearance = line.contains("min_clearance_m") && line["min_clearance_m"].is_number()
+                                       ? line["min_clearance_m"].get<double>()
+                                       : INFINITY;
+    if (line.value("collided", false) != run.result.collided ||
+        batch_clearance != run.result.min_clearance_m) {
+      mismatch[k] = name + ": re-flown collided " + (run.result.collided ? "true" : "false") +
+                    ", min clearance " + std::to_string(run.result.min_clearance_m) +
+                    " m; the batch's line says otherwise";
     }
-  };
-  const std::size_t threads =
-      std::min<std::size_t>(links.size(), static_cast<std::size_t>(std::max(1, options.jobs)));
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : failure) {
-    if (e) std::rethrow_exception(e);
-  }
+    link.href = "replays/" + name + "/replay.html";
+  });
   for (std::size_t k = 0; k < links.size(); ++k) {
     if (!mismatch[k].empty()) outcome.mismatches.push_back(mismatch[k]);
   }

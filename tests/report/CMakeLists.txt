@@ -2,6 +2,7 @@
 hoverguard_add_test(replay_recorder_test replay_recorder_test.cc hoverguard_report)
 hoverguard_add_test(replay_document_test replay_document_test.cc hoverguard_report nlohmann_json::nlohmann_json)
 hoverguard_add_test(replay_page_test replay_page_test.cc hoverguard_report)
+hoverguard_add_test(sweep_page_test sweep_page_test.cc hoverguard_report nlohmann_json::nlohmann_json)
 find_program(HOVERGUARD_CHROMIUM NAMES chromium chromium-browser DOC "headless browser for tests/report")
 if(NOT HOVERGUARD_CHROMIUM)
   set(HOVERGUARD_CHROMIUM "")

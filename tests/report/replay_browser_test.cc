@@ -189,5 +189,42 @@ TEST_F(ReplayBrowserTest, BatchReportCountsItsRunsAndLinksReplaysOfTheCollidedRu
   }
 }
 
+TEST_F(ReplayBrowserTest, SweepReportDrawsTheEnvelopeAndLinksTheFirstCollisionOfEachCurve) {
+  const std::string dir = FreshDir("replay_browser_sweep");
+  const std::string mission = kSource + "/tests/batch/data/oracle_wall.yaml";
+  const testing::CommandResult r = RunCli("sweep " + mission + " --runs 2 --jobs 1 --vary speed=1,3 "
+                                          "--vary law=hua,none --bootstrap 20 --out " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("warning: replay"), std::string::npos) << r.output;  // re-flown alike
+  const nlohmann::json envelope = nlohmann::json::parse(ReadText(dir + "/envelope.json"));
+  long collided_curves = 0;
+  for (const std::string law : {"hua", "none"}) {
+    for (const nlohmann::json& cell : envelope["cells"]) {
+      if (cell["law"] == law && cell["collisions"].get<long>() > 0) {
+        ++collided_curves;
+        break;
+      }
+    }
+  }
+  ASSERT_GE(collided_curves, 1);  // the wall at 3 m/s without avoidance
+  const PageRun report = LoadPage("file://" + dir + "/report.html", dir + "/browser");
+  ExpectCleanPage(report);
+  if (report.selftest.is_null()) return;
+  EXPECT_EQ(report.selftest["page"], "sweep");
+  EXPECT_EQ(report.selftest["cells"], 4);  // 2 speeds x 2 laws
+  EXPECT_EQ(report.selftest["table_rows"], 4);
+  EXPECT_EQ(report.selftest["critical"], envelope["critical_speeds"].size());
+  EXPECT_EQ(report.selftest["charts"], 1);  // no other axis: one setting
+  EXPECT_EQ(report.selftest["curves"], 2);
+  EXPECT_EQ(report.selftest["points"], 4);
+  EXPECT_EQ(report.selftest["replays"], collided_curves);
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/replays")) {
+    const nlohmann::json summary = nlohmann::json::parse(ReadText(entry.path().string() + "/summary.json"));
+    EXPECT_TRUE(summary["collided"].get<bool>()) << entry.path();
+    const PageRun page = LoadPage("file://" + entry.path().string() + "/replay.html", dir + "/browser");
+    ExpectCleanPage(page);
+  }
+}
+
 }  // namespace
 }  // namespace hoverguard

@@ -1,6 +1,6 @@
 # The safety envelope of the default vehicle in the bundled forest (README, "Safety envelopes"):
 # worlds/missions/forest.yaml's flight (a careless pilot 60 m north through the trunks) at three
-# trunk densities and a range of stick speeds, each cell a paired batch flown by four laws, with
+# trunk densities and a range of stick speeds, each cell a paired batch flown by every law, with
 # oracle perception so that the envelope is about the laws (a lidar check: --vary perception=lidar).
 #   hoverguard sweep worlds/missions/sweep/forest_envelope.yaml --runs 200 --out out/envelope
 name: forest_envelope
@@ -25,4 +25,4 @@ batch:
 sweep:
   density: [0.01, 0.02, 0.04]
   speed: "2:10:2"
-  law: [hua, none, cbf, px4_cp]
+  law: [hua, none, cbf, cbf_composite, px4_cp, px4_cp_velocity, ac_avoid]

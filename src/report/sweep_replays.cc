@@ -1,0 +1,60 @@
+#include "src/report/sweep_replays.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "src/mission/mission_report.h"
+#include "src/output/atomic_file.h"
+#include "src/report/replay_threads.h"
+#include "src/report/run_replay.h"
+
+namespace hoverguard {
+
+SweepReportOutcome WriteSweepReport(const SweepOptions& options, const SweepPlan& plan,
+                                    const std::string& envelope_json,
+                                    const std::map<RunKey, std::string>& lines) {
+  namespace fs = std::filesystem;
+  SweepReportOutcome outcome;
+  std::vector<SweepReplayLink> links = SelectSweepRunsToReplay(plan.grid, lines);
+  std::vector<std::string> mismatch(links.size());
+  RunReplayTasks(links.size(), options.jobs, [&](std::size_t k) {
+    SweepReplayLink& link = links[k];
+    const std::string name = "cell_" + std::to_string(link.cell) + "_run_" +
+                             std::to_string(link.index) + "_" + link.law;
+    const fs::path dir = fs::path(options.out_dir) / "replays" / name;
+    fs::create_directories(dir);
+    const MissionConfig mission = MissionForBatchRun(
+        plan.cells.at(static_cast<std::size_t>(link.cell)), options.seed, link.index, link.law);
+    const WorldModel world = LoadSweepCellWorld(plan, link.cell, mission);
+    const RecordedRun run = FlyRecorded(mission, world);
+    WriteRunReplay(dir.string(), mission, run.result, world, run.recording);
+    WriteFileAtomically((dir / "summary.json").string(), MissionSummaryJson(run.result));
+    const nlohmann::json line = nlohmann::json::parse(lines.at({link.index, link.law, link.cell}));
+    const double sweep_clearance = line.contains("min_clearance_m") && line["min_clearance_m"].is_number()
+                                       ? line["min_clearance_m"].get<double>()
+                                       : INFINITY;
+    if (line.value("collided", false) != run.result.collided ||
+        sweep_clearance != run.result.min_clearance_m) {
+      mismatch[k] = name + ": re-flown collided " + (run.result.collided ? "true" : "false") +
+                    ", min clearance " + std::to_string(run.result.min_clearance_m) +
+                    " m; the sweep's line says otherwise";
+    }
+    link.href = "replays/" + name + "/replay.html";
+  });
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    if (!mismatch[k].empty()) outcome.mismatches.push_back(mismatch[k]);
+  }
+  outcome.replays = links;
+  outcome.report_path = (fs::path(options.out_dir) / "report.html").string();
+  WriteFileAtomically(outcome.report_path,
+                      SweepPageHtml("sweep of " + options.mission_path + ", seed " +
+                                        std::to_string(options.seed) + ", " +
+                                        std::to_string(options.runs) + " runs per cell and law",
+                                    envelope_json, outcome.replays));
+  return outcome;
+}
+
+}  // namespace hoverguard
