@@ -49,7 +49,7 @@ add_library(hoverguard_report
   batch_page.cc
   run_replay.cc
   batch_replays.cc
-  replay_threads.cc
+  journal_replays.cc
   sweep_page.cc
   sweep_replays.cc
   "${_asset_header}"

@@ -1,16 +1,13 @@
 #include "src/report/batch_replays.h"
 
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
 #include "src/mission/mission_loader.h"
-#include "src/mission/mission_report.h"
 #include "src/output/atomic_file.h"
-#include "src/report/replay_threads.h"
-#include "src/report/run_replay.h"
+#include "src/report/journal_replays.h"
 #include "src/world/world_loader.h"
 
 namespace hoverguard {
@@ -27,31 +24,17 @@ BatchReportOutcome WriteBatchReport(const BatchOptions& options,
     std::pair<long, std::string> key{run["index"].get<long>(), run["law"].get<std::string>()};
     line_of[std::move(key)] = std::move(run);
   }
-  // Each replay alone on one of options.jobs threads (a run is single-threaded and its numbers
-  // do not depend on the thread: the same files whatever the thread count).
   std::vector<BatchReplayLink> links = SelectRunsToReplay(run_lines);
   std::vector<std::string> mismatch(links.size());
   RunReplayTasks(links.size(), options.jobs, [&](std::size_t k) {
     BatchReplayLink& link = links[k];
     const std::string name = "run_" + std::to_string(link.index) + "_" + link.law;
-    const fs::path dir = fs::path(options.out_dir) / "replays" / name;
-    fs::create_directories(dir);
     const MissionConfig mission = MissionForBatchRun(base, options.seed, link.index, link.law);
     WorldLoadReport report;
     const WorldModel world = LoadWorld(mission.world_file, report, mission.world_seed);
-    const RecordedRun run = FlyRecorded(mission, world);
-    WriteRunReplay(dir.string(), mission, run.result, world, run.recording);
-    WriteFileAtomically((dir / "summary.json").string(), MissionSummaryJson(run.result));
-    const nlohmann::json& line = line_of.at({link.index, link.law});
-    const double batch_clearance = line.contains("min_clearance_m") && line["min_clearance_m"].is_number()
-                                       ? line["min_clearance_m"].get<double>()
-                                       : INFINITY;
-    if (line.value("collided", false) != run.result.collided ||
-        batch_clearance != run.result.min_clearance_m) {
-      mismatch[k] = name + ": re-flown collided " + (run.result.collided ? "true" : "false") +
-                    ", min clearance " + std::to_string(run.result.min_clearance_m) +
-                    " m; the batch's line says otherwise";
-    }
+    const MissionResult result =
+        FlyAndWriteReplay((fs::path(options.out_dir) / "replays" / name).string(), mission, world);
+    mismatch[k] = ReplayMismatch(name, line_of.at({link.index, link.law}), result);
     link.href = "replays/" + name + "/replay.html";
   });
   for (std::size_t k = 0; k < links.size(); ++k) {

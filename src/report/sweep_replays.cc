@@ -1,15 +1,12 @@
 #include "src/report/sweep_replays.h"
 
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
-#include "src/mission/mission_report.h"
 #include "src/output/atomic_file.h"
-#include "src/report/replay_threads.h"
-#include "src/report/run_replay.h"
+#include "src/report/journal_replays.h"
 
 namespace hoverguard {
 
@@ -24,24 +21,13 @@ SweepReportOutcome WriteSweepReport(const SweepOptions& options, const SweepPlan
     SweepReplayLink& link = links[k];
     const std::string name = "cell_" + std::to_string(link.cell) + "_run_" +
                              std::to_string(link.index) + "_" + link.law;
-    const fs::path dir = fs::path(options.out_dir) / "replays" / name;
-    fs::create_directories(dir);
     const MissionConfig mission = MissionForBatchRun(
         plan.cells.at(static_cast<std::size_t>(link.cell)), options.seed, link.index, link.law);
     const WorldModel world = LoadSweepCellWorld(plan, link.cell, mission);
-    const RecordedRun run = FlyRecorded(mission, world);
-    WriteRunReplay(dir.string(), mission, run.result, world, run.recording);
-    WriteFileAtomically((dir / "summary.json").string(), MissionSummaryJson(run.result));
-    const nlohmann::json line = nlohmann::json::parse(lines.at({link.index, link.law, link.cell}));
-    const double sweep_clearance = line.contains("min_clearance_m") && line["min_clearance_m"].is_number()
-                                       ? line["min_clearance_m"].get<double>()
-                                       : INFINITY;
-    if (line.value("collided", false) != run.result.collided ||
-        sweep_clearance != run.result.min_clearance_m) {
-      mismatch[k] = name + ": re-flown collided " + (run.result.collided ? "true" : "false") +
-                    ", min clearance " + std::to_string(run.result.min_clearance_m) +
-                    " m; the sweep's line says otherwise";
-    }
+    const MissionResult result =
+        FlyAndWriteReplay((fs::path(options.out_dir) / "replays" / name).string(), mission, world);
+    mismatch[k] = ReplayMismatch(name, nlohmann::json::parse(lines.at({link.index, link.law, link.cell})),
+                                 result);
     link.href = "replays/" + name + "/replay.html";
   });
   for (std::size_t k = 0; k < links.size(); ++k) {

@@ -1,0 +1,61 @@
+#include "src/report/journal_replays.h"
+
+#include <algorithm>
+#include <cmath>
+#include <atomic>
+#include <exception>
+#include <filesystem>
+#include <thread>
+#include <vector>
+
+#include "src/mission/mission_report.h"
+#include "src/output/atomic_file.h"
+#include "src/report/run_replay.h"
+
+namespace hoverguard {
+
+void RunReplayTasks(std::size_t tasks, int jobs, const std::function<void(std::size_t)>& task) {
+  std::vector<std::exception_ptr> failure(tasks);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k = next++; k < tasks; k = next++) {
+      try {
+        task(k);
+      } catch (...) {
+        failure[k] = std::current_exception();
+      }
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>(tasks, static_cast<std::size_t>(std::max(1, jobs)));
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : failure) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
+MissionResult FlyAndWriteReplay(const std::string& dir, const MissionConfig& mission,
+                                const WorldModel& world) {
+  std::filesystem::create_directories(dir);
+  const RecordedRun run = FlyRecorded(mission, world);
+  WriteRunReplay(dir, mission, run.result, world, run.recording);
+  WriteFileAtomically((std::filesystem::path(dir) / "summary.json").string(),
+                      MissionSummaryJson(run.result));
+  return run.result;
+}
+
+std::string ReplayMismatch(const std::string& name, const nlohmann::json& line,
+                           const MissionResult& result) {
+  const double journal_clearance = line.contains("min_clearance_m") && line["min_clearance_m"].is_number()
+                                       ? line["min_clearance_m"].get<double>()
+                                       : INFINITY;
+  if (line.value("collided", false) == result.collided && journal_clearance == result.min_clearance_m) {
+    return "";
+  }
+  return name + ": re-flown collided " + (result.collided ? "true" : "false") + ", min clearance " +
+         std::to_string(result.min_clearance_m) + " m; the journal's line says otherwise";
+}
+
+}  // namespace hoverguard
