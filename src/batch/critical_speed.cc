@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include <boost/math/special_functions/gamma.hpp>
 
 namespace hoverguard {
 namespace {
@@ -102,6 +103,36 @@ double CrossingSpeed(const LogisticFit& fit, double level, double v_min, double 
   return fit.Rate(0.5 * (v_min + v_max)) < level ? kInf : -kInf;
 }
 
+FitQuality LogisticFitQuality(const LogisticFit& fit, const std::vector<SpeedCount>& cells) {
+  FitQuality q;
+  // k ln(k / m) with 0 ln 0 = 0.
+  const auto term = [](double k, double m) { return k > 0 ? k * std::log(k / m) : 0.0; };
+  for (const SpeedCount& c : cells) {
+    const double p = fit.Rate(c.speed), n = static_cast<double>(c.runs);
+    const double k = static_cast<double>(c.collisions);
+    q.deviance += 2.0 * (term(k, n * p) + term(n - k, n * (1.0 - p)));
+  }
+  q.dof = static_cast<int>(cells.size()) - 2;
+  q.p_value = q.dof >= 1 ? boost::math::gamma_q(0.5 * q.dof, 0.5 * std::max(0.0, q.deviance))
+                         : std::numeric_limits<double>::quiet_NaN();
+  return q;
+}
+
+CrossingBracket EmpiricalCrossing(const std::vector<SpeedCount>& cells, double level) {
+  std::vector<SpeedCount> sorted = cells;
+  std::sort(sorted.begin(), sorted.end(),
+            [](const SpeedCount& x, const SpeedCount& y) { return x.speed < y.speed; });
+  CrossingBracket b{-kInf, kInf};
+  for (const SpeedCount& c : sorted) {
+    if (static_cast<double>(c.collisions) >= level * static_cast<double>(c.runs)) {
+      b.above = c.speed;
+      break;
+    }
+    b.below = c.speed;
+  }
+  return b;
+}
+
 CriticalSpeeds EstimateCriticalSpeeds(const std::vector<SpeedCount>& cells,
                                       const std::vector<double>& levels, int bootstrap,
                                       std::uint64_t seed) {
@@ -111,6 +142,7 @@ CriticalSpeeds EstimateCriticalSpeeds(const std::vector<SpeedCount>& cells,
   if (bootstrap < 1) throw std::invalid_argument("EstimateCriticalSpeeds: bootstrap < 1");
   CriticalSpeeds out;
   out.fit = FitLogistic(cells);
+  out.quality = LogisticFitQuality(out.fit, cells);
   out.bootstrap = bootstrap;
   out.seed = seed;
   out.v_min = out.v_max = cells.front().speed;
@@ -137,6 +169,7 @@ CriticalSpeeds EstimateCriticalSpeeds(const std::vector<SpeedCount>& cells,
     e.level = levels[l];
     e.estimate = CrossingSpeed(out.fit, levels[l], out.v_min, out.v_max);
     e.status = std::isfinite(e.estimate) ? "crossed" : e.estimate > 0 ? "not_reached" : "exceeded";
+    e.cells = EmpiricalCrossing(cells, levels[l]);
     std::vector<double>& v = replicates[l];
     std::sort(v.begin(), v.end());
     // Percentile (batch_statistics.h) interpolates; with infinities take the order statistics.

@@ -41,6 +41,29 @@ LogisticFit FitLogistic(const std::vector<SpeedCount>& cells);
 // level there, -inf when above.
 double CrossingSpeed(const LogisticFit& fit, double level, double v_min, double v_max);
 
+// How well the logistic curve describes the cells: the deviance against the saturated model,
+//   G^2 = 2 sum_j [k_j ln(k_j / (n_j p_j)) + (n_j - k_j) ln((n_j - k_j) / (n_j (1 - p_j)))],
+// with J - 2 degrees of freedom (J cells, two parameters), and its p-value P(chi^2_{J-2} >= G^2)
+// (NaN with fewer than three cells: nothing to test). A small p-value (< 0.05) says the rate is
+// not logistic in v, e.g. one that levels off below 1 at high speed: the fitted crossings then
+// misplace the low levels, and the cells' own bracket (EmpiricalCrossing) is the one to read.
+struct FitQuality {
+  double deviance = 0.0;
+  int dof = 0;
+  double p_value = 0.0;
+  bool Rejected() const { return p_value < 0.05; }  // false for NaN
+};
+FitQuality LogisticFitQuality(const LogisticFit& fit, const std::vector<SpeedCount>& cells);
+
+// A level's crossing bracketed by the cells alone, without a model: `below`, the largest swept
+// speed at and under which every cell's rate k/n is below the level (-inf: the slowest cell
+// reaches it); `above`, the smallest swept speed beyond `below` whose rate reaches it (+inf:
+// none does).
+struct CrossingBracket {
+  double below = 0.0, above = 0.0;
+};
+CrossingBracket EmpiricalCrossing(const std::vector<SpeedCount>& cells, double level);
+
 struct CrossingEstimate {
   double level = 0.0;
   double estimate = 0.0;  // +-inf: not crossed within the swept speeds (see CrossingSpeed)
@@ -48,6 +71,7 @@ struct CrossingEstimate {
   // "crossed", "not_reached" (below the level at every swept speed), "exceeded" (above it at the
   // lowest swept speed).
   std::string status;
+  CrossingBracket cells;  // EmpiricalCrossing of the level
 };
 
 struct CriticalSpeeds {
@@ -55,6 +79,7 @@ struct CriticalSpeeds {
   double v_min = 0.0, v_max = 0.0;
   int bootstrap = 0;
   std::uint64_t seed = 0;
+  FitQuality quality;
   std::vector<CrossingEstimate> crossings;  // one per level, in order
 };
 

@@ -187,7 +187,10 @@ Envelope BuildEnvelope(const EnvelopeInput& input, const std::map<RunKey, std::s
             EstimateCriticalSpeeds(speeds, kLevels, input.bootstrap, DeriveSeed(input.seed, 1000 + group));
         entry["fit"] = {{"model", "logistic: rate = 1 / (1 + exp(-(a + b v)))"},
                         {"a", cs.fit.a}, {"b_per_mps", cs.fit.b}, {"converged", cs.fit.converged},
-                        {"bootstrap", cs.bootstrap}, {"v_min_mps", cs.v_min}, {"v_max_mps", cs.v_max}};
+                        {"bootstrap", cs.bootstrap}, {"v_min_mps", cs.v_min}, {"v_max_mps", cs.v_max},
+                        {"deviance", cs.quality.deviance}, {"dof", cs.quality.dof},
+                        {"p_value", Number(cs.quality.p_value)},
+                        {"rejected", cs.quality.Rejected()}};
         char line[512];
         std::snprintf(line, sizeof line, "  %-14s %-34s v_lim %5.2f m/s:", law.c_str(),
                       setting.c_str(), v_lim);
@@ -199,7 +202,9 @@ Envelope BuildEnvelope(const EnvelopeInput& input, const std::map<RunKey, std::s
                          {"ci95_lower_mps", Bound(e.lower)},
                          {"ci95_upper_mps", Bound(e.upper)},
                          {"status", e.status},
-                         {"ratio_to_v_lim", Number(e.estimate / v_lim)}};
+                         {"ratio_to_v_lim", Number(e.estimate / v_lim)},
+                         {"cells_below_mps", Bound(e.cells.below)},
+                         {"cells_reached_mps", Bound(e.cells.above)}};
           const auto show = [](double v) {
             if (!std::isfinite(v)) return std::string(v > 0 ? ">max" : "<min");
             char t[32];
@@ -207,7 +212,13 @@ Envelope BuildEnvelope(const EnvelopeInput& input, const std::map<RunKey, std::s
             return std::string(t);
           };
           text += "  " + std::string(e.level == 0.01 ? "1%" : "50%") + " at " + show(e.estimate) +
-                  " [" + show(e.lower) + ", " + show(e.upper) + "]";
+                  " [" + show(e.lower) + ", " + show(e.upper) + "] (cells " + show(e.cells.below) +
+                  " - " + show(e.cells.above) + ")";
+        }
+        if (cs.quality.Rejected()) {
+          char fit[96];
+          std::snprintf(fit, sizeof fit, "  logistic fit rejected (p = %.2g): read the cells", cs.quality.p_value);
+          text += fit;
         }
         text += "\n";
         critical.push_back(entry);

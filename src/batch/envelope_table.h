@@ -8,7 +8,8 @@
 //                  collisions attributed to perception and to control (sweep_runner.h);
 //   envelope.json  the same rows ("cells") and the critical speeds ("critical_speeds": per law
 //                  and setting of the other axes, critical_speed.h, the 1 % and 50 % crossings
-//                  with their bootstrap intervals, compared with v_lim);
+//                  with their bootstrap intervals, compared with v_lim, the logistic fit's
+//                  deviance test, and each level's bracket by the cells alone);
 //   envelope.png   the collision rate against the speed axis with the Wilson intervals (one
 //                  panel per value of the first other axis, one curve per law and setting) and
 //                  v_lim drawn as a vertical line.

@@ -102,5 +102,55 @@ TEST(CriticalSpeed, BadInputIsRefused) {
   EXPECT_THROW(EstimateCriticalSpeeds({{1, 10, 1}, {2, 10, 5}}, {1.0}), std::invalid_argument);
 }
 
+TEST(CriticalSpeed, TheDevianceTestKeepsALogisticCurveAndRejectsAPlateau) {
+  // Counts at their expectation under p(v) = 1 / (1 + exp(-(-8 + 2 v))), rounded (0.5 of 200 at
+  // 1 m/s becomes 0): only the rounding and the ridge are left, G^2 = 2.06 on 5 dof, p = 0.84.
+  std::vector<SpeedCount> logistic;
+  for (double v = 1.0; v <= 7.0; v += 1.0) logistic.push_back({v, 200, std::lround(200 * TrueRate(-8, 2, v))});
+  const CriticalSpeeds kept = EstimateCriticalSpeeds(logistic, {0.01, 0.5}, 20, 1);
+  EXPECT_EQ(kept.quality.dof, 5);
+  EXPECT_LT(kept.quality.deviance, 3.0);
+  EXPECT_GT(kept.quality.p_value, 0.5);
+  EXPECT_FALSE(kept.quality.Rejected());
+  // A rate that levels off at 30 % (the envelope's cbf_composite at density 0.01: 0, 0, 23, 51,
+  // 59 of 200 at 2-10 m/s): no logistic curve through (0, 1) fits it.
+  const std::vector<SpeedCount> plateau = {{2, 200, 0}, {4, 200, 0}, {6, 200, 23}, {8, 200, 51}, {10, 200, 59}};
+  const CriticalSpeeds rejected = EstimateCriticalSpeeds(plateau, {0.01, 0.5}, 20, 1);
+  EXPECT_EQ(rejected.quality.dof, 3);
+  EXPECT_LT(rejected.quality.p_value, 1e-3);
+  EXPECT_TRUE(rejected.quality.Rejected());
+  // The deviance by hand: 2 sum k ln(k / (n p)) + (n - k) ln((n - k) / (n (1 - p))).
+  double g2 = 0;
+  for (const SpeedCount& c : plateau) {
+    const double p = rejected.fit.Rate(c.speed), n = c.runs, k = c.collisions;
+    g2 += 2 * ((k > 0 ? k * std::log(k / (n * p)) : 0) + (n - k) * std::log((n - k) / (n * (1 - p))));
+  }
+  EXPECT_NEAR(rejected.quality.deviance, g2, 1e-9 * g2);
+  // chi^2 with 3 dof: P(X >= x) = erfc(sqrt(x / 2)) + sqrt(2 x / pi) exp(-x / 2).
+  const double x = rejected.quality.deviance;
+  EXPECT_NEAR(rejected.quality.p_value,
+              std::erfc(std::sqrt(x / 2)) + std::sqrt(2 * x / M_PI) * std::exp(-x / 2), 1e-12);
+  // The cells bracket the 1 % crossing between 4 m/s (0/200) and 6 m/s (11.5 %); 50 % is never
+  // reached.
+  EXPECT_EQ(rejected.crossings[0].cells.below, 4.0);
+  EXPECT_EQ(rejected.crossings[0].cells.above, 6.0);
+  EXPECT_EQ(rejected.crossings[1].cells.below, 10.0);
+  EXPECT_EQ(rejected.crossings[1].cells.above, INFINITY);
+  // Two cells: nothing to test.
+  EXPECT_TRUE(std::isnan(EstimateCriticalSpeeds({{1, 10, 0}, {2, 10, 5}}, {0.5}, 5, 1).quality.p_value));
+}
+
+TEST(CriticalSpeed, TheCellsBracketTakesTheSpeedsInOrderAndStopsAtTheFirstCellThatReachesTheLevel) {
+  // Listed out of order; 8 m/s reaches 50 %, 10 m/s falls back below it: the bracket is (6, 8].
+  const std::vector<SpeedCount> cells = {{10, 10, 4}, {6, 10, 2}, {8, 10, 5}, {2, 10, 0}};
+  const CrossingBracket b = EmpiricalCrossing(cells, 0.5);
+  EXPECT_EQ(b.below, 6.0);
+  EXPECT_EQ(b.above, 8.0);
+  const CrossingBracket first = EmpiricalCrossing(cells, 0.0001);  // 0/10 at 2 m/s is below it
+  EXPECT_EQ(first.below, 2.0);
+  EXPECT_EQ(first.above, 6.0);
+  EXPECT_EQ(EmpiricalCrossing({{3, 4, 4}}, 0.5).below, -INFINITY);
+}
+
 }  // namespace
 }  // namespace hoverguard

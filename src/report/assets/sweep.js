@@ -21,7 +21,7 @@
   const bound = (v) => typeof v === 'string' ? v : fmt(v, 2);
   {
     const head = el('tr');
-    ['law', 'setting', 'v_lim [m/s]', '1 % at [m/s]', '50 % at [m/s]', '1 % / v_lim'].forEach((h, k) => head.appendChild(el('th', h, k < 2 ? 'text' : '')));
+    ['law', 'setting', 'v_lim [m/s]', '1 % at [m/s]', '1 %: cells below / reached', '50 % at [m/s]', '50 %: cells below / reached', '1 % / v_lim', 'logistic fit p'].forEach((h, k) => head.appendChild(el('th', h, k < 2 ? 'text' : '')));
     critical.appendChild(head);
     for (const c of env.critical_speeds || []) {
       const tr = el('tr');
@@ -31,9 +31,14 @@
       const one = c.rate_1pct, half = c.rate_50pct;
       const show = (x) => !x ? (c.note || '—') : (typeof x.speed_mps === 'number' ? x.speed_mps.toFixed(2) : x.status) +
         ' [' + bound(x.ci95_lower_mps) + ', ' + bound(x.ci95_upper_mps) + ']';
+      const cellsOf = (x) => !x ? '—' : bound(x.cells_below_mps) + ' / ' + bound(x.cells_reached_mps);
       tr.appendChild(el('td', show(one)));
+      tr.appendChild(el('td', cellsOf(one)));
       tr.appendChild(el('td', show(half)));
+      tr.appendChild(el('td', cellsOf(half)));
       tr.appendChild(el('td', one ? fmt(one.ratio_to_v_lim, 2) : '—'));
+      const fit = c.fit;
+      tr.appendChild(el('td', !fit || fit.p_value === null ? '—' : fit.p_value.toPrecision(2) + (fit.rejected ? ' (rejected)' : ''), fit && fit.rejected ? 'rejected' : ''));
       critical.appendChild(tr);
     }
   }
