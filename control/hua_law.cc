@@ -64,8 +64,8 @@ LawOutput HuaLaw::Evaluate(const AvoidanceLawState& state, const Eigen::Vector3d
 void HuaLaw::Step(AvoidanceLawState& state, const Eigen::Vector3d&, const LawVehicleState& vehicle,
                   const LawOutput& output, double dt) const {
   HuaLawState& s = static_cast<HuaLawState&>(state);
-  s.avoidance = avoidance_.Step(s.avoidance, vehicle.p_I, vehicle.xdot_I, vehicle.xddot_I, dt,
-                                params_.measurement);
+  avoidance_.StepInPlace(&s.avoidance, vehicle.p_I, vehicle.xdot_I, vehicle.xddot_I, dt,
+                         params_.measurement);
   s.prefilter = prefilter_.Step(s.prefilter, output.limited_I, dt);
 }
 

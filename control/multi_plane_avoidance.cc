@@ -150,8 +150,9 @@ MultiPlaneAvoidanceOutput MultiPlaneAvoidance::Evaluate(
     const Eigen::Vector3d& p_I, const Eigen::Vector3d& xdot_I, const Eigen::Vector3d& xddot_I,
     const MultiPlaneMeasurementOptions& options) const {
   MultiPlaneAvoidanceOutput out;
-  std::vector<AvoidanceTerm> terms;
-  terms.reserve(state.planes.size());
+  // Reused per thread: no allocation per control tick (Evaluate stays const and reentrant).
+  thread_local std::vector<AvoidanceTerm> terms;
+  terms.clear();
   const double d_star = filter_.chi().ActivationDistance();
   bool first = true;
   for (const PlaneSigmaState& entry : state.planes) {
@@ -181,21 +182,30 @@ MultiPlaneAvoidanceState MultiPlaneAvoidance::Step(const MultiPlaneAvoidanceStat
                                                    const Eigen::Vector3d& xdot_I,
                                                    const Eigen::Vector3d& xddot_I, double dt,
                                                    const MultiPlaneMeasurementOptions& options) const {
-  MultiPlaneAvoidanceState next;
-  next.planes.reserve(state.planes.size());
-  for (const PlaneSigmaState& entry : state.planes) {
+  MultiPlaneAvoidanceState next = state;
+  StepInPlace(&next, p_I, xdot_I, xddot_I, dt, options);
+  return next;
+}
+
+void MultiPlaneAvoidance::StepInPlace(MultiPlaneAvoidanceState* state, const Eigen::Vector3d& p_I,
+                                      const Eigen::Vector3d& xdot_I, const Eigen::Vector3d& xddot_I,
+                                      double dt, const MultiPlaneMeasurementOptions& options) const {
+  std::vector<PlaneSigmaState>& planes = state->planes;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < planes.size(); ++i) {
+    PlaneSigmaState& entry = planes[i];
     const SigmaMeasurement m = Measure(entry, p_I, xdot_I, xddot_I, options);
-    PlaneSigmaState stepped = entry;
-    stepped.sigma = filter_.Step(entry.sigma, m, dt);
-    if (!stepped.present) {
-      const SigmaOutput left = filter_.Evaluate(stepped.sigma, m);  // undetected: chi = 0
+    entry.sigma = filter_.Step(entry.sigma, m, dt);
+    if (!entry.present) {
+      const SigmaOutput left = filter_.Evaluate(entry.sigma, m);  // undetected: chi = 0
       if (std::abs(left.sigma) < release_sigma_ && std::abs(left.sigma_dot) < release_sigma_) {
         continue;  // released: what is left of its term is below release_sigma
       }
     }
-    next.planes.push_back(stepped);
+    if (kept != i) planes[kept] = entry;
+    ++kept;
   }
-  return next;
+  planes.resize(kept);
 }
 
 }  // namespace hoverguard

@@ -107,6 +107,10 @@ class MultiPlaneAvoidance {
   MultiPlaneAvoidanceState Step(const MultiPlaneAvoidanceState& state, const Eigen::Vector3d& p_I,
                                 const Eigen::Vector3d& xdot_I, const Eigen::Vector3d& xddot_I,
                                 double dt, const MultiPlaneMeasurementOptions& options = {}) const;
+  // The same, in place (no copy of the state: the control loop's path).
+  void StepInPlace(MultiPlaneAvoidanceState* state, const Eigen::Vector3d& p_I,
+                   const Eigen::Vector3d& xdot_I, const Eigen::Vector3d& xddot_I, double dt,
+                   const MultiPlaneMeasurementOptions& options = {}) const;
 
   // The readings (control/normal_flow.h) reach the entries with their plane ids: a valid one
   // replaces the entry's flow_phi_perp, an invalid one (nothing seen) keeps the last.

@@ -149,6 +149,11 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
   LoopStatistics& stats = s.statistics;
   LoopTiming& timing = s.timing;
   RigidBodyState& body = s.body;
+  // Stage timing chains its clock reads: each stage runs from the previous one's end (`mark`),
+  // so a dynamics step costs two reads, a control tick two more; the judge's Before and the
+  // step's set-up (a few ns) fall into the stage after them. Observers and perception are
+  // bracketed apart (their stages are timed inside them).
+  Clock::time_point mark = now();
 
   while (!s.done && (until < 0 || s.k < until)) {
     const long k = s.k;
@@ -177,10 +182,11 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
         ++stats.perception_updates;
         s.pending.push_back(std::move(update));
       }
+      mark = now();
     }
 
     if (k % control_every == 0) {
-      const Clock::time_point a = now();
+      const Clock::time_point a = mark;
       const Eigen::Vector3d xddot = dynamics_.AccelerationInertial(body, s.input, wind);
       LawVehicleState vehicle;
       vehicle.t = t;
@@ -228,15 +234,18 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
       stats.attitude_guard_ticks += command.attitude_guard_active;
       const Eigen::Vector3d b3 = body.q_IB * Eigen::Vector3d::UnitZ();
       stats.min_b3_z = std::min(stats.min_b3_z, std::clamp(b3.z(), -1.0, 1.0));
-      if (timed) timing.control_ms += Ms(a, Clock::now());
+      const Clock::time_point control_end = now();
+      if (timed) timing.control_ms += Ms(a, control_end);
 
       ControlTick tick{k,  t,   body,    vehicle, stick,   law_,
                        *s.law, out, in, command, applied, std::numeric_limits<double>::quiet_NaN()};
       for (RunObserver* o : observers) o->OnControl(tick);
+      Clock::time_point resume = control_end;
       if (k % config_.log_every == 0) {
-        const Clock::time_point b = now();
+        const Clock::time_point b = observers.empty() ? control_end : now();
         tick.clearance = judge_.AtLog(*s.judge, t, body);
-        if (timed) timing.validation_ms += Ms(b, Clock::now());
+        resume = now();
+        if (timed) timing.validation_ms += Ms(b, resume);
         for (RunObserver* o : observers) o->OnLog(tick);
       }
       if (k == steps) {
@@ -244,21 +253,22 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
         break;
       }
 
-      const Clock::time_point c = now();
+      const Clock::time_point c = observers.empty() ? resume : now();
       s.observer = observer_.Step(s.observer, xdot, body.q_IB, applied.thrust, dt_control);
       law_.Step(*s.law, stick, vehicle, out, dt_control);
       s.controller = VelocityController::Step(s.controller, command, dt_control);
       pilot_.Step(s.pilot, s.pilot_rng, dt_control);
       s.input.thrust = applied.thrust;
       s.omega_d_B = applied.omega_d_B;
-      if (timed) timing.control_ms += Ms(c, Clock::now());
+      mark = now();
+      if (timed) timing.control_ms += Ms(c, mark);
     }
     if (k == steps) {
       s.done = true;
       break;
     }
 
-    const Clock::time_point a = now();
+    const Clock::time_point a = mark;
     StepMotion motion;
     motion.p0_I = body.p_I;
     motion.v0_I = xdot;
@@ -282,7 +292,8 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
     motion.p1_I = body.p_I;
     motion.q1_IB = body.q_IB;
     const StepVerdict verdict = judge_.After(*s.judge, motion, body);
-    if (timed) timing.validation_ms += Ms(b, Clock::now());
+    mark = now();
+    if (timed) timing.validation_ms += Ms(b, mark);
     s.k = k + 1;
     if (verdict == StepVerdict::kFailed) {
       const double speed_sq = body.VelocityInertial().squaredNorm();

@@ -1,5 +1,7 @@
 #include "src/mission/mission_judge.h"
 
+#include <cmath>
+
 #include "control/parameter_checks.h"
 
 namespace hoverguard {
@@ -34,6 +36,15 @@ RunFailure CheckState(const RigidBodyState& body, double t, double max_speed,
                       FormatValue(max_distance) + ")";
   }
   return failure;
+}
+
+// Whether the state is within CheckState's bounds (the per-step fast path: no RunFailure built).
+bool WithinBounds(const RigidBodyState& body, double max_speed, const Eigen::AlignedBox3d& box,
+                  double max_distance) {
+  const double speed = body.VelocityInertial().norm();
+  return body.p_I.allFinite() && body.v_B.allFinite() && body.q_IB.coeffs().allFinite() &&
+         body.w_B.allFinite() && std::isfinite(speed) && !(speed > max_speed) &&
+         !(box.exteriorDistance(body.p_I) > max_distance);
 }
 
 }  // namespace
@@ -83,8 +94,13 @@ double MissionJudge::AtLog(JudgeState& state, double t, const RigidBodyState& bo
 StepVerdict MissionJudge::After(JudgeState& state, const StepMotion& step,
                                 const RigidBodyState& body) const {
   MissionJudgeState& s = static_cast<MissionJudgeState&>(state);
-  s.failure = CheckState(body, step.t, max_speed_, box_, max_distance_);  // before the collision check
-  if (s.failure.kind != FailureKind::kNone) return StepVerdict::kFailed;
+  // Before the collision check. A failure ends the run, so s.failure is kNone here: only its time moves.
+  if (WithinBounds(body, max_speed_, box_, max_distance_)) {
+    s.failure.time = step.t;
+  } else {
+    s.failure = CheckState(body, step.t, max_speed_, box_, max_distance_);
+    if (s.failure.kind != FailureKind::kNone) return StepVerdict::kFailed;
+  }
   CollisionEvent event;
   const bool hit = monitor_.CheckStep(&s.monitor, step, &event);
   if (hit && !s.collided) {

@@ -36,10 +36,10 @@ Eigen::Vector3d RigidBodyDynamics::AccelerationInertial(const RigidBodyState& s,
 RigidBodyDynamics::Derivative RigidBodyDynamics::Evaluate(const RigidBodyState& s,
                                                           const ActuatorInput& u,
                                                           const Eigen::Vector3d& wind_I) const {
-  const Eigen::Vector3d F_e = ExternalForce(params_, s.q_IB, s.VelocityInertial(), wind_I);
-  const Eigen::Vector3d& I = params_.inertia_diagonal;
   Derivative d;
-  d.p_dot = s.q_IB * s.v_B;                                                   // (1)
+  d.p_dot = s.VelocityInertial();                                             // (1), once
+  const Eigen::Vector3d F_e = ExternalForce(params_, s.q_IB, d.p_dot, wind_I);
+  const Eigen::Vector3d& I = params_.inertia_diagonal;
   d.v_dot = -s.w_B.cross(s.v_B) +
             (-u.thrust * Eigen::Vector3d::UnitZ() + s.q_IB.conjugate() * F_e) / params_.mass;  // (2)
   const Eigen::Quaterniond w_quat(0.0, s.w_B.x(), s.w_B.y(), s.w_B.z());
