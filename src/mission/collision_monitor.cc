@@ -40,7 +40,7 @@ void CollisionMonitor::Record(CollisionMonitorState* state, double clearance, do
 
 double CollisionMonitor::Measure(CollisionMonitorState* state, double t, const Eigen::Vector3d& p_I,
                                  const Eigen::Quaterniond& q_IB) const {
-  const ClearanceResult result = truth_.Clearance(p_I, config_.clearance_radius);
+  const ClearanceResult result = truth_.NearestClearance(p_I, config_.clearance_radius);
   ++state->clearance_queries;
   const double bound = result.clearance_bound - bounding_radius_;
   state->proof_clearance = bound;

@@ -810,6 +810,67 @@ ClearanceResult GroundTruth::Clearance(const Eigen::Vector3d& p_I, double radius
   return out;
 }
 
+ClearanceResult GroundTruth::NearestClearance(const Eigen::Vector3d& p_I, double radius) const {
+  RequireFinitePoint("p_I", p_I);
+  if (!(radius > 0.0)) {
+    throw std::invalid_argument("radius = " + FormatValue(radius) + ": must be > 0");
+  }
+  const Impl& impl = *impl_;
+  ClearanceResult out;
+  const std::vector<int> candidates =
+      std::isinf(radius) ? impl.AllComponents() : impl.CandidatesNear(p_I, Eigen::Vector3d::Constant(radius));
+  struct Run {
+    double bound;  // [m] lower bound of the distance to the object's candidate components
+    int object;
+    std::size_t first, last;
+  };
+  std::vector<Run> runs;
+  Impl::ForEachObject(candidates, impl.components, [&](int object, std::size_t first, std::size_t last) {
+    double bound = kInf;
+    for (std::size_t i = first; i < last; ++i) {
+      bound = std::min(bound, LowerBound(impl.components[candidates[i]].bvh->getBV(0).bv, p_I));
+    }
+    runs.push_back({bound, object, first, last});
+  });
+  std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) {
+    return a.bound != b.bound ? a.bound < b.bound : a.object < b.object;
+  });
+  // The bounding volumes and LowerBound carry rounding errors far below this; a skipped object
+  // is strictly farther than the best, so it can neither win nor tie.
+  const double margin = 1e-6 * (1.0 + p_I.cwiseAbs().maxCoeff() + (std::isinf(radius) ? 0.0 : radius));
+  bool have = false;
+  ObstacleClearance best;
+  for (const Run& run : runs) {
+    ++out.candidates_tested;
+    const bool farther = have && run.bound > best.signed_distance + margin;
+    if (farther && !impl.InsideObject(run.object, p_I, candidates, run.first, run.last, nullptr)) continue;
+    // Clearance's own steps for this object, so its description is the same to the bit.
+    Nearest nearest;
+    ObstacleClearance found;
+    if (impl.NearestAmong(candidates, run.first, run.last, p_I, p_I, radius, &nearest)) {
+      const bool inside = nearest.distance > 0.0 &&
+                          impl.InsideObject(run.object, p_I, candidates, run.first, run.last, &nearest);
+      found = impl.Describe(run.object, p_I, nearest, inside);
+    } else if (impl.InsideObject(run.object, p_I, candidates, run.first, run.last, nullptr)) {
+      const std::vector<int>& all = impl.objects[run.object].components;
+      impl.NearestAmong(all, 0, all.size(), p_I, p_I, kInf, &nearest);
+      found = impl.Describe(run.object, p_I, nearest, true);
+    } else {
+      continue;
+    }
+    if (!have || found.signed_distance < best.signed_distance ||
+        (found.signed_distance == best.signed_distance && found.object_id < best.object_id)) {
+      best = found;
+      have = true;
+    }
+  }
+  if (have) out.obstacles.push_back(best);
+  out.min_clearance = have ? best.signed_distance : kInf;
+  out.nearest_object_id = have ? best.object_id : -1;
+  out.clearance_bound = std::min(out.min_clearance, radius);
+  return out;
+}
+
 namespace {
 
 void RequireValidAttitude(const Eigen::Quaterniond& q_IB) {

@@ -166,6 +166,13 @@ class GroundTruth {
   // CanSkipCollisionCheck in skip_rule.h. Throws std::invalid_argument for a non-finite
   // p_I or a radius that is not > 0.
   ClearanceResult Clearance(const Eigen::Vector3d& p_I, double radius) const;
+  // The same query for the nearest obstacle only, bit for bit Clearance's min_clearance,
+  // nearest_object_id and clearance_bound, with `obstacles` holding just that nearest one
+  // (Clearance's front()) and candidates_tested the objects the broadphase passed. Faster: the
+  // objects are taken nearest root bound first, and one whose bounding volume is provably
+  // farther than the nearest found so far (by more than a rounding margin) and that does not
+  // contain p is not searched (the collision monitor's per-step query).
+  ClearanceResult NearestClearance(const Eigen::Vector3d& p_I, double radius) const;
 
   // (b) Whether the shape, centred at p_I with attitude q_IB (body to world; a capsule's axis
   // is the shape's body axis), overlaps any obstacle. Throws std::invalid_argument for an

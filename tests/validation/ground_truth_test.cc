@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <map>
@@ -485,6 +486,56 @@ TEST(GroundTruthClearance, ManyObjectWorldTouchesOnlyNearbyObjects) {
     }
   }
   EXPECT_LE(max_tested, 4);  // out of 200
+}
+
+// NearestClearance (the collision monitor's query) is Clearance's front, to the bit: on the mixed
+// objects (inside points included: under the ground, in the boxes) and on a field of cubes, at a
+// finite radius and the whole world's.
+void ExpectNearestIsClearanceFront(const GroundTruth& truth, const Vector3d& p, double radius) {
+  const ClearanceResult all = truth.Clearance(p, radius);
+  const ClearanceResult nearest = truth.NearestClearance(p, radius);
+  EXPECT_EQ(nearest.nearest_object_id, all.nearest_object_id) << p.transpose();
+  EXPECT_EQ(std::memcmp(&nearest.min_clearance, &all.min_clearance, sizeof(double)), 0) << p.transpose();
+  EXPECT_EQ(std::memcmp(&nearest.clearance_bound, &all.clearance_bound, sizeof(double)), 0)
+      << p.transpose();
+  ASSERT_EQ(nearest.obstacles.size(), all.obstacles.empty() ? 0u : 1u);
+  if (!all.obstacles.empty()) {
+    const ObstacleClearance& a = all.obstacles.front();
+    const ObstacleClearance& b = nearest.obstacles.front();
+    EXPECT_EQ(b.triangle, a.triangle);
+    EXPECT_EQ(b.inside, a.inside);
+    EXPECT_TRUE(b.closest_point_I == a.closest_point_I) << p.transpose();
+    EXPECT_TRUE(b.normal_I == a.normal_I) << p.transpose();
+  }
+  EXPECT_EQ(nearest.candidates_tested, all.candidates_tested);
+}
+
+TEST(GroundTruthNearestClearance, IsClearancesFrontBitForBit) {
+  const std::vector<WorldObject> objects = MixedObjects();
+  const GroundTruth truth(World(objects));
+  std::mt19937_64 rng(11);
+  int inside = 0, found = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vector3d p = RandomIn(rng, {-8, -8, -7}, {8, 8, 0.5});
+    for (const double radius : {0.5, 3.0, kInf}) {
+      ExpectNearestIsClearanceFront(truth, p, radius);
+      const ClearanceResult r = truth.Clearance(p, radius);
+      inside += !r.obstacles.empty() && r.obstacles.front().inside;
+      found += !r.obstacles.empty();
+    }
+  }
+  EXPECT_GT(inside, 400);  // 489: the test reaches the inside branches
+  EXPECT_GT(found, 3000);
+
+  std::vector<WorldObject> cubes;
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 10; ++j) cubes.push_back(MakeBox("cube", Pose({1.5 * i, 1.5 * j, -0.5}), {1, 1, 1}));
+  }
+  const GroundTruth field(World(cubes));
+  for (int i = 0; i < 2000; ++i) {
+    const Vector3d p = RandomIn(rng, {-2, -2, -2}, {16, 16, 1});
+    ExpectNearestIsClearanceFront(field, p, 2.0);
+  }
 }
 
 // ---- Collisions.
