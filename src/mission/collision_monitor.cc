@@ -1,6 +1,7 @@
 #include "src/mission/collision_monitor.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "control/parameter_checks.h"
@@ -75,7 +76,7 @@ bool CollisionMonitor::Finish(CollisionMonitorState* state, double dt, bool cont
 
 bool CollisionMonitor::CheckStep(CollisionMonitorState* state, const StepMotion& step,
                                  CollisionEvent* event) const {
-  RequirePositive("step.dt", step.dt);
+  if (!(std::isfinite(step.dt) && step.dt > 0.0)) RequirePositive("step.dt", step.dt);  // message on failure only
   ++state->steps;
   const double a_bound = AccelerationBound(step);
   state->max_acceleration_bound = std::max(state->max_acceleration_bound, a_bound);

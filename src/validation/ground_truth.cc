@@ -341,29 +341,28 @@ struct GroundTruth::Impl {
 
   void AddObject(const WorldObject& object, std::size_t index);
 
-  // Indices of the components whose broadphase box overlaps the query's AABB, ascending (so
-  // grouped by object, objects ascending).
-  std::vector<int> Candidates(fcl::CollisionObjectd* query) const {
-    struct Data {
-      const fcl::CollisionObjectd* query;
-      std::vector<int> indices;
-    } data{query, {}};
-    auto callback = [](fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* cdata) {
-      auto* d = static_cast<Data*>(cdata);
-      const fcl::CollisionObjectd* proxy = o1 == d->query ? o2 : o1;
-      d->indices.push_back(static_cast<int>(reinterpret_cast<std::intptr_t>(proxy->getUserData())));
-      return false;  // never stop: every overlapping box is wanted
-    };
-    broadphase.collide(query, &data, callback);
-    std::sort(data.indices.begin(), data.indices.end());
-    return data.indices;
-  }
+  // Indices of the components whose broadphase box overlaps the box center +- half_extent,
+  // ascending (so grouped by object, objects ascending). A walk of the broadphase's tree with
+  // its own overlap test: the set FCL's collide() with a Box query object gives (its AABB is
+  // exactly center +- half_extent), without building that object per query.
   std::vector<int> CandidatesNear(const Eigen::Vector3d& center, const Eigen::Vector3d& half_extent) const {
-    fcl::Transform3d X_I_box = fcl::Transform3d::Identity();
-    X_I_box.translation() = center;
-    const Eigen::Vector3d e = 2.0 * half_extent;
-    fcl::CollisionObjectd query(std::make_shared<fcl::Boxd>(e.x(), e.y(), e.z()), X_I_box);
-    return Candidates(&query);
+    std::vector<int> indices;
+    const auto* root = broadphase.getTree().getRoot();
+    if (root == nullptr || broadphase.size() == 0) return indices;
+    CollectOverlapping(root, fcl::AABBd(center - half_extent, center + half_extent), &indices);
+    std::sort(indices.begin(), indices.end());
+    return indices;
+  }
+  static void CollectOverlapping(const fcl::DynamicAABBTreeCollisionManagerd::DynamicAABBNode* node,
+                                 const fcl::AABBd& query, std::vector<int>* indices) {
+    if (!node->bv.overlap(query)) return;
+    if (node->isLeaf()) {
+      const auto* proxy = static_cast<const fcl::CollisionObjectd*>(node->data);
+      indices->push_back(static_cast<int>(reinterpret_cast<std::intptr_t>(proxy->getUserData())));
+      return;
+    }
+    CollectOverlapping(node->children[0], query, indices);
+    CollectOverlapping(node->children[1], query, indices);
   }
   std::vector<int> AllComponents() const {
     std::vector<int> all(components.size());

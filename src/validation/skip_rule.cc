@@ -19,9 +19,12 @@ void AccelerationBoundModel::Validate(const char* path) const {
 
 double StepAccelerationBound(const AccelerationBoundModel& model, double thrust, double air_speed_start,
                              double dt) {
-  RequireFinite("thrust", thrust);
-  RequireNonNegative("air_speed_start", air_speed_start);
-  RequireNonNegative("dt", dt);
+  // Called every dynamics step: the checks' messages are built only when one fails.
+  if (!std::isfinite(thrust)) RequireFinite("thrust", thrust);
+  if (!(std::isfinite(air_speed_start) && air_speed_start >= 0.0)) {
+    RequireNonNegative("air_speed_start", air_speed_start);
+  }
+  if (!(std::isfinite(dt) && dt >= 0.0)) RequireNonNegative("dt", dt);
   const double propulsive = std::abs(thrust) / model.mass + model.gravity;
   const double v = air_speed_start + propulsive * dt;                          // (b)
   return propulsive + (model.body_drag * v * v + model.ram_drag * v) / model.mass;  // (a)
