@@ -347,6 +347,7 @@ struct GroundTruth::Impl {
   // exactly center +- half_extent), without building that object per query.
   std::vector<int> CandidatesNear(const Eigen::Vector3d& center, const Eigen::Vector3d& half_extent) const {
     std::vector<int> indices;
+    indices.reserve(32);  // one allocation for a query near a few dozen objects
     const auto* root = broadphase.getTree().getRoot();
     if (root == nullptr || broadphase.size() == 0) return indices;
     CollectOverlapping(root, fcl::AABBd(center - half_extent, center + half_extent), &indices);
@@ -824,6 +825,7 @@ ClearanceResult GroundTruth::NearestClearance(const Eigen::Vector3d& p_I, double
     std::size_t first, last;
   };
   std::vector<Run> runs;
+  runs.reserve(candidates.size());
   Impl::ForEachObject(candidates, impl.components, [&](int object, std::size_t first, std::size_t last) {
     double bound = kInf;
     for (std::size_t i = first; i < last; ++i) {
