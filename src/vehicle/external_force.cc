@@ -1,19 +1,6 @@
 #include "src/vehicle/external_force.h"
 
-namespace hoverguard {
-
-Eigen::Vector3d ExternalForce(const VehicleParams& vehicle, const Eigen::Quaterniond& q_IB,
-                              const Eigen::Vector3d& xdot_I, const Eigen::Vector3d& wind_I) {
-  const AerodynamicParams& aero = vehicle.aero;
-  const Eigen::Vector3d gravity = vehicle.mass * vehicle.gravity * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d v_air = xdot_I - wind_I;
-  const Eigen::Vector3d b3 = q_IB * Eigen::Vector3d::UnitZ();  // duct axis
-  const Eigen::Vector3d body_drag = -0.5 * aero.air_density * aero.drag_area * v_air.norm() * v_air;
-  const Eigen::Vector3d ram_drag = -aero.ram_drag * (v_air - v_air.dot(b3) * b3);
-  return gravity + body_drag + ram_drag;
-}
-
-}  // namespace hoverguard
+// ExternalForce is inline in the header (RK4 calls it at every stage).
 
 namespace hoverguard {
 
