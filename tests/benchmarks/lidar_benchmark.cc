@@ -260,6 +260,32 @@ void BM_LidarScan16WorldsForest(benchmark::State& state) {
 }
 BENCHMARK(BM_LidarScan16WorldsForest)->Unit(benchmark::kMillisecond);
 
+// The same scan with the bundled missions' 2 cm Gaussian range noise (one draw per return: what
+// a mission's lidar stage costs beyond the bare scan, issue 11).
+void BM_LidarScan16WorldsForestNoisy(benchmark::State& state) {
+  static std::unique_ptr<EmbreeScene> scene;
+  if (!scene) {
+    try {
+      scene = std::make_unique<EmbreeScene>(LoadWorld(std::string(HOVERGUARD_SOURCE_DIR) + "/worlds/forest.yaml"));
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      return;
+    }
+  }
+  LidarConfig config = Spinning16Lidar();
+  config.noise.range_sigma = 0.02;
+  const Lidar lidar(config);
+  std::mt19937_64 rng(1);
+  LidarScan scan;
+  for (auto _ : state) {
+    lidar.Scan(*scene, kSensor, Eigen::Quaterniond::Identity(), 0.0, rng, &scan);
+    benchmark::DoNotOptimize(scan.points_L.data());
+  }
+  state.counters["returns"] = static_cast<double>(scan.return_count);
+  SetRate(state, scan.size());
+}
+BENCHMARK(BM_LidarScan16WorldsForestNoisy)->Unit(benchmark::kMillisecond);
+
 void BM_LidarScan64(benchmark::State& state) {
   LidarConfig config = Spinning64Lidar(static_cast<int>(state.range(0)));
   config.max_range = 100.0;
