@@ -1,6 +1,7 @@
 #include "src/mission/collision_monitor.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "control/parameter_checks.h"
@@ -40,7 +41,7 @@ void CollisionMonitor::Record(CollisionMonitorState* state, double clearance, do
 
 double CollisionMonitor::Measure(CollisionMonitorState* state, double t, const Eigen::Vector3d& p_I,
                                  const Eigen::Quaterniond& q_IB) const {
-  const ClearanceResult result = truth_.Clearance(p_I, config_.clearance_radius);
+  const ClearanceResult result = truth_.NearestClearance(p_I, config_.clearance_radius);
   ++state->clearance_queries;
   const double bound = result.clearance_bound - bounding_radius_;
   state->proof_clearance = bound;
@@ -75,7 +76,7 @@ bool CollisionMonitor::Finish(CollisionMonitorState* state, double dt, bool cont
 
 bool CollisionMonitor::CheckStep(CollisionMonitorState* state, const StepMotion& step,
                                  CollisionEvent* event) const {
-  RequirePositive("step.dt", step.dt);
+  if (!(std::isfinite(step.dt) && step.dt > 0.0)) RequirePositive("step.dt", step.dt);  // message on failure only
   ++state->steps;
   const double a_bound = AccelerationBound(step);
   state->max_acceleration_bound = std::max(state->max_acceleration_bound, a_bound);

@@ -341,29 +341,29 @@ struct GroundTruth::Impl {
 
   void AddObject(const WorldObject& object, std::size_t index);
 
-  // Indices of the components whose broadphase box overlaps the query's AABB, ascending (so
-  // grouped by object, objects ascending).
-  std::vector<int> Candidates(fcl::CollisionObjectd* query) const {
-    struct Data {
-      const fcl::CollisionObjectd* query;
-      std::vector<int> indices;
-    } data{query, {}};
-    auto callback = [](fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* cdata) {
-      auto* d = static_cast<Data*>(cdata);
-      const fcl::CollisionObjectd* proxy = o1 == d->query ? o2 : o1;
-      d->indices.push_back(static_cast<int>(reinterpret_cast<std::intptr_t>(proxy->getUserData())));
-      return false;  // never stop: every overlapping box is wanted
-    };
-    broadphase.collide(query, &data, callback);
-    std::sort(data.indices.begin(), data.indices.end());
-    return data.indices;
-  }
+  // Indices of the components whose broadphase box overlaps the box center +- half_extent,
+  // ascending (so grouped by object, objects ascending). A walk of the broadphase's tree with
+  // its own overlap test: the set FCL's collide() with a Box query object gives (its AABB is
+  // exactly center +- half_extent), without building that object per query.
   std::vector<int> CandidatesNear(const Eigen::Vector3d& center, const Eigen::Vector3d& half_extent) const {
-    fcl::Transform3d X_I_box = fcl::Transform3d::Identity();
-    X_I_box.translation() = center;
-    const Eigen::Vector3d e = 2.0 * half_extent;
-    fcl::CollisionObjectd query(std::make_shared<fcl::Boxd>(e.x(), e.y(), e.z()), X_I_box);
-    return Candidates(&query);
+    std::vector<int> indices;
+    indices.reserve(32);  // one allocation for a query near a few dozen objects
+    const auto* root = broadphase.getTree().getRoot();
+    if (root == nullptr || broadphase.size() == 0) return indices;
+    CollectOverlapping(root, fcl::AABBd(center - half_extent, center + half_extent), &indices);
+    std::sort(indices.begin(), indices.end());
+    return indices;
+  }
+  static void CollectOverlapping(const fcl::DynamicAABBTreeCollisionManagerd::DynamicAABBNode* node,
+                                 const fcl::AABBd& query, std::vector<int>* indices) {
+    if (!node->bv.overlap(query)) return;
+    if (node->isLeaf()) {
+      const auto* proxy = static_cast<const fcl::CollisionObjectd*>(node->data);
+      indices->push_back(static_cast<int>(reinterpret_cast<std::intptr_t>(proxy->getUserData())));
+      return;
+    }
+    CollectOverlapping(node->children[0], query, indices);
+    CollectOverlapping(node->children[1], query, indices);
   }
   std::vector<int> AllComponents() const {
     std::vector<int> all(components.size());
@@ -806,6 +806,68 @@ ClearanceResult GroundTruth::Clearance(const Eigen::Vector3d& p_I, double radius
             });
   out.min_clearance = out.obstacles.empty() ? kInf : out.obstacles.front().signed_distance;
   out.nearest_object_id = out.obstacles.empty() ? -1 : out.obstacles.front().object_id;
+  out.clearance_bound = std::min(out.min_clearance, radius);
+  return out;
+}
+
+ClearanceResult GroundTruth::NearestClearance(const Eigen::Vector3d& p_I, double radius) const {
+  RequireFinitePoint("p_I", p_I);
+  if (!(radius > 0.0)) {
+    throw std::invalid_argument("radius = " + FormatValue(radius) + ": must be > 0");
+  }
+  const Impl& impl = *impl_;
+  ClearanceResult out;
+  const std::vector<int> candidates =
+      std::isinf(radius) ? impl.AllComponents() : impl.CandidatesNear(p_I, Eigen::Vector3d::Constant(radius));
+  struct Run {
+    double bound;  // [m] lower bound of the distance to the object's candidate components
+    int object;
+    std::size_t first, last;
+  };
+  std::vector<Run> runs;
+  runs.reserve(candidates.size());
+  Impl::ForEachObject(candidates, impl.components, [&](int object, std::size_t first, std::size_t last) {
+    double bound = kInf;
+    for (std::size_t i = first; i < last; ++i) {
+      bound = std::min(bound, LowerBound(impl.components[candidates[i]].bvh->getBV(0).bv, p_I));
+    }
+    runs.push_back({bound, object, first, last});
+  });
+  std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) {
+    return a.bound != b.bound ? a.bound < b.bound : a.object < b.object;
+  });
+  // The bounding volumes and LowerBound carry rounding errors far below this; a skipped object
+  // is strictly farther than the best, so it can neither win nor tie.
+  const double margin = 1e-6 * (1.0 + p_I.cwiseAbs().maxCoeff() + (std::isinf(radius) ? 0.0 : radius));
+  bool have = false;
+  ObstacleClearance best;
+  for (const Run& run : runs) {
+    ++out.candidates_tested;
+    const bool farther = have && run.bound > best.signed_distance + margin;
+    if (farther && !impl.InsideObject(run.object, p_I, candidates, run.first, run.last, nullptr)) continue;
+    // Clearance's own steps for this object, so its description is the same to the bit.
+    Nearest nearest;
+    ObstacleClearance found;
+    if (impl.NearestAmong(candidates, run.first, run.last, p_I, p_I, radius, &nearest)) {
+      const bool inside = nearest.distance > 0.0 &&
+                          impl.InsideObject(run.object, p_I, candidates, run.first, run.last, &nearest);
+      found = impl.Describe(run.object, p_I, nearest, inside);
+    } else if (impl.InsideObject(run.object, p_I, candidates, run.first, run.last, nullptr)) {
+      const std::vector<int>& all = impl.objects[run.object].components;
+      impl.NearestAmong(all, 0, all.size(), p_I, p_I, kInf, &nearest);
+      found = impl.Describe(run.object, p_I, nearest, true);
+    } else {
+      continue;
+    }
+    if (!have || found.signed_distance < best.signed_distance ||
+        (found.signed_distance == best.signed_distance && found.object_id < best.object_id)) {
+      best = found;
+      have = true;
+    }
+  }
+  if (have) out.obstacles.push_back(best);
+  out.min_clearance = have ? best.signed_distance : kInf;
+  out.nearest_object_id = have ? best.object_id : -1;
   out.clearance_bound = std::min(out.min_clearance, radius);
   return out;
 }
