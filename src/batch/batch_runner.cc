@@ -171,6 +171,7 @@ std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, const Ru
     result.min_clearance_m = std::numeric_limits<double>::quiet_NaN();  // nothing was measured
     result.completed = false;
     result.failure = {FailureKind::kException, 0.0, std::string("setup: ") + e.what()};
+    result.goal_status = mission.goal.enabled ? GoalStatus::kFailed : GoalStatus::kNoGoal;
   }
   // The telemetry measures (run_metrics.h), before the telemetry is dropped.
   nlohmann::json stuck = nullptr, stuck_time = nullptr;

@@ -53,7 +53,14 @@ nlohmann::json Group(const std::vector<const nlohmann::json*>& runs) {
   std::vector<double> clearance, intent, intervention, time_to_goal, tilt, sigma_max, xdot_r_max;
   std::vector<double> jerk;
   std::vector<double> angle_p95, distance_p95, false_plane_error;
+  std::map<std::string, long> goal_status;  // every run with a goal_status (older lines have none)
+  for (const char* kind : {"reached", "collided", "stuck", "timeout", "failed", "no_goal"}) {
+    goal_status[kind] = 0;
+  }
   for (const nlohmann::json* r : runs) {
+    if (const auto it = r->find("goal_status"); it != r->end() && it->is_string()) {
+      ++goal_status[it->get<std::string>()];
+    }
     collisions += (*r)["collided"].get<bool>();
     goals += (*r)["goal_reached"].get<bool>();
     if (Failed(*r)) {
@@ -111,6 +118,7 @@ nlohmann::json Group(const std::vector<const nlohmann::json*>& runs) {
   g["intervention_fraction"] = Stats(intervention);
   g["max_tilt_deg"] = Stats(tilt);
   g["time_to_goal_s"] = Stats(time_to_goal);
+  g["goal_status"] = goal_status;
   g["rms_jerk_mps3"] = Stats(jerk);
   g["stuck"] = {{"runs", stuck}, {"runs_measured", stuck_measured},
                 {"rate", Rate(stuck, stuck_measured)}};

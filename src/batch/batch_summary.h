@@ -1,7 +1,9 @@
 #pragma once
 // DIR/summary.json of a batch, from its runs.jsonl lines: runs, collisions and failures with
 // their rates and Wilson 95% intervals, clearance percentiles (min, p1, p5, p50), goal, intent,
-// intervention, tilt, stuck (rate with its Wilson interval, over the completed runs with a goal:
+// intervention, tilt, goal_status (runs per reached, collided, stuck, timeout, failed, no_goal:
+// src/mission/goal_status.h; lines without one are not counted), stuck (rate with its Wilson
+// interval, over the completed runs with a goal:
 // run_metrics.h), RMS jerk, avoidance-extreme and perception statistics — for `all` runs, the
 // same `by_perception_mode` and `by_law` — and the collided and the failed runs with their replay
 // commands. The metric statistics are over the runs that completed (a failed run's numbers

@@ -7,34 +7,13 @@
 
 #include <Eigen/Core>
 
+#include "src/mission/goal_status.h"
 #include "src/mission/mission_runner.h"
 
 namespace hoverguard {
 
-// "Stuck": no progress toward the goal for a while although the stick pushes toward it.
-//   d_k = |p_I(t_k) - goal|, and the stick pushes at sample k when its component toward the goal,
-//   <stick_I(t_k), (goal - p_I(t_k)) / d_k>, exceeds push_mps and d_k > goal_radius (inside the
-//   goal's radius the vehicle has arrived, not stuck).
-//   A window is a sample i and the first sample j with t_j >= t_i + window_s (less 1 ns, for the
-//   rounding of the sample times); the run is stuck in
-//   it when the stick pushes at every sample i..j and d_i - d_j < min_progress_m (over 5 s, a
-//   closing speed below 0.1 m/s on average).
-// The run is stuck when any window is; `time_s` is the earliest such t_j (the moment the stuck
-// spell has lasted window_s).
-struct StuckParams {
-  double window_s = 5.0;        // [s] > 0
-  double min_progress_m = 0.5;  // [m] >= 0
-  double push_mps = 0.1;        // [m/s] >= 0
-};
-
-struct StuckResult {
-  bool stuck = false;
-  double time_s = 0.0;  // [s] valid when stuck
-};
-
-// Throws std::invalid_argument for parameters out of range or sample times that do not increase.
-StuckResult DetectStuck(const std::vector<TelemetrySample>& telemetry, const Eigen::Vector3d& goal,
-                        double goal_radius, const StuckParams& params = {});
+// DetectStuck (StuckParams, StuckResult): src/mission/goal_status.h, where a run's goal_status is
+// decided with it.
 
 // RMS of the jerk |x^(3)| over the telemetry, from its velocity samples v_I by a second finite
 // difference: with a_{k+1/2} = (v_{k+1} - v_k) / (t_{k+1} - t_k),

@@ -231,11 +231,11 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
       if (timed) timing.control_ms += Ms(a, Clock::now());
 
       ControlTick tick{k,  t,   body,    vehicle, stick,   law_,
-                       *s.law, out, in, command, applied, std::numeric_limits<double>::quiet_NaN()};
+                       *s.law, out, in, command, applied, LogClearance{}};
       for (RunObserver* o : observers) o->OnControl(tick);
       if (k % config_.log_every == 0) {
         const Clock::time_point b = now();
-        tick.clearance = judge_.AtLog(*s.judge, t, body);
+        tick.measured = judge_.AtLog(*s.judge, t, body);
         if (timed) timing.validation_ms += Ms(b, Clock::now());
         for (RunObserver* o : observers) o->OnLog(tick);
       }

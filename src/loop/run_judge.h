@@ -32,6 +32,18 @@ struct StepMotion {
   Eigen::Vector3d gust_I = Eigen::Vector3d::Zero();
 };
 
+// What the judge measured at a log tick, for the observers (telemetry.csv's clearance columns).
+// NaN and -1: not measured, or nothing within the judge's reach.
+struct LogClearance {
+  double clearance = std::numeric_limits<double>::quiet_NaN();  // [m] the shape's (the judge's)
+  int nearest_id = -1;  // WorldObject::id the clearance is measured to (may be the ground)
+  // [m] the bounding sphere's clearance to the ground (ground and heightfield sheets) and to the
+  // nearest other object, apart (a mission's judge: collision_monitor.h)
+  double ground = std::numeric_limits<double>::quiet_NaN();
+  double obstacle = std::numeric_limits<double>::quiet_NaN();
+  int obstacle_id = -1;  // the object `obstacle` is measured to
+};
+
 enum class StepVerdict {
   kContinue,
   kStop,    // the run ends after this step (a collision with stop_on_collision)
@@ -51,9 +63,7 @@ class RunJudge {
   // At the start of the step at time t, before perception and control: true ends the run here.
   virtual bool Before(JudgeState& state, double t, const RigidBodyState& body) const = 0;
   // At a log tick: the clearance given to the observers (NaN when the judge measures none).
-  virtual double AtLog(JudgeState&, double, const RigidBodyState&) const {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
+  virtual LogClearance AtLog(JudgeState&, double, const RigidBodyState&) const { return {}; }
   // After the step `step`, the body now `body`.
   virtual StepVerdict After(JudgeState& state, const StepMotion& step,
                             const RigidBodyState& body) const = 0;

@@ -13,6 +13,7 @@
 #include "control/avoidance_law.h"
 #include "control/velocity_controller.h"
 #include "src/loop/perception.h"
+#include "src/loop/run_judge.h"
 #include "src/vehicle/actuator_limits.h"
 #include "src/vehicle/rigid_body_dynamics.h"
 
@@ -39,8 +40,8 @@ struct ControlTick {
   const VelocityControllerInput& controller_input;
   const VelocityControllerOutput& command;  // controller (8)
   const SaturatedCommand& applied;          // after the actuator limits
-  double clearance;                         // log ticks: the judge's measured clearance [m]
-                                            // (NaN when it measures none); NaN at other ticks
+  LogClearance measured;                    // log ticks: what the judge measured (run_judge.h);
+                                            // NaN / -1 at other ticks
 };
 
 class RunObserver {

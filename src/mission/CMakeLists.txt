@@ -12,6 +12,8 @@ add_library(hoverguard_mission
   pilot_stick.cc
   mission_judge.cc
   telemetry_recorder.cc
+  goal_status.cc
+  intervention_attribution.cc
   plane_scoring_observer.cc
   law_registry.cc
   mission_runner.cc

@@ -1,6 +1,7 @@
 #include "src/mission/collision_monitor.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "control/parameter_checks.h"
@@ -26,6 +27,9 @@ CollisionMonitor::CollisionMonitor(const GroundTruth& truth, const ValidationCon
   bounding_radius_ = config_.shape.BoundingRadius();
   capsule_ = config_.shape.kind == VehicleShapeKind::kCapsule && config_.shape.length > 0.0;
   inertia_ = vehicle.inertia_diagonal;
+  for (const ObjectTopology& object : truth.Topology()) {
+    ground_.push_back(object.kind == ObjectKind::kGroundPlane || object.kind == ObjectKind::kHeightfield);
+  }
 }
 
 void CollisionMonitor::Record(CollisionMonitorState* state, double clearance, double t,
@@ -39,10 +43,22 @@ void CollisionMonitor::Record(CollisionMonitorState* state, double clearance, do
 }
 
 double CollisionMonitor::Measure(CollisionMonitorState* state, double t, const Eigen::Vector3d& p_I,
-                                 const Eigen::Quaterniond& q_IB) const {
+                                 const Eigen::Quaterniond& q_IB, LogClearance* log) const {
   const ClearanceResult result = truth_.Clearance(p_I, config_.clearance_radius);
   ++state->clearance_queries;
   const double bound = result.clearance_bound - bounding_radius_;
+  if (log != nullptr) {
+    *log = LogClearance{};
+    log->nearest_id = result.nearest_object_id;
+    for (const ObstacleClearance& o : result.obstacles) {  // by increasing signed distance
+      const bool ground = ground_.at(static_cast<std::size_t>(o.object_id)) != 0;
+      double& d = ground ? log->ground : log->obstacle;
+      if (!std::isnan(d)) continue;
+      d = o.signed_distance - bounding_radius_;
+      if (!ground) log->obstacle_id = o.object_id;
+      if (!std::isnan(log->ground) && !std::isnan(log->obstacle)) break;
+    }
+  }
   state->proof_clearance = bound;
   state->proof_p_I = p_I;
   state->has_proof = true;
@@ -56,6 +72,7 @@ double CollisionMonitor::Measure(CollisionMonitorState* state, double t, const E
   int object = -1;
   const double own = truth_.ShapeClearance(config_.shape, p_I, q_IB, config_.clearance_radius, &object);
   if (object >= 0) Record(state, own, t, p_I, object);
+  if (log != nullptr && object >= 0) log->nearest_id = object;
   return object >= 0 ? own : bound;
 }
 

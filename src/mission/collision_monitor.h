@@ -39,6 +39,7 @@
 
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -89,9 +90,12 @@ class CollisionMonitor {
                    const Eigen::Vector3d& wind_I);
 
   // The shape's clearance at a pose, recorded (also renews the skip proof). Used at the start and
-  // whenever the runner wants a measured value (telemetry).
+  // whenever the runner wants a measured value (telemetry). With `log` not null, the same query's
+  // obstacles also give (no second query) the object the clearance is measured to, and the
+  // bounding sphere's clearance to the ground (kGroundPlane, kHeightfield) and to the nearest
+  // other object apart, each NaN (id -1) when none is within clearance_radius.
   double Measure(CollisionMonitorState* state, double t, const Eigen::Vector3d& p_I,
-                 const Eigen::Quaterniond& q_IB) const;
+                 const Eigen::Quaterniond& q_IB, LogClearance* log = nullptr) const;
 
   // One dynamics step. Returns true and fills *event when the shape touched an obstacle during
   // it (every such step, not only the first).
@@ -114,6 +118,7 @@ class CollisionMonitor {
   double bounding_radius_;
   bool capsule_ = false;             // a capsule of length > 0: its swept check uses its attitude
   Eigen::Vector3d inertia_;          // [kg m^2] for the step's rotation bound (skip_rule.h (d))
+  std::vector<char> ground_;         // per object id: a ground or heightfield sheet
 };
 
 }  // namespace hoverguard

@@ -76,8 +76,11 @@ bool MissionJudge::Before(JudgeState& state, double t, const RigidBodyState& bod
   return false;
 }
 
-double MissionJudge::AtLog(JudgeState& state, double t, const RigidBodyState& body) const {
-  return monitor_.Measure(&static_cast<MissionJudgeState&>(state).monitor, t, body.p_I, body.q_IB);
+LogClearance MissionJudge::AtLog(JudgeState& state, double t, const RigidBodyState& body) const {
+  LogClearance log;
+  log.clearance =
+      monitor_.Measure(&static_cast<MissionJudgeState&>(state).monitor, t, body.p_I, body.q_IB, &log);
+  return log;
 }
 
 StepVerdict MissionJudge::After(JudgeState& state, const StepMotion& step,

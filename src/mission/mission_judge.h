@@ -3,7 +3,8 @@
 // collision monitor (collision_monitor.h), checked on the loop's dynamics clock:
 //   before each step   the goal: reached when |p - goal| <= goal.radius (the run ends there with
 //                      stop_at_goal);
-//   at log ticks       the shape's measured clearance (CollisionMonitor::Measure), for telemetry;
+//   at log ticks       the shape's measured clearance (CollisionMonitor::Measure), for telemetry,
+//                      with its object and the ground's and other objects' clearance apart;
 //   after each step    the state's bounds (RunFailure, below: the run ends, before any collision
 //                      check, so a diverged state never counts as a collision), then the step's
 //                      collision check; the first contact is recorded and ends the run with
@@ -53,7 +54,9 @@ class MissionJudge : public RunJudge {
 
   std::unique_ptr<JudgeState> Initial(const RigidBodyState& body) const override;
   bool Before(JudgeState& state, double t, const RigidBodyState& body) const override;
-  double AtLog(JudgeState& state, double t, const RigidBodyState& body) const override;
+  // The shape's measured clearance, its object, and the ground's and the nearest other
+  // object's clearance apart, from one query (CollisionMonitor::Measure).
+  LogClearance AtLog(JudgeState& state, double t, const RigidBodyState& body) const override;
   StepVerdict After(JudgeState& state, const StepMotion& step,
                     const RigidBodyState& body) const override;
 

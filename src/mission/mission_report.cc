@@ -1,5 +1,6 @@
 #include "src/mission/mission_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -9,10 +10,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "src/output/csv_writer.h"
 
 namespace hoverguard {
 namespace {
+
+constexpr std::size_t kInterventionListed = 10;  // intervention_by_obstacle.largest
 
 nlohmann::json Number(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
@@ -110,11 +112,111 @@ nlohmann::json SummaryObject(const MissionResult& r) {
                    {"validation", Number(t.validation_ms)}}}};
   s["validation"] = {{"steps", r.steps},
                      {"checked_steps", r.checked_steps},
+                     {"skipped_steps", std::max(0L, r.steps - r.checked_steps)},
                      {"clearance_queries", r.clearance_queries}};
+  const auto name_of = [&](int id) {
+    return id >= 0 && id < static_cast<int>(r.object_names.size())
+               ? nlohmann::json(r.object_names[static_cast<std::size_t>(id)])
+               : nlohmann::json(nullptr);
+  };
+  const auto id_or_null = [](int id) { return id >= 0 ? nlohmann::json(id) : nlohmann::json(nullptr); };
+  s["goal_status"] = GoalStatusName(r.goal_status);
+  if (r.goal_status == GoalStatus::kStuck) {
+    nlohmann::json in_front = nlohmann::json::array();
+    for (const ObstacleInFront& o : r.stuck.obstacles) {
+      in_front.push_back({{"obstacle_id", o.object_id}, {"obstacle", o.name},
+                          {"clearance_m", Number(o.clearance_m)}});
+    }
+    s["stuck_at"] = {{"time_s", Number(r.stuck.time_s)},
+                  {"position", Vector(r.stuck.p_I)},
+                  {"goal_distance_m", Number(r.stuck.goal_distance_m)},
+                  {"obstacles_in_front", in_front}};
+  } else {
+    s["stuck_at"] = nullptr;
+  }
+  const ClearanceApart& a = r.clearance_apart;
+  s["clearance_apart"] = {
+      {"ground_min_m", Number(a.ground_min_m)},
+      {"ground_min_time_s", std::isfinite(a.ground_min_m) ? Number(a.ground_min_time_s) : nlohmann::json(nullptr)},
+      {"obstacle_min_m", Number(a.obstacle_min_m)},
+      {"obstacle_min_time_s", std::isfinite(a.obstacle_min_m) ? Number(a.obstacle_min_time_s) : nlohmann::json(nullptr)},
+      {"obstacle_id", id_or_null(a.obstacle_min_id)},
+      {"obstacle", name_of(a.obstacle_min_id)}};
+  nlohmann::json listed = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.intervention_by_obstacle.size() && i < kInterventionListed; ++i) {
+    const ObstacleIntervention& o = r.intervention_by_obstacle[i];
+    listed.push_back({{"obstacle_id", o.object_id}, {"obstacle", o.name}, {"ground", o.ground},
+                      {"fraction", Number(o.fraction)}});
+  }
+  s["intervention_by_obstacle"] = {
+      {"ground_fraction", Number(r.intervention_ground_fraction)},
+      {"obstacles_fraction", Number(r.intervention_obstacles_fraction)},
+      {"unattributed_fraction", Number(r.intervention_unattributed_fraction)},
+      {"obstacles_with_share", r.intervention_by_obstacle.size()},
+      {"largest", listed}};
   // Injected faults (issue 14), only when the mission has any: a mission without faults writes
   // the summary it always did.
   if (!r.faults.empty()) s["faults"] = nlohmann::json::parse(FaultRecordsJson(r.faults));
   return s;
+}
+
+// A number as CsvWriter writes it (src/output/csv_writer.h).
+std::string CsvNumber(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.10g", value);
+  return buffer;
+}
+
+// A text cell, quoted (RFC 4180) when it holds a comma, a quote or a line break.
+std::string CsvText(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+// One row, in kTelemetryColumns' order.
+std::vector<std::string> TelemetryCells(const TelemetrySample& s,
+                                        const std::vector<std::string>& names) {
+  const auto name = [&](int id) {
+    return id >= 0 && id < static_cast<int>(names.size()) ? CsvText(names[static_cast<std::size_t>(id)])
+                                                          : std::string();
+  };
+  std::vector<std::string> cells;
+  cells.reserve(kTelemetryColumnCount);
+  for (const double v : {s.t, s.p_I.x(), s.p_I.y(), s.p_I.z(), s.v_I.x(), s.v_I.y(), s.v_I.z(),
+                         s.rpy.x(), s.rpy.y(), s.rpy.z(), s.thrust, s.stick_I.x(), s.stick_I.y(),
+                         s.stick_I.z(), s.limited_I.x(), s.limited_I.y(), s.limited_I.z(),
+                         s.xdot_r_I.x(), s.xdot_r_I.y(), s.xdot_r_I.z(),
+                         static_cast<double>(s.planes), s.sigma_sum, s.sigma_max, s.clearance}) {
+    cells.push_back(CsvNumber(v));
+  }
+  cells.push_back(std::to_string(s.nearest_id));
+  cells.push_back(name(s.nearest_id));
+  cells.push_back(CsvNumber(s.ground_clearance));
+  cells.push_back(CsvNumber(s.obstacle_clearance));
+  cells.push_back(std::to_string(s.obstacle_id));
+  cells.push_back(name(s.obstacle_id));
+  return cells;
+}
+
+void WriteTelemetryCsv(const MissionResult& r, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  for (std::size_t i = 0; i < kTelemetryColumnCount; ++i) out << (i ? "," : "") << kTelemetryColumns[i];
+  out << '\n';
+  for (const TelemetrySample& s : r.telemetry) {
+    const std::vector<std::string> cells = TelemetryCells(s, r.object_names);
+    if (cells.size() != kTelemetryColumnCount) {
+      throw std::logic_error(path + ": a row of " + std::to_string(cells.size()) + " cells for " +
+                             std::to_string(kTelemetryColumnCount) + " columns");
+    }
+    for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << cells[i];
+    out << '\n';
+  }
+  out.flush();
+  out.close();
+  if (out.fail()) throw std::runtime_error(path + ": write failed");
 }
 
 }  // namespace
@@ -150,16 +252,42 @@ std::string MissionSummaryText(const MissionResult& r) {
   if (r.goal_enabled) {
     if (r.goal_reached) {
       std::snprintf(line, sizeof line, "goal reached at t = %.2f s\n", r.time_to_goal_s);
+    } else if (r.goal_status == GoalStatus::kStuck) {
+      std::snprintf(line, sizeof line,
+                    "goal not reached: stuck at t = %.1f s at (%.2f, %.2f, %.2f), %.1f m from the "
+                    "goal, before", r.stuck.time_s, r.stuck.p_I.x(), r.stuck.p_I.y(),
+                    r.stuck.p_I.z(), r.stuck.goal_distance_m);
+      out << line;
+      if (r.stuck.obstacles.empty()) out << " nothing within d*";
+      for (std::size_t i = 0; i < r.stuck.obstacles.size(); ++i) {
+        std::snprintf(line, sizeof line, "%s %s (%.2f m)", i ? "," : "",
+                      r.stuck.obstacles[i].name.c_str(), r.stuck.obstacles[i].clearance_m);
+        out << line;
+      }
+      std::snprintf(line, sizeof line, "\n");
     } else {
-      std::snprintf(line, sizeof line, "goal not reached\n");
+      std::snprintf(line, sizeof line, "goal not reached (%s)\n", GoalStatusName(r.goal_status));
     }
     out << line;
   }
   std::snprintf(line, sizeof line,
-                "intent RMS %.2f m/s, intervention %.0f%% of the time, thrust saturated %.1f%%\n",
+                "intent RMS %.2f m/s, intervention %.0f%% of the time (ground %.0f%%, other obstacles "
+                "%.0f%%, unattributed %.0f%%), thrust saturated %.1f%%\n",
                 r.intent_rms_mps, 100.0 * r.intervention_fraction,
-                100.0 * r.thrust_saturated_fraction);
+                100.0 * r.intervention_ground_fraction, 100.0 * r.intervention_obstacles_fraction,
+                100.0 * r.intervention_unattributed_fraction, 100.0 * r.thrust_saturated_fraction);
   out << line;
+  const ClearanceApart& apart = r.clearance_apart;
+  if (std::isfinite(apart.ground_min_m) || std::isfinite(apart.obstacle_min_m)) {
+    const std::string obstacle =
+        apart.obstacle_min_id >= 0 && apart.obstacle_min_id < static_cast<int>(r.object_names.size())
+            ? " (" + r.object_names[static_cast<std::size_t>(apart.obstacle_min_id)] + ")"
+            : "";
+    std::snprintf(line, sizeof line,
+                  "clearance apart (50 Hz samples): ground %.2f m, other obstacles %.2f m%s\n",
+                  apart.ground_min_m, apart.obstacle_min_m, obstacle.c_str());
+    out << line;
+  }
   if (r.perception == "lidar") {
     const PerceptionErrors& p = r.perception_errors;
     if (p.samples == 0) {
@@ -187,21 +315,7 @@ std::string MissionSummaryText(const MissionResult& r) {
 
 void WriteMissionOutputs(const MissionResult& r, const std::string& out_dir) {
   const std::string csv_path = out_dir + "/telemetry.csv";
-  {
-    CsvWriter csv(csv_path + ".tmp",
-                  {"t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "thrust",
-                   "stick_x", "stick_y", "stick_z", "limited_x", "limited_y", "limited_z",
-                   "xdot_r_x", "xdot_r_y", "xdot_r_z", "planes", "sigma_sum", "sigma_max",
-                   "clearance"});
-    for (const TelemetrySample& s : r.telemetry) {
-      csv.WriteRow({s.t, s.p_I.x(), s.p_I.y(), s.p_I.z(), s.v_I.x(), s.v_I.y(), s.v_I.z(),
-                    s.rpy.x(), s.rpy.y(), s.rpy.z(), s.thrust, s.stick_I.x(), s.stick_I.y(),
-                    s.stick_I.z(), s.limited_I.x(), s.limited_I.y(), s.limited_I.z(),
-                    s.xdot_r_I.x(), s.xdot_r_I.y(), s.xdot_r_I.z(), static_cast<double>(s.planes),
-                    s.sigma_sum, s.sigma_max, s.clearance});
-    }
-    csv.Close();
-  }
+  WriteTelemetryCsv(r, csv_path + ".tmp");
   const std::string json_path = out_dir + "/summary.json";
   {
     std::ofstream out(json_path + ".tmp");

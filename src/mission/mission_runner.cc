@@ -10,6 +10,7 @@
 #include "control/parameter_checks.h"
 #include "sensing/embree_scene.h"
 #include "src/mission/flow_sensing.h"
+#include "src/mission/intervention_attribution.h"
 #include "src/mission/law_registry.h"
 #include "src/mission/lidar_sensing.h"
 #include "src/mission/oracle_sensing.h"
@@ -103,6 +104,83 @@ void Summarise(const LoopState& state, const WorldModel& world, const PlaneScori
   r->contact_time_s = m.contact_time;
 }
 
+bool IsGround(const WorldObject& object) {
+  return object.kind == ObjectKind::kGroundPlane || object.kind == ObjectKind::kHeightfield;
+}
+
+// The laws whose LawOutput::sigma_max_plane is a plane id (intervention_attribution.h).
+bool SigmaMaxIsPlaneId(const std::string& law) {
+  return law == "hua" || law == "cbf" || law == "cbf_composite";
+}
+
+// The smallest ground and obstacle clearances over the telemetry rows (ClearanceApart).
+ClearanceApart ClearancesApart(const std::vector<TelemetrySample>& telemetry) {
+  ClearanceApart a;
+  for (const TelemetrySample& s : telemetry) {
+    if (s.ground_clearance < a.ground_min_m) {  // false for NaN
+      a.ground_min_m = s.ground_clearance;
+      a.ground_min_time_s = s.t;
+    }
+    if (s.obstacle_clearance < a.obstacle_min_m) {
+      a.obstacle_min_m = s.obstacle_clearance;
+      a.obstacle_min_time_s = s.t;
+      a.obstacle_min_id = s.obstacle_id;
+    }
+  }
+  return a;
+}
+
+// goal_status.h's decision, and for a stuck run where and before which obstacles: one
+// ground-truth query at that row, d* + the bounding radius around it.
+void DecideGoalStatus(const MissionConfig& mission, const WorldModel& world,
+                      const GroundTruth& truth, const std::vector<TelemetrySample>& telemetry,
+                      MissionResult* r) {
+  if (!mission.goal.enabled) {
+    r->goal_status = GoalStatus::kNoGoal;
+  } else if (!r->completed) {
+    r->goal_status = GoalStatus::kFailed;
+  } else if (r->goal_reached) {
+    r->goal_status = GoalStatus::kReached;
+  } else if (r->collided) {
+    r->goal_status = GoalStatus::kCollided;
+  } else {
+    const StuckResult stuck = DetectStuck(telemetry, mission.goal.p_I, mission.goal.radius);
+    r->goal_status = stuck.stuck ? GoalStatus::kStuck : GoalStatus::kTimeout;
+    if (stuck.stuck) {
+      const Eigen::Vector3d p = telemetry[stuck.sample].p_I, to_goal = mission.goal.p_I - p;
+      r->stuck.time_s = stuck.time_s;
+      r->stuck.p_I = p;
+      r->stuck.goal_distance_m = to_goal.norm();
+      const double radius = mission.validation.shape.BoundingRadius();
+      for (const ObstacleClearance& o :
+           truth.Clearance(p, mission.avoidance.chi.d_star + radius).obstacles) {
+        if ((o.closest_point_I - p).dot(to_goal) <= 0.0) continue;  // beside or behind
+        r->stuck.obstacles.push_back(
+            {o.object_id, world.objects.at(static_cast<std::size_t>(o.object_id)).name,
+             o.signed_distance - radius});
+        if (r->stuck.obstacles.size() == 5) break;
+      }
+    }
+  }
+}
+
+// intervention_fraction split by obstacle, from the attribution observer.
+void SplitIntervention(const InterventionAttribution& attribution, const WorldModel& world,
+                       long control_ticks, MissionResult* r) {
+  const double ticks = static_cast<double>(std::max(1L, control_ticks));
+  for (const auto& [id, count] : attribution.ticks_by_object()) {
+    const WorldObject& object = world.objects.at(static_cast<std::size_t>(id));
+    r->intervention_by_obstacle.push_back({id, object.name, IsGround(object), count / ticks});
+    (IsGround(object) ? r->intervention_ground_fraction : r->intervention_obstacles_fraction) +=
+        count / ticks;
+  }
+  std::stable_sort(r->intervention_by_obstacle.begin(), r->intervention_by_obstacle.end(),
+                   [](const ObstacleIntervention& a, const ObstacleIntervention& b) {
+                     return a.fraction > b.fraction;
+                   });
+  r->intervention_unattributed_fraction = attribution.unattributed_ticks() / ticks;
+}
+
 // What each injected fault did, from the loop's state (its perception's and statistics).
 void RecordFaults(const FaultyPerception& faulty, const LoopState& state, double flown_s,
                   std::vector<FaultRecord>* records) {
@@ -193,12 +271,15 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
   result.braking = ResolveBrakingEnvelope(mission);
   result.sensing_range_m = SensingRange(mission);
   result.max_safe_stick_speed_mps = MaxSafeStickSpeed(result.braking, result.sensing_range_m);
+  for (const WorldObject& object : world.objects) result.object_names.push_back(object.name);
+  // The telemetry is always recorded: the goal status and the clearances apart are measured on
+  // it; without options.telemetry it is dropped at the end.
+  result.telemetry.reserve(static_cast<std::size_t>(config.steps / config.log_every + 2));
   TelemetryRecorder telemetry(&result.telemetry);
+  InterventionAttribution attribution(truth, SigmaMaxIsPlaneId(law->name()));
   std::vector<RunObserver*> observers = options.observers;
-  if (options.telemetry) {
-    result.telemetry.reserve(static_cast<std::size_t>(config.steps / config.log_every + 2));
-    observers.push_back(&telemetry);
-  }
+  observers.push_back(&telemetry);
+  observers.push_back(&attribution);
   if (scoring) observers.push_back(scoring.get());
 
   RigidBodyState start;
@@ -225,6 +306,10 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
   timing.real_time_factor = timing.total_ms > 0 ? 1000.0 * result.duration / timing.total_ms : 0;
   Summarise(state, world, scoring.get(), &result);
   if (faulty) RecordFaults(*faulty, state, result.duration, &result.faults);
+  DecideGoalStatus(mission, world, truth, result.telemetry, &result);
+  result.clearance_apart = ClearancesApart(result.telemetry);
+  SplitIntervention(attribution, world, result.control_ticks, &result);
+  if (!options.telemetry) result.telemetry = {};
   return result;
 }
 

@@ -28,6 +28,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,7 @@
 #include "src/loop/closed_loop.h"
 #include "src/loop/run_observer.h"
 #include "src/mission/collision_monitor.h"
+#include "src/mission/goal_status.h"
 #include "src/mission/mission_config.h"
 #include "src/mission/mission_judge.h"
 #include "src/mission/plane_scoring.h"
@@ -56,6 +58,21 @@ struct StageTiming {
 
 // RunFailure (why a run is not a flight): mission_judge.h. AvoidanceExtremes (the largest sigma_i
 // and |x_dot_r|): src/loop/closed_loop.h.
+
+struct ClearanceApart {
+  double ground_min_m = std::numeric_limits<double>::infinity();
+  double ground_min_time_s = 0.0;
+  double obstacle_min_m = std::numeric_limits<double>::infinity();
+  double obstacle_min_time_s = 0.0;
+  int obstacle_min_id = -1;  // the object of obstacle_min_m
+};
+
+struct ObstacleIntervention {
+  int object_id = -1;
+  std::string name;
+  bool ground = false;    // a ground or heightfield sheet
+  double fraction = 0.0;  // intervening control ticks attributed to it / all control ticks
+};
 
 struct MissionResult {
   std::string mission, world;
@@ -96,6 +113,19 @@ struct MissionResult {
   long checked_steps = 0, clearance_queries = 0;  // collision monitor's work
   double mean_planes = 0.0;
   std::vector<FaultRecord> faults;  // per mission.faults entry, what it did (empty: none)
+  // Why the goal was or was not reached (goal_status.h); `stuck` valid when kStuck.
+  GoalStatus goal_status = GoalStatus::kNoGoal;
+  StuckReport stuck;
+  // The bounding sphere's smallest clearance to the ground and to the other objects apart, over
+  // the log ticks (TelemetrySample's; +inf when none came within validation.clearance_radius).
+  ClearanceApart clearance_apart;
+  // intervention_fraction split by obstacle (intervention_attribution.h): per object with
+  // intervening ticks, by decreasing share (ties by id); shares of all control ticks.
+  std::vector<ObstacleIntervention> intervention_by_obstacle;
+  double intervention_ground_fraction = 0.0;     // the ground's objects' shares, summed
+  double intervention_obstacles_fraction = 0.0;  // every other object's, summed
+  double intervention_unattributed_fraction = 0.0;
+  std::vector<std::string> object_names;  // WorldObject::name by id (telemetry.csv's names)
   std::vector<TelemetrySample> telemetry;
 };
 

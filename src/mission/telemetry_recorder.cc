@@ -1,10 +1,23 @@
 #include "src/mission/telemetry_recorder.h"
 
+#include <stdexcept>
+
 namespace hoverguard {
+
+std::size_t TelemetryColumn(const std::string& name) {
+  for (std::size_t i = 0; i < kTelemetryColumnCount; ++i) {
+    if (name == kTelemetryColumns[i]) return i;
+  }
+  throw std::invalid_argument("telemetry.csv has no column \"" + name + "\"");
+}
 
 void TelemetryRecorder::OnLog(const ControlTick& tick) {
   TelemetrySample sample;
-  sample.clearance = tick.clearance;
+  sample.clearance = tick.measured.clearance;
+  sample.nearest_id = tick.measured.nearest_id;
+  sample.ground_clearance = tick.measured.ground;
+  sample.obstacle_clearance = tick.measured.obstacle;
+  sample.obstacle_id = tick.measured.obstacle_id;
   sample.t = tick.t;
   sample.p_I = tick.body.p_I;
   sample.v_I = tick.vehicle.xdot_I;

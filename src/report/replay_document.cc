@@ -10,7 +10,7 @@
 
 #include "src/mission/mission_report.h"
 #include "src/report/base64.h"
-#include "src/batch/run_metrics.h"
+#include "src/mission/goal_status.h"
 #include "src/report/display_mesh.h"
 #include "src/validation/ground_truth.h"
 #include "src/validation/point_triangle.h"
@@ -79,74 +79,33 @@ json Event(const MissionResult& result, const WorldModel& world, const Eigen::Ve
           {"clearance_m", result.min_clearance_m}};
 }
 
-bool IsGround(const WorldObject& object) {
-  return object.kind == ObjectKind::kGroundPlane || object.kind == ObjectKind::kHeightfield;
-}
-
-// Per frame, from the judge's geometry (src/validation/ground_truth.h): the nearest obstacle and
-// the clearance of the shape's bounding sphere to the ground (ground and terrain sheets) and to
-// every other obstacle apart; NaN beyond the clearance radius.
-struct FrameDiagnostics {
-  std::vector<std::int32_t> nearest_id;
-  std::vector<float> ground_clearance, obstacle_clearance;
-};
-
-FrameDiagnostics Diagnose(const MissionConfig& mission, const WorldModel& world,
-                          const ReplayRecording& recording) {
-  FrameDiagnostics out;
-  const double radius = mission.validation.shape.BoundingRadius();
-  const double reach = mission.validation.clearance_radius + radius;
-  std::unique_ptr<GroundTruth> truth;
-  if (!world.objects.empty()) truth = std::make_unique<GroundTruth>(world);
-  for (const ReplayFrame& f : recording.frames) {
-    double ground = INFINITY, other = INFINITY;
-    int nearest = -1;
-    if (truth != nullptr && f.p_I.allFinite()) {
-      const ClearanceResult c = truth->Clearance(f.p_I, reach);
-      nearest = c.nearest_object_id;
-      for (const ObstacleClearance& o : c.obstacles) {
-        double& d = IsGround(world.objects.at(static_cast<std::size_t>(o.object_id))) ? ground : other;
-        d = std::min(d, o.signed_distance - radius);
-      }
+// Why the run ended where it did: the summary's goal_status (src/mission/goal_status.h), with
+// for a stuck run when, where and the obstacles in front, for a timeout the distance left.
+json Outcome(const MissionResult& result, const MissionConfig& mission, const ReplayRecording& recording) {
+  json out = {{"kind", GoalStatusName(result.goal_status)}};
+  switch (result.goal_status) {
+    case GoalStatus::kReached:
+      out["t"] = result.time_to_goal_s;
+      break;
+    case GoalStatus::kStuck: {
+      const StuckReport& stuck = result.stuck;
+      out["t"] = stuck.time_s;
+      out["position_m"] = Array3(stuck.p_I);  // absolute NED
+      out["goal_distance_m"] = stuck.goal_distance_m;
+      out["nearest_object_id"] = stuck.obstacles.empty() ? -1 : stuck.obstacles.front().object_id;
+      std::string names;
+      for (const ObstacleInFront& o : stuck.obstacles) names += (names.empty() ? "" : ", ") + o.name;
+      out["nearest_object"] = names.empty() ? std::string("nothing within d*") : names;
+      break;
     }
-    out.nearest_id.push_back(nearest);
-    out.ground_clearance.push_back(std::isfinite(ground) ? static_cast<float>(ground) : NAN);
-    out.obstacle_clearance.push_back(std::isfinite(other) ? static_cast<float>(other) : NAN);
-  }
-  return out;
-}
-
-// Why the run ended where it did: "goal_reached", "collided", "failed", "stuck" (no progress for
-// 5 s while the stick pushes toward the goal, src/batch/run_metrics.h: when, where and the
-// nearest obstacle), "timeout" (the duration ran out), or "no_goal".
-json Outcome(const MissionConfig& mission, const MissionResult& result, const WorldModel& world,
-             const ReplayRecording& recording, const FrameDiagnostics& diagnostics) {
-  if (!result.completed) return {{"kind", "failed"}};
-  if (result.collided) return {{"kind", "collided"}};
-  if (!mission.goal.enabled) return {{"kind", "no_goal"}};
-  if (result.goal_reached) return {{"kind", "goal_reached"}, {"t", result.time_to_goal_s}};
-  StuckResult stuck;
-  try {
-    stuck = DetectStuck(result.telemetry, mission.goal.p_I, mission.goal.radius);
-  } catch (const std::invalid_argument&) {
-    stuck = {};  // sample times that do not increase: not measured
-  }
-  if (!stuck.stuck) {
-    return {{"kind", "timeout"}, {"t", result.duration},
-            {"goal_distance_m", recording.frames.empty()
-                                    ? json(nullptr)
-                                    : json((recording.frames.back().p_I - mission.goal.p_I).norm())}};
-  }
-  std::size_t k = 0;
-  while (k + 1 < recording.frames.size() && recording.frames[k].t < stuck.time_s) ++k;
-  json out = {{"kind", "stuck"}, {"t", stuck.time_s}};
-  if (k < recording.frames.size()) {
-    const ReplayFrame& f = recording.frames[k];
-    out["position_m"] = Array3(f.p_I);  // absolute NED
-    out["goal_distance_m"] = (f.p_I - mission.goal.p_I).norm();
-    const int id = diagnostics.nearest_id[k];
-    out["nearest_object_id"] = id;
-    out["nearest_object"] = id >= 0 ? world.objects[id].name : "";
+    case GoalStatus::kTimeout:
+      out["t"] = result.duration;
+      out["goal_distance_m"] = recording.frames.empty()
+                                   ? json(nullptr)
+                                   : json((recording.frames.back().p_I - mission.goal.p_I).norm());
+      break;
+    default:
+      break;
   }
   return out;
 }
@@ -171,8 +130,7 @@ std::string ReplayDocumentJson(const MissionConfig& mission, const MissionResult
                                             {"radius_m", mission.goal.radius}}
                                      : json(nullptr);
   doc["event"] = Event(result, world, origin);
-  const FrameDiagnostics diagnostics = Diagnose(mission, world, recording);
-  doc["outcome"] = Outcome(mission, result, world, recording, diagnostics);
+  doc["outcome"] = Outcome(result, mission, recording);
 
   json obstacles = json::array();
   for (const DisplayMesh& m : MakeDisplayMeshes(world, origin, options.max_display_triangles)) {
@@ -190,8 +148,12 @@ std::string ReplayDocumentJson(const MissionConfig& mission, const MissionResult
   std::vector<float> p, v, q, stick, ref, clearance, thrust, tilt, sigma_sum, sigma;
   std::vector<std::uint8_t> intervening;
   std::vector<std::uint32_t> sigma_start{0};
-  std::vector<std::int32_t> sigma_id;
+  std::vector<std::int32_t> sigma_id, nearest_id;
+  std::vector<float> ground_clearance, obstacle_clearance;
   for (const ReplayFrame& f : recording.frames) {
+    nearest_id.push_back(f.nearest_id);
+    ground_clearance.push_back(static_cast<float>(f.ground_clearance));
+    obstacle_clearance.push_back(static_cast<float>(f.obstacle_clearance));
     t.push_back(f.t);
     Push3(&p, f.p_I - origin);
     Push3(&v, f.v_I);
@@ -224,9 +186,9 @@ std::string ReplayDocumentJson(const MissionConfig& mission, const MissionResult
                    {"sigma_start", Base64Array(sigma_start)},
                    {"sigma_id", Base64Array(sigma_id)},
                    {"sigma", Base64Array(sigma)},
-                   {"nearest_id", Base64Array(diagnostics.nearest_id)},
-                   {"ground_clearance", Base64Array(diagnostics.ground_clearance)},
-                   {"obstacle_clearance", Base64Array(diagnostics.obstacle_clearance)}};
+                   {"nearest_id", Base64Array(nearest_id)},
+                   {"ground_clearance", Base64Array(ground_clearance)},
+                   {"obstacle_clearance", Base64Array(obstacle_clearance)}};
 
   std::vector<double> scan_t;
   std::vector<float> scan_origin, plane_n, plane_contact;

@@ -16,11 +16,13 @@
 //              nearest_id: i32 (-1: nothing within reach), ground_clearance,
 //              obstacle_clearance: f32 [m] the shape's bounding sphere to the ground (ground
 //              and terrain sheets) and to the nearest other obstacle, apart (NaN: none within
-//              validation.clearance_radius); from the judge's geometry after the run}
-//   outcome    why the run ended: {kind: "goal_reached" | "collided" | "failed" | "stuck" |
-//              "timeout" | "no_goal", t, ...; stuck: position_m (absolute NED), goal_distance_m, nearest_object_id,
-//              nearest_object (stuck: no progress for 5 s while the stick pushes toward the
-//              goal, src/batch/run_metrics.h)}
+//              validation.clearance_radius); the judge's, measured in flight (telemetry.csv's
+//              nearest_id, ground_clearance_m, obstacle_clearance_m)}
+//   outcome    why the run ended, the summary's goal_status (src/mission/goal_status.h):
+//              {kind: "reached" | "collided" | "failed" | "stuck" | "timeout" | "no_goal", t,
+//              ...; stuck: position_m (absolute NED), goal_distance_m, nearest_object_id and
+//              nearest_object (the names of the obstacles in front, nearest first);
+//              timeout: goal_distance_m}
 //   scans      {count, t: f64, origin: f32 xyz, point_start: u32 count+1 into
 //              points_cm: i16 xyz [cm] from the scan's origin, returns_total: u32,
 //              plane_start: u32 count+1 into plane_id: i32, plane_n, plane_contact: f32 xyz}

@@ -51,7 +51,10 @@ void ReplayRecorder::OnLog(const ControlTick& tick) {
   frame.v_I = tick.vehicle.xdot_I;
   frame.stick_I = tick.stick_I;
   frame.xdot_r_I = tick.law_output.reference.xdot;
-  frame.clearance = tick.clearance;
+  frame.clearance = tick.measured.clearance;
+  frame.nearest_id = tick.measured.nearest_id;
+  frame.ground_clearance = tick.measured.ground;
+  frame.obstacle_clearance = tick.measured.obstacle;
   frame.thrust = tick.applied.thrust;
   const double cos_tilt = std::clamp(q.toRotationMatrix()(2, 2), -1.0, 1.0);  // <R e3, e3>
   frame.tilt_deg = std::acos(cos_tilt) * 180.0 / M_PI;

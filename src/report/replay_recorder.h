@@ -1,7 +1,8 @@
 #pragma once
 // What a run's replay page (replay_page.h) shows over time, recorded through the observer seam
 // (src/loop/run_observer.h, docs/ARCHITECTURE.md): at every log tick the vehicle's state, the
-// pilot's stick x_dot_xi, the law's reference x_dot_r, the judge's clearance, thrust, tilt,
+// pilot's stick x_dot_xi, the law's reference x_dot_r, the judge's clearance (with its object, and
+// the ground's and other objects' apart), thrust, tilt,
 // |sum_i sigma_i n_i| and, for the hua law, sigma_i per tracked plane id; at every perception
 // update the planes delivered (normal, offset, estimated contact point; a plane has no extent,
 // control/plane.h) and the lidar returns, subsampled to at most `max_points_per_scan`.
@@ -24,6 +25,10 @@ struct ReplayFrame {  // one log tick
   Eigen::Vector3d stick_I = Eigen::Vector3d::Zero();  // [m/s] the pilot's raw stick
   Eigen::Vector3d xdot_r_I = Eigen::Vector3d::Zero(); // [m/s] the law's reference
   double clearance = 0.0;   // [m] the judge's, NaN when it measured none
+  int nearest_id = -1;      // the object it is measured to (-1: nothing within reach)
+  double ground_clearance = 0.0;    // [m] the bounding sphere's to the ground sheets, and
+  double obstacle_clearance = 0.0;  // to the nearest other object (NaN: none within reach):
+                                    // the judge's, from the same query (LogClearance)
   double thrust = 0.0;      // [N] applied
   double tilt_deg = 0.0;    // [deg] angle between body z and NED z
   double sigma_sum = 0.0;   // [m/s] |the law's correction| (hua: |sum_i sigma_i n_i|)

@@ -17,3 +17,5 @@ hoverguard_add_test(oracle_missions_test oracle_missions_test.cc hoverguard_miss
 # The loop's mission seams: the law registry, the returns perception delivers.
 hoverguard_add_test(law_registry_test law_registry_test.cc hoverguard_mission nlohmann_json::nlohmann_json)
 hoverguard_add_test(sensing_returns_test sensing_returns_test.cc hoverguard_mission)
+# What a run's reader needs (issue 10 item 4): clearances apart, goal status, intervention by obstacle.
+hoverguard_add_test(run_diagnostics_test run_diagnostics_test.cc hoverguard_mission nlohmann_json::nlohmann_json)
