@@ -15,6 +15,12 @@ void InterventionAttribution::OnPerception(const PerceptionEvent& event) {
 
 void InterventionAttribution::OnControl(const ControlTick& tick) {
   if (!tick.law_output.intervening) return;
+  // No positive correction term: the envelope or the stick clamp alone changed the stick (the
+  // law's sigma_max_plane is then only its first plane).
+  if (plane_ids_ && !(tick.law_output.sigma_max > 0.0)) {
+    ++limits_only_;
+    return;
+  }
   const auto it = plane_ids_ ? contacts_.find(tick.law_output.sigma_max_plane) : contacts_.end();
   if (it == contacts_.end()) {
     ++unattributed_;

@@ -5,8 +5,9 @@
 // term was the largest that tick (LawOutput::sigma_max_plane: hua's largest sigma_i). A plane is
 // the obstacle nearest (ground truth, within kMatchRadius) to the contact point perception gave
 // it (PerceptionUpdate::contacts_I; the foot of the perpendicular without one), looked up once
-// per plane and update, and only for planes that decided a tick. Ticks with no plane (the
-// envelope's stick clamp), with a plane no obstacle is near (a false lidar plane), or of a law
+// per plane and update, and only for planes that decided a tick. Ticks with no positive term
+// are the law's limits alone (the braking envelope, the stick clamp): limits_only_ticks. Ticks
+// with a plane no obstacle is near (a false lidar plane), or of a law
 // whose sigma_max_plane is not a plane id (the px4 laws' bins, ac_avoid's obstacle index) are
 // "unattributed". It only reads: the run is the same with it or without it.
 
@@ -33,6 +34,7 @@ class InterventionAttribution : public RunObserver {
   // Intervening control ticks per object id (only ids with ticks), and those unattributed.
   const std::map<int, long>& ticks_by_object() const { return by_object_; }
   long unattributed_ticks() const { return unattributed_; }
+  long limits_only_ticks() const { return limits_only_; }
 
  private:
   struct Contact {
@@ -45,6 +47,7 @@ class InterventionAttribution : public RunObserver {
   std::map<int, Contact> contacts_;  // by plane id, from the latest update that had it
   std::map<int, long> by_object_;
   long unattributed_ = 0;
+  long limits_only_ = 0;
 };
 
 }  // namespace hoverguard

@@ -151,6 +151,7 @@ nlohmann::json SummaryObject(const MissionResult& r) {
   s["intervention_by_obstacle"] = {
       {"ground_fraction", Number(r.intervention_ground_fraction)},
       {"obstacles_fraction", Number(r.intervention_obstacles_fraction)},
+      {"limits_fraction", Number(r.intervention_limits_fraction)},
       {"unattributed_fraction", Number(r.intervention_unattributed_fraction)},
       {"obstacles_with_share", r.intervention_by_obstacle.size()},
       {"largest", listed}};
@@ -271,11 +272,12 @@ std::string MissionSummaryText(const MissionResult& r) {
     out << line;
   }
   std::snprintf(line, sizeof line,
-                "intent RMS %.2f m/s, intervention %.0f%% of the time (ground %.0f%%, other obstacles "
-                "%.0f%%, unattributed %.0f%%), thrust saturated %.1f%%\n",
+                "intent RMS %.2f m/s, intervention %.0f%% of the time (for the ground %.0f%%, other "
+                "obstacles %.0f%%, limits alone %.0f%%, unattributed %.0f%%), thrust saturated %.1f%%\n",
                 r.intent_rms_mps, 100.0 * r.intervention_fraction,
                 100.0 * r.intervention_ground_fraction, 100.0 * r.intervention_obstacles_fraction,
-                100.0 * r.intervention_unattributed_fraction, 100.0 * r.thrust_saturated_fraction);
+                100.0 * r.intervention_limits_fraction, 100.0 * r.intervention_unattributed_fraction,
+                100.0 * r.thrust_saturated_fraction);
   out << line;
   const ClearanceApart& apart = r.clearance_apart;
   if (std::isfinite(apart.ground_min_m) || std::isfinite(apart.obstacle_min_m)) {

@@ -179,6 +179,7 @@ void SplitIntervention(const InterventionAttribution& attribution, const WorldMo
                      return a.fraction > b.fraction;
                    });
   r->intervention_unattributed_fraction = attribution.unattributed_ticks() / ticks;
+  r->intervention_limits_fraction = attribution.limits_only_ticks() / ticks;
 }
 
 // What each injected fault did, from the loop's state (its perception's and statistics).

@@ -124,6 +124,7 @@ struct MissionResult {
   std::vector<ObstacleIntervention> intervention_by_obstacle;
   double intervention_ground_fraction = 0.0;     // the ground's objects' shares, summed
   double intervention_obstacles_fraction = 0.0;  // every other object's, summed
+  double intervention_limits_fraction = 0.0;  // no positive term: the envelope or stick clamp alone
   double intervention_unattributed_fraction = 0.0;
   std::vector<std::string> object_names;  // WorldObject::name by id (telemetry.csv's names)
   std::vector<TelemetrySample> telemetry;

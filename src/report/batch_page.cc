@@ -104,7 +104,7 @@ std::string BatchPageHtml(const std::string& title, const std::vector<std::strin
     for (const char* key : {"index", "law", "perception_mode", "seed", "completed", "collided",
                             "min_clearance_m", "min_clearance_time_s", "max_speed_mps",
                             "goal_reached", "time_to_goal_s", "intervention_fraction",
-                            "max_tilt_deg", "stuck"}) {
+                            "max_tilt_deg", "stuck", "goal_status"}) {
       row[key] = run.contains(key) ? run[key] : json(nullptr);
     }
     // 64-bit seeds as text: JavaScript's numbers are doubles.

@@ -8,7 +8,7 @@ target_compile_definitions(world_command_test PRIVATE
 add_dependencies(world_command_test hoverguard)
 target_include_directories(hoverguard_cli_test PRIVATE ${HOVERGUARD_ROOT})
 target_include_directories(world_command_test PRIVATE ${HOVERGUARD_ROOT})
-hoverguard_add_test(run_command_test run_command_test.cc nlohmann_json::nlohmann_json)
+hoverguard_add_test(run_command_test run_command_test.cc hoverguard_mission nlohmann_json::nlohmann_json)
 target_compile_definitions(run_command_test PRIVATE
   HOVERGUARD_BINARY="$<TARGET_FILE:hoverguard>" HOVERGUARD_SOURCE_DIR="${HOVERGUARD_ROOT}")
 target_include_directories(run_command_test PRIVATE ${HOVERGUARD_ROOT})

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "src/mission/telemetry_sample.h"
 #include "tests/apps/run_cli.h"
 
 namespace {
@@ -23,6 +24,13 @@ const std::string kRoot = HOVERGUARD_SOURCE_DIR;
 nlohmann::json ReadJson(const std::string& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
+}
+
+// telemetry.csv's header, the one kTelemetryColumns defines.
+std::string TelemetryHeaderStart() {
+  std::string header;
+  for (const char* column : hoverguard::kTelemetryColumns) header += (header.empty() ? "" : ",") + std::string(column);
+  return header;
 }
 
 std::string FirstLine(const std::string& path) {
@@ -53,7 +61,7 @@ TEST(RunCommand, DefaultMissionFliesTheForestWithoutCollision) {
                           "max_tilt_deg", "thrust_saturated_fraction", "timing", "seed"}) {
     EXPECT_TRUE(s.contains(key)) << key;
   }
-  EXPECT_EQ(FirstLine(out + "/telemetry.csv").rfind("t,x,y,z,vx,vy,vz,", 0), 0u);
+  EXPECT_EQ(FirstLine(out + "/telemetry.csv").rfind(TelemetryHeaderStart(), 0), 0u);
 }
 
 TEST(RunCommand, ACollisionIsACompletedRunUnlessAsserted) {
@@ -199,7 +207,7 @@ TEST(RunCommand, ADivergingRunExitsFourWithItsFailureWritten) {
     EXPECT_EQ(s["failure"]["kind"], kind);
     EXPECT_LT(s["failure"]["time_s"].get<double>(), 0.5);
     EXPECT_FALSE(s["failure"]["message"].get<std::string>().empty());
-    EXPECT_EQ(FirstLine(out + "/telemetry.csv").rfind("t,x,y,z,", 0), 0u);
+    EXPECT_EQ(FirstLine(out + "/telemetry.csv").rfind(TelemetryHeaderStart(), 0), 0u);
     fs::remove(mission);
   }
 }

@@ -270,6 +270,12 @@ TEST(BatchRunner, CollisionsAreCountedWithAWilsonInterval) {
   EXPECT_NEAR(s["all"]["collision_rate"]["ci95_lower"].get<double>(), centre - half, 1e-12);
   EXPECT_NEAR(s["all"]["collision_rate"]["ci95_upper"].get<double>(), centre + half, 1e-12);
   EXPECT_EQ(s["collided_runs"].size(), r.collided.size());
+  // Why each run missed its goal, in counts: every collided run's goal_status is "collided".
+  long counted = 0;
+  for (const auto& [kind, runs] : s["all"]["goal_status"].items()) counted += runs.get<long>();
+  EXPECT_EQ(counted, 10);
+  EXPECT_EQ(s["all"]["goal_status"]["collided"].get<long>(), collisions);
+  for (const RunKey& run : r.collided) EXPECT_EQ(Lines(dir)[run.index]["goal_status"], "collided");
 }
 
 // The oracle wall with a speed bound of 4 m/s and sticks of 2-8 m/s: the runs with a fast stick
@@ -314,6 +320,12 @@ TEST(BatchRunner, FailedRunsAreRecordedCountedAndTheBatchGoesOn) {
   EXPECT_EQ(all["failures"].get<long>(), failed);
   EXPECT_EQ(all["runs_completed"].get<long>(), 10 - failed);
   EXPECT_EQ(all["collisions"].get<long>(), 0);
+  EXPECT_EQ(all["goal_status"]["failed"].get<long>(), failed);
+  EXPECT_EQ(all["goal_status"]["reached"].get<long>() + all["goal_status"]["timeout"].get<long>() +
+                all["goal_status"]["stuck"].get<long>(), 10 - failed);
+  for (const auto& [index, line] : lines) {
+    EXPECT_EQ(line["goal_status"] == "failed", !line["failure"].is_null()) << index;
+  }
   const double n = 10, k = static_cast<double>(failed), z = 1.959963984540054;
   const double centre = (k + z * z / 2) / (n + z * z);
   const double half = z * std::sqrt(k * (n - k) / n + z * z / 4) / (n + z * z);

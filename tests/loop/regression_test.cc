@@ -3,7 +3,9 @@
 // tests/loop/regression/ recorded from the tree before the loop was split into seams (commit
 // 2bb5f6c; the forest, corridor and room lidar missions re-recorded when the plane extraction
 // changed on purpose, issue 8 item 7; forest_flow, the optical-flow variant of the forest, added
-// with it, issue 9). Summaries are compared exactly except timing (and the world's directory); the
+// with it, issue 9; the summaries' diagnostics fields goal_status, stuck_at, clearance_apart,
+// intervention_by_obstacle and validation.skipped_steps added, every earlier value and digest
+// unchanged, issue 10 item 4). Summaries are compared exactly except timing (and the world's directory); the
 // telemetry rows and the paper's traces through a digest of every field's bits, so a change in
 // the last bit of one sample fails. HOVERGUARD_WRITE_REGRESSION=1 writes the fixture instead.
 #include <cstdint>

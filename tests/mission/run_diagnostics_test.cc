@@ -169,11 +169,12 @@ TEST(RunDiagnosticsTest, APilotPushingIntoAWallIsStuckBeforeIt) {
   EXPECT_NE(MissionSummaryText(r).find("stuck at t = "), std::string::npos);
 
   // Its intervention, split: mostly the wall; the ground (4 m down, beyond d* = 2.5 m) never.
-  double sum = r.intervention_unattributed_fraction;
+  double sum = r.intervention_unattributed_fraction + r.intervention_limits_fraction;
   for (const ObstacleIntervention& o : r.intervention_by_obstacle) sum += o.fraction;
   EXPECT_NEAR(sum, r.intervention_fraction, 1e-12);
   EXPECT_NEAR(r.intervention_ground_fraction + r.intervention_obstacles_fraction +
-                  r.intervention_unattributed_fraction, r.intervention_fraction, 1e-12);
+                  r.intervention_limits_fraction + r.intervention_unattributed_fraction,
+              r.intervention_fraction, 1e-12);
   ASSERT_FALSE(r.intervention_by_obstacle.empty());
   EXPECT_EQ(r.intervention_by_obstacle.front().name, "wall");
   EXPECT_EQ(r.intervention_ground_fraction, 0.0);
@@ -188,7 +189,8 @@ TEST(RunDiagnosticsTest, InterventionIsSplitBetweenTheGroundAndTheWall) {
   EXPECT_GT(r.intervention_ground_fraction, 0.05);
   EXPECT_GT(r.intervention_obstacles_fraction, 0.05);
   EXPECT_NEAR(r.intervention_ground_fraction + r.intervention_obstacles_fraction +
-                  r.intervention_unattributed_fraction, r.intervention_fraction, 1e-12);
+                  r.intervention_limits_fraction + r.intervention_unattributed_fraction,
+              r.intervention_fraction, 1e-12);
   for (const ObstacleIntervention& o : r.intervention_by_obstacle) {
     EXPECT_EQ(o.ground, o.name == "ground");
   }

@@ -3,6 +3,7 @@
 // src/report/replay_page.h) must report no JS error, the recorded data's counts, a canvas that
 // is not blank, plots that are drawn, and, seeking with "#t=", the telemetry's position at t.
 // Also `hoverguard replay`'s rebuild and its refusals (exit 2).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "src/mission/telemetry_sample.h"
 #include "src/report/replay_document.h"
 #include "tests/apps/run_cli.h"
 
@@ -58,18 +60,23 @@ PageRun LoadPage(const std::string& url, const std::string& scratch) {
   return run;
 }
 
-// telemetry.csv's row nearest t: (x, y, z).
+// telemetry.csv's row nearest t: (north_m, east_m, down_m), its columns found by name.
 Eigen::Vector3d TelemetryPosition(const std::string& csv_path, double t) {
   std::ifstream in(csv_path);
   std::string line;
-  std::getline(in, line);  // header: t,x,y,z,...
+  std::getline(in, line);  // the header, kTelemetryColumns
+  const std::size_t columns[4] = {TelemetryColumn("t_s"), TelemetryColumn("north_m"),
+                                  TelemetryColumn("east_m"), TelemetryColumn("down_m")};
+  const std::size_t last = *std::max_element(std::begin(columns), std::end(columns));
   Eigen::Vector3d best = Eigen::Vector3d::Constant(NAN);
   double best_dt = INFINITY;
   while (std::getline(in, line)) {
     std::stringstream s(line);
     std::string cell;
+    std::vector<std::string> cells;
+    while (cells.size() <= last && std::getline(s, cell, ',')) cells.push_back(cell);
     double v[4];
-    for (int k = 0; k < 4 && std::getline(s, cell, ','); ++k) v[k] = std::stod(cell);
+    for (int k = 0; k < 4; ++k) v[k] = std::stod(cells.at(columns[k]));
     if (std::abs(v[0] - t) < best_dt) {
       best_dt = std::abs(v[0] - t);
       best = Eigen::Vector3d(v[1], v[2], v[3]);

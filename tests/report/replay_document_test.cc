@@ -194,10 +194,10 @@ TEST(ReplayDocumentTest, GroundAndObstacleClearanceApartAddUpToTheJudges) {
     const ReplayFrame& f = run.recording.frames[i];
     // Analytic: the ground is z = 0, the wall's face x = 0; the sphere's radius 0.35 m.
     EXPECT_NEAR(ground[i], -f.p_I.z() - 0.35, 1e-5);
-    if (-f.p_I.x() - 0.35 <= mission.validation.clearance_radius - 1e-6) {
+    if (-f.p_I.x() <= mission.validation.clearance_radius - 1e-6) {  // the judge's query radius
       EXPECT_NEAR(other[i], -f.p_I.x() - 0.35, 1e-5);
       EXPECT_EQ(nearest[i], -f.p_I.x() < -f.p_I.z() ? 0 : 1);
-    } else if (-f.p_I.x() - 0.35 > mission.validation.clearance_radius + 0.35 + 1e-6) {
+    } else if (-f.p_I.x() > mission.validation.clearance_radius + 1e-6) {
       EXPECT_TRUE(std::isnan(other[i]));
     }
     if (std::isfinite(f.clearance)) {  // the judge's is the smaller of the two

@@ -259,7 +259,7 @@
 
   const metres = (v) => (isNaN(v) ? '—' : v.toFixed(2) + ' m');
   const oc = doc.outcome || { kind: '?' };
-  const outcomeText = 'outcome: ' + oc.kind.replace('_', ' ') +
+  const outcomeText = 'outcome (goal_status): ' + oc.kind.replace('_', ' ') +
     (oc.kind === 'stuck' ? ' at t = ' + oc.t.toFixed(1) + ' s, ' + oc.goal_distance_m.toFixed(1) + ' m from the goal, before ' + oc.nearest_object
       : oc.kind === 'timeout' && oc.goal_distance_m !== null ? ' (' + oc.goal_distance_m.toFixed(1) + ' m from the goal)' : '');
   let current = 0, shownScan = -2;

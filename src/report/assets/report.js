@@ -79,9 +79,9 @@
 
   // The runs table, sortable.
   const columns = ['index', 'law', 'perception_mode', 'seed', 'completed', 'failure', 'collided', 'obstacle',
-    'min_clearance_m', 'min_clearance_time_s', 'max_speed_mps', 'goal_reached', 'time_to_goal_s', 'stuck',
+    'min_clearance_m', 'min_clearance_time_s', 'max_speed_mps', 'goal_reached', 'goal_status', 'time_to_goal_s', 'stuck',
     'intervention_fraction', 'max_tilt_deg'];
-  const textColumns = new Set(['law', 'perception_mode', 'seed', 'failure', 'obstacle']);
+  const textColumns = new Set(['law', 'perception_mode', 'seed', 'failure', 'obstacle', 'goal_status']);
   const table = document.getElementById('hg-runs');
   const replayOf = new Map(data.replays.map((r) => [r.index + '/' + r.law, r.href]));
   let sortKey = 'index', ascending = true;
