@@ -1,7 +1,8 @@
 #pragma once
-// What `hoverguard run` writes: DIR/telemetry.csv (one row per TelemetrySample) and
-// DIR/summary.json (the fields of MissionResult, listed in README.md's Missions section), plus a short
-// human summary for the terminal. nlohmann-json stays in the .cc.
+// What `hoverguard run` writes: DIR/telemetry.csv (one row per TelemetrySample, the columns of
+// kTelemetryColumns, telemetry_sample.h) and DIR/summary.json (the fields of MissionResult, each
+// listed with its unit in README.md's Missions section), plus a short human summary for the
+// terminal. nlohmann-json stays in the .cc.
 
 #include <string>
 

@@ -47,6 +47,7 @@ TEST(DetectStuck, AVehicleHeldStillWhileTheStickPushesIsStuckAfterFiveSeconds) {
   // The first window that made less than 0.5 m of progress starts at t_i with
   // 3 (10 - t_i) < 0.5, i.e. t_i > 9.8333: t_i = 9.84 s, and ends 5 s later.
   EXPECT_NEAR(r.time_s, 14.84, 1e-9);
+  EXPECT_EQ(t.at(r.sample).t, r.time_s);  // the row it names (goal_status.h's stuck_at)
 }
 
 TEST(DetectStuck, CreepingBelowTheThresholdIsStuckAndOscillatingInPlaceIsToo) {
