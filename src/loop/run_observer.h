@@ -4,7 +4,8 @@
 // every control tick and at every log tick (a control tick every stack.log_interval), with
 // read-only views of the loop's state; observers never change the run (nothing they do reaches
 // the loop back), so a run's verdict is the same with any observers or none (batches pass none).
-// Implemented by the mission telemetry (src/mission/telemetry_recorder.h), the lidar planes'
+// Implemented by the mission telemetry (src/mission/telemetry_recorder.h), the intervention's
+// split by obstacle (src/mission/intervention_attribution.h), the lidar planes'
 // scoring (src/mission/plane_scoring_observer.h) and Section V's trace
 // (src/paper/trace_recorder.h). The references are valid during the call only.
 

@@ -50,10 +50,14 @@ void WriteRunFigures(const std::string& dir, const MissionConfig& mission,
                  std::to_string(result.seed) + ")";
   series.x_label = "t [s]";
   PlotSeries clearance{"clearance", {}, {}}, speed{"speed", {}, {}}, sum{"|sum sigma_i n_i|", {}, {}},
-      largest{"largest sigma_i", {}, {}};
+      largest{"largest sigma_i", {}, {}}, ground{"ground", {}, {}}, other{"other obstacles", {}, {}};
   for (const ReplayFrame& f : recording.frames) {
     clearance.x.push_back(f.t);
     clearance.y.push_back(f.clearance);
+    ground.x.push_back(f.t);
+    ground.y.push_back(f.ground_clearance);  // NaN (none within reach): not drawn
+    other.x.push_back(f.t);
+    other.y.push_back(f.obstacle_clearance);
     speed.x.push_back(f.t);
     speed.y.push_back(f.v_I.norm());
     sum.x.push_back(f.t);
@@ -63,7 +67,7 @@ void WriteRunFigures(const std::string& dir, const MissionConfig& mission,
     largest.x.push_back(f.t);
     largest.y.push_back(s_max);
   }
-  series.panels = {{"clearance [m]", {clearance}, {0.0}},
+  series.panels = {{"clearance [m]", {clearance, ground, other}, {0.0}},
                    {"speed [m/s]", {speed}, {}},
                    {"sigma [m/s]", {sum, largest}, {}}};
   WriteFigurePng(series, dir + "/run_timeseries.png");

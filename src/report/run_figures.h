@@ -1,6 +1,7 @@
 #pragma once
 // The PNG figures of one run, for readers who do not open HTML (src/output/figure_writer.h):
-//   DIR/run_timeseries.png  clearance, speed, |sum_i sigma_i n_i| with the largest sigma_i,
+//   DIR/run_timeseries.png  clearance (with the ground's and the other obstacles' apart), speed,
+//                           |sum_i sigma_i n_i| with the largest sigma_i,
 //                           against time;
 //   DIR/run_map.png         top down (east right, north up): the trajectory among the
 //                           footprints (convex hulls) of the obstacles near it, the start, the
