@@ -286,7 +286,7 @@ std::string MissionSummaryText(const MissionResult& r) {
             ? " (" + r.object_names[static_cast<std::size_t>(apart.obstacle_min_id)] + ")"
             : "";
     std::snprintf(line, sizeof line,
-                  "clearance apart (50 Hz samples): ground %.2f m, other obstacles %.2f m%s\n",
+                  "clearance apart (telemetry samples): ground %.2f m, other obstacles %.2f m%s\n",
                   apart.ground_min_m, apart.obstacle_min_m, obstacle.c_str());
     out << line;
   }

@@ -106,7 +106,9 @@ TEST(RunDiagnosticsTest, ClearancesApartAndNearestObjectPerRowMatchBruteForce) {
     // The judge's clearance is the smaller of the two (a sphere's is exact), measured to nearest_id.
     const double nearest = std::min(ground, other);
     EXPECT_NEAR(s.clearance, nearest - kRadius, 1e-9) << "t = " << s.t;
-    if (std::abs(ground - other) > 1e-6) EXPECT_EQ(s.nearest_id, ground < other ? 0 : s.obstacle_id);
+    if (std::abs(ground - other) > 1e-6) {
+      EXPECT_EQ(s.nearest_id, ground < other ? 0 : s.obstacle_id) << "t = " << s.t;
+    }
   }
   EXPECT_GT(obstacle_rows, 100);
   EXPECT_GT(post_rows, 10);  // the post was the nearest other object for a while
