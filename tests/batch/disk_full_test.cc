@@ -118,7 +118,8 @@ TEST_F(DiskFull, AFullDiskAtTheSummaryLeavesACompleteJournal) {
   ASSERT_EQ(RunShell(BatchCommand(reference, false)).exit_code, 0);
   const std::size_t journal_bytes = ReadFile(reference + "/runs.jsonl").size();
   const fs::space_info space = fs::space(root_ + "/disk");
-  const std::size_t room = journal_bytes + 4096 + 2048;  // the journal, batch.json, not the summary
+  // The journal in whole 4 KiB tmpfs pages, batch.json's page, and half a page: not the summary.
+  const std::size_t room = (journal_bytes + 4095) / 4096 * 4096 + 4096 + 2048;
   ASSERT_GT(space.available, room);
   std::ofstream(root_ + "/disk/filler", std::ios::binary) << std::string(space.available - room, 'x');
   const CommandResult full = RunShell(BatchCommand(out, false));
