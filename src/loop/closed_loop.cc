@@ -238,12 +238,12 @@ void ClosedLoop::Run(LoopState& s, const std::vector<RunObserver*>& observers, l
       if (timed) timing.control_ms += Ms(a, control_end);
 
       ControlTick tick{k,  t,   body,    vehicle, stick,   law_,
-                       *s.law, out, in, command, applied, std::numeric_limits<double>::quiet_NaN()};
+                       *s.law, out, in, command, applied, LogClearance{}};
       for (RunObserver* o : observers) o->OnControl(tick);
       Clock::time_point resume = control_end;
       if (k % config_.log_every == 0) {
         const Clock::time_point b = observers.empty() ? control_end : now();
-        tick.clearance = judge_.AtLog(*s.judge, t, body);
+        tick.measured = judge_.AtLog(*s.judge, t, body);
         resume = now();
         if (timed) timing.validation_ms += Ms(b, resume);
         for (RunObserver* o : observers) o->OnLog(tick);

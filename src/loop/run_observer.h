@@ -4,7 +4,8 @@
 // every control tick and at every log tick (a control tick every stack.log_interval), with
 // read-only views of the loop's state; observers never change the run (nothing they do reaches
 // the loop back), so a run's verdict is the same with any observers or none (batches pass none).
-// Implemented by the mission telemetry (src/mission/telemetry_recorder.h), the lidar planes'
+// Implemented by the mission telemetry (src/mission/telemetry_recorder.h), the intervention's
+// split by obstacle (src/mission/intervention_attribution.h), the lidar planes'
 // scoring (src/mission/plane_scoring_observer.h) and Section V's trace
 // (src/paper/trace_recorder.h). The references are valid during the call only.
 
@@ -13,6 +14,7 @@
 #include "control/avoidance_law.h"
 #include "control/velocity_controller.h"
 #include "src/loop/perception.h"
+#include "src/loop/run_judge.h"
 #include "src/vehicle/actuator_limits.h"
 #include "src/vehicle/rigid_body_dynamics.h"
 
@@ -39,8 +41,8 @@ struct ControlTick {
   const VelocityControllerInput& controller_input;
   const VelocityControllerOutput& command;  // controller (8)
   const SaturatedCommand& applied;          // after the actuator limits
-  double clearance;                         // log ticks: the judge's measured clearance [m]
-                                            // (NaN when it measures none); NaN at other ticks
+  LogClearance measured;                    // log ticks: what the judge measured (run_judge.h);
+                                            // NaN / -1 at other ticks
 };
 
 class RunObserver {

@@ -810,7 +810,8 @@ ClearanceResult GroundTruth::Clearance(const Eigen::Vector3d& p_I, double radius
   return out;
 }
 
-ClearanceResult GroundTruth::NearestClearance(const Eigen::Vector3d& p_I, double radius) const {
+ClearanceResult GroundTruth::NearestClearance(const Eigen::Vector3d& p_I, double radius,
+                                              const std::vector<char>* object_class) const {
   RequireFinitePoint("p_I", p_I);
   if (!(radius > 0.0)) {
     throw std::invalid_argument("radius = " + FormatValue(radius) + ": must be > 0");
@@ -839,10 +840,16 @@ ClearanceResult GroundTruth::NearestClearance(const Eigen::Vector3d& p_I, double
   // The bounding volumes and LowerBound carry rounding errors far below this; a skipped object
   // is strictly farther than the best, so it can neither win nor tie.
   const double margin = 1e-6 * (1.0 + p_I.cwiseAbs().maxCoeff() + (std::isinf(radius) ? 0.0 : radius));
-  bool have = false;
-  ObstacleClearance best;
+  const auto class_of = [&](int object) {
+    return object_class != nullptr && object_class->at(static_cast<std::size_t>(object)) != 0 ? 1 : 0;
+  };
+  bool have_class[2] = {false, false};
+  ObstacleClearance best_class[2];
   for (const Run& run : runs) {
     ++out.candidates_tested;
+    const int c = class_of(run.object);
+    bool& have = have_class[c];
+    ObstacleClearance& best = best_class[c];
     const bool farther = have && run.bound > best.signed_distance + margin;
     if (farther && !impl.InsideObject(run.object, p_I, candidates, run.first, run.last, nullptr)) continue;
     // Clearance's own steps for this object, so its description is the same to the bit.
@@ -865,9 +872,17 @@ ClearanceResult GroundTruth::NearestClearance(const Eigen::Vector3d& p_I, double
       have = true;
     }
   }
-  if (have) out.obstacles.push_back(best);
-  out.min_clearance = have ? best.signed_distance : kInf;
-  out.nearest_object_id = have ? best.object_id : -1;
+  for (int c = 0; c < 2; ++c) {
+    if (have_class[c]) out.obstacles.push_back(best_class[c]);
+  }
+  std::sort(out.obstacles.begin(), out.obstacles.end(),
+            [](const ObstacleClearance& a, const ObstacleClearance& b) {
+              return a.signed_distance != b.signed_distance ? a.signed_distance < b.signed_distance
+                                                            : a.object_id < b.object_id;
+            });
+  const bool have = !out.obstacles.empty();
+  out.min_clearance = have ? out.obstacles.front().signed_distance : kInf;
+  out.nearest_object_id = have ? out.obstacles.front().object_id : -1;
   out.clearance_bound = std::min(out.min_clearance, radius);
   return out;
 }

@@ -171,8 +171,12 @@ class GroundTruth {
   // (Clearance's front()) and candidates_tested the objects the broadphase passed. Faster: the
   // objects are taken nearest root bound first, and one whose bounding volume is provably
   // farther than the nearest found so far (by more than a rounding margin) and that does not
-  // contain p is not searched (the collision monitor's per-step query).
-  ClearanceResult NearestClearance(const Eigen::Vector3d& p_I, double radius) const;
+  // contain p is not searched (the collision monitor's per-step query). With `object_class`
+  // (per object id, 0 or 1: e.g. ground or not), the nearest of each class is kept, the pruning
+  // done per class, and `obstacles` holds each class's nearest by increasing signed distance
+  // (ties by object id), so Clearance's nearest ground and nearest other obstacle, to the bit.
+  ClearanceResult NearestClearance(const Eigen::Vector3d& p_I, double radius,
+                                   const std::vector<char>* object_class = nullptr) const;
 
   // (b) Whether the shape, centred at p_I with attitude q_IB (body to world; a capsule's axis
   // is the shape's body axis), overlaps any obstacle. Throws std::invalid_argument for an

@@ -510,15 +510,45 @@ void ExpectNearestIsClearanceFront(const GroundTruth& truth, const Vector3d& p, 
   EXPECT_EQ(nearest.candidates_tested, all.candidates_tested);
 }
 
+// With classes (here: odd and even object ids), each class's nearest is Clearance's first object
+// of that class, to the bit, the two by increasing distance.
+void ExpectNearestPerClassIsClearancesFirstOfEach(const GroundTruth& truth, const Vector3d& p,
+                                                  double radius, const std::vector<char>& odd) {
+  const ClearanceResult all = truth.Clearance(p, radius);
+  const ClearanceResult per_class = truth.NearestClearance(p, radius, &odd);
+  std::vector<const ObstacleClearance*> expected;
+  bool seen[2] = {false, false};
+  for (const ObstacleClearance& o : all.obstacles) {
+    const int c = odd.at(static_cast<std::size_t>(o.object_id));
+    if (!seen[c]) expected.push_back(&o);
+    seen[c] = true;
+  }
+  ASSERT_EQ(per_class.obstacles.size(), expected.size()) << p.transpose();
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    const ObstacleClearance& a = *expected[k];
+    const ObstacleClearance& b = per_class.obstacles[k];
+    EXPECT_EQ(b.object_id, a.object_id) << p.transpose();
+    EXPECT_EQ(std::memcmp(&b.signed_distance, &a.signed_distance, sizeof(double)), 0) << p.transpose();
+    EXPECT_EQ(b.triangle, a.triangle);
+    EXPECT_EQ(b.inside, a.inside);
+    EXPECT_TRUE(b.closest_point_I == a.closest_point_I) << p.transpose();
+  }
+  EXPECT_EQ(per_class.nearest_object_id, all.nearest_object_id);
+  EXPECT_EQ(std::memcmp(&per_class.min_clearance, &all.min_clearance, sizeof(double)), 0);
+}
+
 TEST(GroundTruthNearestClearance, IsClearancesFrontBitForBit) {
   const std::vector<WorldObject> objects = MixedObjects();
   const GroundTruth truth(World(objects));
+  std::vector<char> odd;
+  for (std::size_t i = 0; i < objects.size(); ++i) odd.push_back(static_cast<char>(i % 2));
   std::mt19937_64 rng(11);
   int inside = 0, found = 0;
   for (int i = 0; i < 2000; ++i) {
     const Vector3d p = RandomIn(rng, {-8, -8, -7}, {8, 8, 0.5});
     for (const double radius : {0.5, 3.0, kInf}) {
       ExpectNearestIsClearanceFront(truth, p, radius);
+      ExpectNearestPerClassIsClearancesFirstOfEach(truth, p, radius, odd);
       const ClearanceResult r = truth.Clearance(p, radius);
       inside += !r.obstacles.empty() && r.obstacles.front().inside;
       found += !r.obstacles.empty();
