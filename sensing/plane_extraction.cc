@@ -1011,6 +1011,7 @@ struct PlaneExtractor::Impl {
     plane->spread_axis = pca != nullptr ? Eigen::Vector3d(pca->axes.col(2)) : Eigen::Vector3d::Zero();
     const bool with_axis = pca != nullptr && static_cast<int>(ball.size()) >= P.min_axis_points;
     bool axis_rejected = false;
+    bool wide_turn = false;  // removing the axis turns n by >= 45 deg (see below)
     Eigen::Vector3d a = Eigen::Vector3d::Zero();
     const std::vector<int>* edge_points = &ball;  // the larger ball when there is one
     if (with_axis) {
@@ -1082,11 +1083,17 @@ struct PlaneExtractor::Impl {
       const double turn = std::abs(n.dot(a));
       // (Nor on a patch of fewer than 4 min_planar_points points: the ground's near patch, whose
       // level-ring axis removal brings the normal to the vertical.)
-      if (!along_spread && turn > std::sin(P.axis_max_turn_deg * kDegToRad) && turn < M_SQRT1_2 &&
-          static_cast<int>(ball.size()) >= 4 * P.min_planar_points) {
+      const bool large_ball = static_cast<int>(ball.size()) >= 4 * P.min_planar_points;
+      if (!along_spread && turn > std::sin(P.axis_max_turn_deg * kDegToRad) && turn < M_SQRT1_2 && large_ball) {
         a = Eigen::Vector3d::Zero();
         axis_rejected = true;
       }
+      // A ground ring's removal leaves the contact on the ring (<= 0.07 m from a point in the
+      // terrain flights, <= 0.14 m in the house's); a sphere's (the room's lamp seen from beside and below: equal
+      // curvatures, so the quadric's flattest direction is arbitrary) turned n by 46 deg and
+      // left the contact 0.6-0.9 m off the lamp, in the air: 11 false planes up to 1.1 m too
+      // near. Such a turn is kept only with its contact within the fit radius of a point.
+      wide_turn = turn >= M_SQRT1_2;
       const Eigen::Vector3d np = n - n.dot(a) * a;
       if (np.norm() > 0.5) n = np.normalized();
       // A box's edge: the tangent plane from its two faces' planes instead (see EdgeFit).
@@ -1107,7 +1114,8 @@ struct PlaneExtractor::Impl {
     // corner (two rims and the jamb in one ball) or an eave's corner the quadric's direction of
     // least curvature is no axis of the surface, and removing it tilted the normal by 14-20 deg
     // with a contact 0.15-0.35 m off every point. Then, too, the tangent plane at the local core.
-    if (axis_rejected || !NearAnyPoint(ball, -d * n, std::min(2.0 * FitRadius(d), P.contact_reach))) {
+    const double reach = std::min((wide_turn ? 1.0 : 2.0) * FitRadius(d), P.contact_reach);
+    if (axis_rejected || !NearAnyPoint(ball, -d * n, reach)) {
       const Eigen::Vector3d ql = mean_of(local);
       n = -ql.normalized();
       d = core_depth(n, local);
