@@ -54,8 +54,10 @@
 //       perpendicular to it), d = the core's mean depth along n minus core_bias,
 //       c = <p, n> - d; where that contact (the foot on the axis) lies farther than 2 x the fit
 //       radius from every point of the ball (past a surface's end: an eave's edge or a wall's top
-//       seen from above, a ground ring whose "axis" is its tangent), the tangent plane at the
-//       core itself, n = -q/|q|; likewise when removing the axis would turn n by more than
+//       seen from above, a ground ring whose "axis" is its tangent), or farther than 1 x the fit
+//       radius when removing the axis turns n by >= 45 deg (a sphere's arbitrary "axis": the
+//       room's lamp gave contacts 0.6-0.9 m off it, in the air; a ground ring's stay within
+//       0.15 m of a point), the tangent plane at the core itself, n = -q/|q|; likewise when removing the axis would turn n by more than
 //       axis_max_turn_deg and less than 45 deg, the axis is not the ball's direction of largest
 //       spread (within axis_spread_angle_deg) and the ball has >= 4 min_planar_points points (a
 //       window's corner: two rims and the pane in one ball, whose quadric's flattest direction
