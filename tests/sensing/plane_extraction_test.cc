@@ -135,8 +135,13 @@ Eigen::Isometry3d RandomPose(const Vector3d& p, std::mt19937_64& rng, double til
   std::uniform_real_distribution<double> yaw(-M_PI, M_PI), tilt(-tilt_deg * kDeg, tilt_deg * kDeg);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translate(p);
-  T.rotate(Eigen::AngleAxisd(yaw(rng), Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt(rng), Vector3d::UnitY()) *
-           Eigen::AngleAxisd(tilt(rng), Vector3d::UnitX()));
+  // One draw per statement (the order of a call's arguments is the compiler's; this is the order
+  // the scenes' bounds were measured with, every compiler the same).
+  const double roll = tilt(rng);
+  const double pitch = tilt(rng);
+  const double heading = yaw(rng);
+  T.rotate(Eigen::AngleAxisd(heading, Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Vector3d::UnitY()) *
+           Eigen::AngleAxisd(roll, Vector3d::UnitX()));
   return T;
 }
 
@@ -222,7 +227,9 @@ TEST(PlaneExtraction, WallGivesItsPlaneOverRandomPoses) {
     wall.half_v = 10.0;
     const Vector3d n = wall.Normal();
     const double d = dist(rng);
-    const Vector3d p = d * n + lateral(rng) * wall.u + height(rng) * wall.v;
+    const double h = height(rng);
+    const double l = lateral(rng);
+    const Vector3d p = d * n + l * wall.u + h * wall.v;
     const auto points = Scan(RandomPose(p, rng), {&wall}, rng);
     const auto result = extractor.Extract(VoxelCentres(points), p);
     ++errors.poses;
@@ -257,7 +264,10 @@ Errors BoxCornerErrors(const PlaneExtractionParams& params, double tilt_deg, con
     Box box;
     box.half = Vector3d(2.0, 2.0, 6.0);
     box.T_IB.rotate(Eigen::AngleAxisd(yaw(rng), Vector3d::UnitZ()));
-    const Vector3d p_B(2.0 + uv(rng), 2.0 + uv(rng), height(rng));
+    const double z = height(rng);
+    const double y = uv(rng);
+    const double x = uv(rng);
+    const Vector3d p_B(2.0 + x, 2.0 + y, z);
     const Vector3d p = box.T_IB * p_B;
     const Vector3d q = box.Closest(p);
     const double d = (p - q).norm();
@@ -846,7 +856,10 @@ SolidScene TiltedGround(double yaw, double slope) {
 Vector3d OverSlope(double yaw, double slope, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> along(-4, 4), height(1.0, 4.5);
   const Eigen::Matrix3d R = Rz(yaw) * Ry(slope);
-  return R * Vector3d(along(rng), along(rng), -height(rng));
+  const double h = height(rng);
+  const double y = along(rng);
+  const double x = along(rng);
+  return R * Vector3d(x, y, -h);
 }
 
 TEST(PlaneExtractionScenes, TiltedGroundAtEveryYawGivesTheSlopesPlane) {
@@ -1016,7 +1029,9 @@ TEST(PlaneExtractionScenes, OutsideCornerOfABuilding) {
         std::uniform_real_distribution<double> uv(-3.0, 4.5);
         Vector3d p;
         do {
-          p = Vector3d(uv(rng), uv(rng), 0);
+          const double y = uv(rng);
+          const double x = uv(rng);
+          p = Vector3d(x, y, 0);
         } while (p.x() < 0.5 && p.y() < 0.5);
         return Vector3d(Rz(yaw) * (p + Height(rng)));
       },
@@ -1036,7 +1051,10 @@ TEST(PlaneExtractionScenes, InsideCornerOfTwoWalls) {
       },
       [](double yaw, std::mt19937_64& rng) {
         std::uniform_real_distribution<double> uv(0.6, 4.5);
-        return Vector3d(Rz(yaw) * (Vector3d(uv(rng), uv(rng), 0) + Height(rng)));
+        const Vector3d h = Height(rng);
+        const double y = uv(rng);
+        const double x = uv(rng);
+        return Vector3d(Rz(yaw) * (Vector3d(x, y, 0) + h));
       },
       4, 42, {}, {}, 16.0);
   ExpectScene(near, {5.0, 1.0, 0.05, 0.04, 0.06});
@@ -1074,7 +1092,10 @@ SolidScene RecessScene(double yaw, double x0, double x1, double z_top, double z_
 
 Vector3d InFrontOfAWall(double yaw, double x_mid, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> d(0.8, 4.5), lateral(-3.0, 3.0);
-  return Vector3d(Rz(yaw) * (Vector3d(x_mid + lateral(rng), d(rng), 0) + Height(rng)));
+  const Vector3d h = Height(rng);
+  const double y = d(rng);
+  const double x = lateral(rng);
+  return Vector3d(Rz(yaw) * (Vector3d(x_mid + x, y, 0) + h));
 }
 
 TEST(PlaneExtractionScenes, WindowRecess) {
@@ -1121,7 +1142,10 @@ TEST(PlaneExtractionScenes, Eave) {
         },
         [](double yaw, std::mt19937_64& rng) {
           std::uniform_real_distribution<double> d(0.8, 4.5), lateral(-4.0, 4.0), z(-5.0, -2.0);
-          return Vector3d(Rz(yaw) * Vector3d(lateral(rng), d(rng), z(rng)));
+          const double h = z(rng);
+          const double y = d(rng);
+          const double x = lateral(rng);
+          return Vector3d(Rz(yaw) * Vector3d(x, y, h));
         },
         4, 45, {}, {}, 16.0);
     ExpectScene(near, {10.6, 3.1, 0.26, 0.26, 2.65});

@@ -219,7 +219,11 @@ Errors WallErrors(const std::vector<SensingPipeline*>& pipelines, int poses, std
       yaw(-M_PI, M_PI);
   Errors errors;
   for (int pose = 0; pose < poses; ++pose) {
-    const Eigen::Vector3d p(-distance(rng), lateral(rng), height(rng));
+    // One draw per statement, in the order the bounds were measured with (any compiler).
+    const double z = height(rng);
+    const double y = lateral(rng);
+    const double x = -distance(rng);
+    const Eigen::Vector3d p(x, y, z);
     SensingPipeline& pipeline = *pipelines[pose % pipelines.size()];
     pipeline.Compare(p, pipeline.PlanesAt(p, yaw(rng), rng), ObjectKind::kBox, 10.0, &errors);
   }
@@ -243,7 +247,10 @@ TEST(SensingPipeline, TreeTrunkPlanesMatchGroundTruthInTheForest) {
   Errors errors;
   int poses = 0, taken_for_edges = 0;
   while (poses < 25) {
-    const Eigen::Vector3d p(coordinate(rng), coordinate(rng), -1.5);
+    // One draw per statement, in the order the bounds were measured with (any compiler).
+    const double y = coordinate(rng);
+    const double x = coordinate(rng);
+    const Eigen::Vector3d p(x, y, -1.5);
     std::vector<ExtractedPlane> core_only;
     const std::vector<ExtractedPlane> planes = pipeline.PlanesAt(p, yaw(rng), rng, &core_only);
     pipeline.Compare(p, planes, ObjectKind::kCylinder, 8.0, &errors);
@@ -298,7 +305,10 @@ objects:
   std::uniform_real_distribution<double> uv(-1.5, 8.0), height(-3.0, 3.0), yaw(-M_PI, M_PI);
   BoxCornerRun r;
   while (r.poses < kBoxPoses) {
-    const Eigen::Vector3d p_B(2.0 + uv(rng), 2.0 + uv(rng), height(rng));
+    const double z = height(rng);
+    const double y = uv(rng);
+    const double x = uv(rng);
+    const Eigen::Vector3d p_B(2.0 + x, 2.0 + y, z);
     const Eigen::Vector3d q_B = p_B.cwiseMax(Eigen::Vector3d(-2, -2, -6)).cwiseMin(Eigen::Vector3d(2, 2, 6));
     const double d = (p_B - q_B).norm();
     if (d < 0.6 || d > 10.0) continue;
@@ -404,8 +414,9 @@ TEST(SensingPipeline, CorridorPlanesMatchGroundTruth) {
   for (int pose = 0; pose < kCorridorPoses; ++pose) {
     // The first leg runs north from (-5, 0) to (25, 0), the second east from (25, 0) to (25, 20).
     const double s = 50.0 * unit(rng);
-    const Eigen::Vector3d p = s < 30.0 ? Eigen::Vector3d(-5.0 + s, lateral(rng), height(rng))
-                                       : Eigen::Vector3d(25.0 + lateral(rng), s - 30.0, height(rng));
+    const double h = height(rng);
+    const double l = lateral(rng);
+    const Eigen::Vector3d p = s < 30.0 ? Eigen::Vector3d(-5.0 + s, l, h) : Eigen::Vector3d(25.0 + l, s - 30.0, h);
     pipeline.Compare(p, pipeline.PlanesAt(p, yaw(rng), rng), ObjectKind::kBox, 10.0, &errors, options);
   }
   Report("corridor", errors);
