@@ -8,7 +8,6 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
-#include <unordered_map>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -52,6 +51,56 @@ inline uint64_t PackCell(int ix, int iy, int iz) {
 inline uint64_t WithLabel(uint64_t cell, int label) {
   return cell | (static_cast<uint64_t>(label) << (3 * kAxisBits));
 }
+
+// The grid's cells by packed key (open addressing, linear probing, a multiplicative hash), in
+// place of std::unordered_map (libstdc++'s identity hash, a division and a node per lookup):
+// BM_ExtractAndTrack50Trunks 1.38-1.46 -> 1.20 ms. The cells' indices are assigned in insertion
+// order, so nothing depends on the table's layout.
+class CellTable {
+ public:
+  // Empties the table, sized for up to n keys (load <= 1/2).
+  void Reset(std::size_t n) {
+    std::size_t capacity = 16;
+    int bits = 4;
+    while (capacity < 2 * n) {
+      capacity <<= 1;
+      ++bits;
+    }
+    keys_.assign(capacity, kEmpty);
+    values_.resize(capacity);
+    mask_ = capacity - 1;
+    shift_ = 64 - bits;
+  }
+  // The value of key, after storing `value` for it when it was absent (*inserted says which).
+  int Insert(uint64_t key, int value, bool* inserted) {
+    for (std::size_t s = Slot(key);; s = (s + 1) & mask_) {
+      if (keys_[s] == key) {
+        *inserted = false;
+        return values_[s];
+      }
+      if (keys_[s] == kEmpty) {
+        keys_[s] = key;
+        values_[s] = value;
+        *inserted = true;
+        return value;
+      }
+    }
+  }
+  int Find(uint64_t key) const {  // -1 when absent
+    for (std::size_t s = Slot(key);; s = (s + 1) & mask_) {
+      if (keys_[s] == key) return values_[s];
+      if (keys_[s] == kEmpty) return -1;
+    }
+  }
+
+ private:
+  static constexpr uint64_t kEmpty = ~uint64_t{0};  // no key: 3 x 14 + 20 bits < 64
+  std::size_t Slot(uint64_t key) const { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_); }
+  std::vector<uint64_t> keys_;
+  std::vector<int> values_;
+  std::size_t mask_ = 0;
+  int shift_ = 60;
+};
 
 struct UnionFind {
   std::vector<int> parent;
@@ -284,12 +333,17 @@ struct PlaneExtractor::Impl {
   std::vector<std::pair<Eigen::Vector2d, int>> hull_points;
 
   // Cells: keyed by (cell, obstacle label) so that each holds the points of one obstacle.
-  std::unordered_map<uint64_t, int> cell_map;
+  CellTable cell_map;
   std::vector<uint64_t> cell_key;
   std::vector<int> cell_xyz;    // 3 per cell
   std::vector<int> cell_label;  // -1 before labelling
   std::vector<int> cell_start, cell_count, cell_nearest;
   std::vector<int> point_cell, sorted_points;
+  // The occupied cells among each cell's 26 neighbours (all of its obstacle), found once by the
+  // voxel-grid clustering (cell_adjacency; the PCL clustering leaves it off: then looked up).
+  bool cell_adjacency = false;
+  std::vector<std::pair<int, int>> cell_pairs;
+  std::vector<int> adjacent_start, adjacent;
   std::vector<int> obstacle_start, obstacle_count, obstacle_points;
   UnionFind uf;
   std::vector<int> scratch, cap, local_core;
@@ -335,7 +389,7 @@ struct PlaneExtractor::Impl {
   // cell's nearest point.
   void BuildCells() {
     const int n = static_cast<int>(cloud->size());
-    cell_map.clear();
+    cell_map.Reset(static_cast<std::size_t>(n));
     cell_key.clear();
     cell_xyz.clear();
     cell_label.clear();
@@ -345,13 +399,14 @@ struct PlaneExtractor::Impl {
       CellOf(i, xyz);
       const int lab = label.empty() ? -1 : label[i];
       const uint64_t key = WithLabel(PackCell(xyz[0], xyz[1], xyz[2]), lab < 0 ? 0 : lab + 1);
-      auto [it, inserted] = cell_map.try_emplace(key, static_cast<int>(cell_key.size()));
+      bool inserted = false;
+      const int cell = cell_map.Insert(key, static_cast<int>(cell_key.size()), &inserted);
       if (inserted) {
         cell_key.push_back(key);
         cell_xyz.insert(cell_xyz.end(), xyz, xyz + 3);
         cell_label.push_back(lab);
       }
-      point_cell[i] = it->second;
+      point_cell[i] = cell;
     }
     const int cells = static_cast<int>(cell_key.size());
     cell_count.assign(cells, 0);
@@ -368,9 +423,30 @@ struct PlaneExtractor::Impl {
     }
   }
 
+  // Calls f(o) for each occupied cell o of cell c's obstacle among its 26 neighbours, until f
+  // returns false.
+  template <typename F>
+  void ForEachNeighbour(int c, F f) const {
+    if (cell_adjacency) {
+      for (int k = adjacent_start[c]; k < adjacent_start[c + 1]; ++k) {
+        if (!f(adjacent[k])) return;
+      }
+      return;
+    }
+    const int* xyz = &cell_xyz[3 * c];
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const int o = FindCell(xyz[0] + dx, xyz[1] + dy, xyz[2] + dz, cell_label[c]);
+          if (o >= 0 && !f(o)) return;
+        }
+      }
+    }
+  }
+
   int FindCell(int x, int y, int z, int lab) const {
-    const auto it = cell_map.find(WithLabel(PackCell(x, y, z), lab < 0 ? 0 : lab + 1));
-    return it == cell_map.end() ? -1 : it->second;
+    return cell_map.Find(WithLabel(PackCell(x, y, z), lab < 0 ? 0 : lab + 1));
   }
 
   // Obstacles: connected components of occupied cells (26-neighbourhood).
@@ -379,6 +455,7 @@ struct PlaneExtractor::Impl {
     BuildCells();  // unlabelled: one cell per grid cell
     const int cells = static_cast<int>(cell_key.size());
     uf.Reset(cells);
+    cell_pairs.clear();
     for (int c = 0; c < cells; ++c) {
       const int* xyz = &cell_xyz[3 * c];
       for (int dx = -1; dx <= 1; ++dx) {
@@ -387,11 +464,31 @@ struct PlaneExtractor::Impl {
             // Each pair once: only the 13 "forward" neighbours.
             if (dx * 9 + dy * 3 + dz <= 0) continue;
             const int o = FindCell(xyz[0] + dx, xyz[1] + dy, xyz[2] + dz, -1);
-            if (o >= 0) uf.Unite(c, o);
+            if (o < 0) continue;
+            uf.Unite(c, o);
+            cell_pairs.push_back({c, o});
           }
         }
       }
     }
+    // Adjacent cells are connected, so of one obstacle: the neighbour lists hold for the labelled
+    // cells too.
+    adjacent_start.assign(cells + 1, 0);
+    for (const auto& [a, b] : cell_pairs) {
+      ++adjacent_start[a + 1];
+      ++adjacent_start[b + 1];
+    }
+    for (int c = 0; c < cells; ++c) adjacent_start[c + 1] += adjacent_start[c];
+    adjacent.resize(2 * cell_pairs.size());
+    {
+      std::vector<int>& fill = scratch;
+      fill.assign(adjacent_start.begin(), adjacent_start.end() - 1);
+      for (const auto& [a, b] : cell_pairs) {
+        adjacent[fill[a]++] = b;
+        adjacent[fill[b]++] = a;
+      }
+    }
+    cell_adjacency = true;
     std::vector<int>& size = scratch;
     size.assign(cells, 0);
     for (int c = 0; c < cells; ++c) size[uf.Find(c)] += cell_count[c];
@@ -404,12 +501,13 @@ struct PlaneExtractor::Impl {
       cell_label[c] = compact[root];
     }
     // Relabel the cell keys with their obstacle so that FindCell(.., label) works.
-    cell_map.clear();
+    cell_map.Reset(static_cast<std::size_t>(cells));
     for (int c = 0; c < cells; ++c) {
       const int lab = cell_label[c];
       const int* xyz = &cell_xyz[3 * c];
       cell_key[c] = WithLabel(PackCell(xyz[0], xyz[1], xyz[2]), lab < 0 ? 0 : lab + 1);
-      cell_map.emplace(cell_key[c], c);
+      bool inserted = false;
+      cell_map.Insert(cell_key[c], c, &inserted);
     }
     label.resize(cloud->size());
     for (std::size_t i = 0; i < cloud->size(); ++i) label[i] = cell_label[point_cell[i]];
@@ -417,6 +515,7 @@ struct PlaneExtractor::Impl {
   }
 
   void ClusterPclEuclidean() {
+    cell_adjacency = false;
     label.assign(cloud->size(), -1);
     int obstacles = 0;
     if (!cloud->empty()) {
@@ -463,19 +562,12 @@ struct PlaneExtractor::Impl {
       const int lab = cell_label[c];
       if (lab < 0) continue;
       const float r = range[cell_nearest[c]];
-      const int* xyz = &cell_xyz[3 * c];
       bool minimum = true;
-      for (int dx = -1; dx <= 1 && minimum; ++dx) {
-        for (int dy = -1; dy <= 1 && minimum; ++dy) {
-          for (int dz = -1; dz <= 1 && minimum; ++dz) {
-            if (dx == 0 && dy == 0 && dz == 0) continue;
-            const int o = FindCell(xyz[0] + dx, xyz[1] + dy, xyz[2] + dz, lab);
-            if (o < 0) continue;
-            const float ro = range[cell_nearest[o]];
-            if (ro < r || (ro == r && o < c)) minimum = false;
-          }
-        }
-      }
+      ForEachNeighbour(c, [&](int o) {
+        const float ro = range[cell_nearest[o]];
+        if (ro < r || (ro == r && o < c)) minimum = false;
+        return minimum;
+      });
       if (!minimum && SurfaceMinimum(c)) {
         minimum = true;
         surface_minimum[cell_nearest[c]] = 1;
@@ -526,20 +618,20 @@ struct PlaneExtractor::Impl {
     const float r = range[q];
     const Eigen::Vector3d x = Point(q);
     const double r2 = params.cluster_cell * params.cluster_cell;
-    const int* xyz = &cell_xyz[3 * c];
     int nearer[26];
     int count = 0;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const int o = FindCell(xyz[0] + dx, xyz[1] + dy, xyz[2] + dz, cell_label[c]);
-          if (o < 0 || o == c || !(range[cell_nearest[o]] < r)) continue;
-          // Usually the nearer cell's own nearest point is within reach: no scan of its points.
-          if ((Point(cell_nearest[o]) - x).squaredNorm() <= r2) return false;
-          nearer[count++] = o;
-        }
+    bool reached = false;
+    ForEachNeighbour(c, [&](int o) {
+      if (!(range[cell_nearest[o]] < r)) return true;
+      // Usually the nearer cell's own nearest point is within reach: no scan of its points.
+      if ((Point(cell_nearest[o]) - x).squaredNorm() <= r2) {
+        reached = true;
+        return false;
       }
-    }
+      nearer[count++] = o;
+      return true;
+    });
+    if (reached) return false;
     for (int k = 0; k < count; ++k) {
       const int o = nearer[k];
       for (int idx = cell_start[o]; idx < cell_start[o + 1]; ++idx) {
