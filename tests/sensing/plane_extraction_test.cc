@@ -1153,6 +1153,69 @@ TEST(PlaneExtractionScenes, Eave) {
   }
 }
 
+// A crease: two flat faces (0.2 m slabs, 8 m tall, 6 m long) meeting along a vertical line at an
+// angle alpha of 90, 120 or 150 deg between them, at every yaw; the vehicle 0.8-3 m from the line,
+// outside the wedge (convex: an eave's or a crest's edge, a building's corner) or inside it
+// (concave: a jamb and its pane, a room's corner, a valley). Near the line one fit ball holds both
+// faces (issues 8 and 15: the flights' rims and crests).
+SolidScene CreaseScene(double yaw, double alpha, bool convex) {
+  SolidScene s;
+  const Vector3d a = Vector3d::UnitX(), n_a = Vector3d::UnitY();  // face A; the wedge is on +n_a
+  const Vector3d b(std::cos(alpha), std::sin(alpha), 0.0), n_b(std::sin(alpha), -std::cos(alpha), 0.0);
+  const double inward = convex ? 0.1 : -0.1;  // convex: the slabs fill the wedge behind its faces
+  Eigen::Matrix3d R_b;
+  R_b << b, n_b, -Vector3d::UnitZ();
+  s.AddBox(Yawed(yaw, At(3.0 * a + inward * n_a + Vector3d(0, 0, -2.0))), Vector3d(3.0, 0.1, 4.0));
+  s.AddBox(Yawed(yaw, At(3.0 * b + inward * n_b + Vector3d(0, 0, -2.0), R_b)), Vector3d(3.0, 0.1, 4.0));
+  return s;
+}
+
+TEST(PlaneExtractionScenes, CreaseOfTwoFaces) {
+  // The issue's targets where the extraction meets them, else the figure it reaches today. The
+  // plane compared is the one whose contact is nearest to the solid's closest point.
+  struct Case {
+    double alpha_deg;
+    bool convex;
+    SceneLimits near, far;
+  };
+  const Case cases[] = {
+      {90.0, true, {}, {}},
+      {120.0, true, {}, {}},
+      // Faces 30 deg apart: at edge_min_angle_deg, so no edge fit; the core's tangent plane
+      // blends the faces (p95 6.18 and 5.82 deg).
+      {150.0, true, {6.2}, {5.9}},
+      {90.0, false, {}, {}},
+      // Concave: the farther face's foot, inside the fit ball of the nearer face's contact, is
+      // often no candidate of its own (without a plane: 16 of 151, 20 of 162; 6 of 113, 9 of 119).
+      {120.0, false, {5.0, 1.0, 0.11}, {5.0, 1.0, 0.125}},
+      {150.0, false, {5.0, 1.0, 0.055}, {5.0, 1.0, 0.08}},
+  };
+  std::uint64_t seed = 46;
+  for (const Case& c : cases) {
+    const double alpha = c.alpha_deg * kDeg;
+    char name[64];
+    std::snprintf(name, sizeof name, "%s crease %.0f deg", c.convex ? "convex" : "concave", c.alpha_deg);
+    SCOPED_TRACE(name);
+    const auto [near, far] = RunScene(
+        name, [&](double yaw) { return CreaseScene(yaw, alpha, c.convex); },
+        [&](double yaw, std::mt19937_64& rng) {
+          // Around the line: inside the wedge (0, alpha) or outside it (alpha, 360 deg), 10 deg
+          // clear of grazing either face.
+          std::uniform_real_distribution<double> r(0.8, 3.0);
+          std::uniform_real_distribution<double> phi = c.convex
+              ? std::uniform_real_distribution<double>(alpha + 10 * kDeg, 350 * kDeg)
+              : std::uniform_real_distribution<double>(10 * kDeg, alpha - 10 * kDeg);
+          const Vector3d h = Height(rng);
+          const double f = phi(rng);
+          const double d = r(rng);
+          return Vector3d(Rz(yaw) * (d * Vector3d(std::cos(f), std::sin(f), 0.0) + h));
+        },
+        4, seed++, {}, {}, 16.0);
+    ExpectScene(near, c.near);
+    ExpectScene(far, c.far);
+  }
+}
+
 TEST(PlaneExtraction, BadParametersAreRefusedWithFieldAndValue) {
   const auto message = [](const PlaneExtractionParams& p) {
     try {
