@@ -719,6 +719,21 @@ struct PlaneExtractor::Impl {
     plane.rms = std::sqrt(pca.values[0]);
     if (plane.rms <= P.planar_rms_max && std::sqrt(pca.values[1]) >= P.min_planar_extent &&
         static_cast<int>(ball.size()) >= P.min_planar_points) {
+      // A shallow convex crease (faces 20-40 deg apart: two hill flanks, a low roof's ridge, a
+      // 150 deg corner) stays within planar_rms_max across a ball, and its PCA plane blends the
+      // faces (6-14 deg off the tangent plane at the crease). When the ball splits into two such
+      // faces (EdgeFit, across the quadric's axis) and the vehicle is in the crease's edge region,
+      // the tangent plane at the crease line instead.
+      if (P.edge_fit && static_cast<int>(ball.size()) >= P.min_axis_points) {
+        const Eigen::Vector3d a = Axis(ball, pca);
+        Eigen::Vector3d n0 = n - n.dot(a) * a;
+        if (a.squaredNorm() > 0.5 && n0.norm() > 0.5) {
+          n0.normalize();
+          LocalPlane edge = plane;
+          bool on_edge = false;
+          if (EdgeFit(ball, a, pca.mean, n0, &edge, &on_edge) && on_edge) return edge;
+        }
+      }
       plane.kind = SurfaceKind::kPlanar;
       plane.n = n;
       plane.spread_axis = pca.axes.col(2);
@@ -928,7 +943,7 @@ struct PlaneExtractor::Impl {
   // plane's normal from it (perpendicular to a). On success, sets the plane to the tangent plane
   // at the closest point to the vehicle of the wedge the two faces' planes bound, and returns true.
   bool EdgeFit(const std::vector<int>& pts, const Eigen::Vector3d& a, const Eigen::Vector3d& q,
-               const Eigen::Vector3d& n0, LocalPlane* plane) {
+               const Eigen::Vector3d& n0, LocalPlane* plane, bool* on_edge = nullptr) {
     const PlaneExtractionParams& P = params;
     const int N = static_cast<int>(pts.size());
     const int min_side = P.min_fit_points;
@@ -1055,6 +1070,7 @@ struct PlaneExtractor::Impl {
     // the foot on a face when it lies behind the other face's plane, else the edge line's point.
     if (!(fa.c < 0.0 || fb.c < 0.0)) return false;  // the vehicle inside the wedge
     Eigen::Vector3d x;
+    bool edge_line = false;
     if (fa.c < 0.0 && fb.n.dot(fa.c * fa.n) <= fb.c) {
       x = fa.c * fa.n;
     } else if (fb.c < 0.0 && fa.n.dot(fb.c * fb.n) <= fa.c) {
@@ -1062,6 +1078,7 @@ struct PlaneExtractor::Impl {
     } else {
       const double g = fa.n.dot(fb.n), det = 1.0 - g * g;
       x = ((fa.c - g * fb.c) * fa.n + (fb.c - g * fa.c) * fb.n) / det;
+      edge_line = true;
     }
     const double d = x.norm();
     if (!(d > 1e-6)) return false;
@@ -1075,6 +1092,8 @@ struct PlaneExtractor::Impl {
     plane->contact = x;
     plane->support = pts;
     plane->support_points = static_cast<int>(pts.size());
+    // (In front of both faces' planes: a shallow crease's edge region.)
+    if (on_edge != nullptr) *on_edge = edge_line && fa.c < 0.0 && fb.c < 0.0 && fa.n.dot(fb.n) >= 0.0;
     return true;
   }
 

@@ -44,7 +44,12 @@
 //       ground 12 m away), and with those strips its hull covered air (a garden wall's plane
 //       kept 14 m long behind a vehicle, a roof's 0.4 m under one beside the house). A patch whose grown
 //       support stays narrower than min_grown_extent (0.15 m; sqrt of the middle eigenvalue: a
-//       thin trunk's front strip at range) is curved instead.
+//       thin trunk's front strip at range) is curved instead. Before that, a planar ball of >=
+//       min_axis_points points is given to the edge fit (below, with the quadric's axis as the
+//       edge): a shallow convex crease (faces 30 deg apart) stays within planar_rms_max and its
+//       PCA plane blends the faces; when the ball splits into two faces, the vehicle lies in
+//       front of both planes (normals within 90 deg) and the wedge's closest point is on the
+//       crease line, the plane is the tangent plane there.
 //     - otherwise (a cylinder, a box edge or vertex, a pole or a wire): the tangent plane at the
 //       closest point. q = the mean of the "core" (the points within core_depth of the nearest
 //       range), n = (p - q)/|p - q| with its component along the neighbourhood's axis removed

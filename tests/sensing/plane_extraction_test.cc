@@ -1181,9 +1181,10 @@ TEST(PlaneExtractionScenes, CreaseOfTwoFaces) {
   const Case cases[] = {
       {90.0, true, {}, {}},
       {120.0, true, {}, {}},
-      // Faces 30 deg apart: at edge_min_angle_deg, so no edge fit; the core's tangent plane
-      // blends the faces (p95 6.18 and 5.82 deg).
-      {150.0, true, {6.2}, {5.9}},
+      // Faces 30 deg apart: the ball at the crease stays within planar_rms_max; its PCA plane
+      // blended the faces (p95 6.18 and 5.82 deg, max 13.6) before the planar ball's edge fit
+      // (step 4), which leaves p95 5.16 and 5.12 deg (max 13.0: balls that fail its tests).
+      {150.0, true, {5.2}, {5.2}},
       {90.0, false, {}, {}},
       // Concave: the farther face's foot, inside the fit ball of the nearer face's contact, is
       // often no candidate of its own (without a plane: 16 of 151, 20 of 162; 6 of 113, 9 of 119).
