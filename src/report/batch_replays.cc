@@ -25,8 +25,7 @@ BatchReportOutcome WriteBatchReport(const BatchOptions& options,
     line_of[std::move(key)] = std::move(run);
   }
   std::vector<BatchReplayLink> links = SelectRunsToReplay(run_lines);
-  std::vector<std::string> mismatch(links.size());
-  RunReplayTasks(links.size(), options.jobs, [&](std::size_t k) {
+  outcome.mismatches = RunReplayTasks(links.size(), options.jobs, [&](std::size_t k) {
     BatchReplayLink& link = links[k];
     const std::string name = "run_" + std::to_string(link.index) + "_" + link.law;
     const MissionConfig mission = MissionForBatchRun(base, options.seed, link.index, link.law);
@@ -34,12 +33,9 @@ BatchReportOutcome WriteBatchReport(const BatchOptions& options,
     const WorldModel world = LoadWorld(mission.world_file, report, mission.world_seed);
     const MissionResult result =
         FlyAndWriteReplay((fs::path(options.out_dir) / "replays" / name).string(), mission, world);
-    mismatch[k] = ReplayMismatch(name, line_of.at({link.index, link.law}), result);
     link.href = "replays/" + name + "/replay.html";
+    return ReplayMismatch(name, line_of.at({link.index, link.law}), result);
   });
-  for (std::size_t k = 0; k < links.size(); ++k) {
-    if (!mismatch[k].empty()) outcome.mismatches.push_back(mismatch[k]);
-  }
   outcome.replays = links;
   outcome.report_path = (fs::path(options.out_dir) / "report.html").string();
   WriteFileAtomically(outcome.report_path,

@@ -14,13 +14,15 @@
 
 namespace hoverguard {
 
-void RunReplayTasks(std::size_t tasks, int jobs, const std::function<void(std::size_t)>& task) {
+std::vector<std::string> RunReplayTasks(std::size_t tasks, int jobs,
+                                        const std::function<std::string(std::size_t)>& replay) {
   std::vector<std::exception_ptr> failure(tasks);
+  std::vector<std::string> mismatch(tasks);
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t k = next++; k < tasks; k = next++) {
       try {
-        task(k);
+        mismatch[k] = replay(k);
       } catch (...) {
         failure[k] = std::current_exception();
       }
@@ -34,6 +36,11 @@ void RunReplayTasks(std::size_t tasks, int jobs, const std::function<void(std::s
   for (const std::exception_ptr& e : failure) {
     if (e) std::rethrow_exception(e);
   }
+  std::vector<std::string> out;
+  for (std::string& m : mismatch) {
+    if (!m.empty()) out.push_back(std::move(m));
+  }
+  return out;
 }
 
 MissionResult FlyAndWriteReplay(const std::string& dir, const MissionConfig& mission,

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -15,9 +16,11 @@
 
 namespace hoverguard {
 
-// task(k) for k in [0, tasks) on min(tasks, jobs) threads, each task once; the first exception
-// (by k) is rethrown after every thread has joined.
-void RunReplayTasks(std::size_t tasks, int jobs, const std::function<void(std::size_t)>& task);
+// replay(k) for k in [0, tasks) on min(tasks, jobs) threads, each once; the first exception (by k)
+// is rethrown after every thread has joined. Returns the replays' non-empty ReplayMismatch texts,
+// in the order of k.
+std::vector<std::string> RunReplayTasks(std::size_t tasks, int jobs,
+                                        const std::function<std::string(std::size_t)>& replay);
 
 // Flies `mission` in `world` with the recorder (run_replay.h FlyRecorded) and writes DIR
 // (created): WriteRunReplay's files and summary.json. Throws as those.

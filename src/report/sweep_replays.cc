@@ -16,8 +16,7 @@ SweepReportOutcome WriteSweepReport(const SweepOptions& options, const SweepPlan
   namespace fs = std::filesystem;
   SweepReportOutcome outcome;
   std::vector<SweepReplayLink> links = SelectSweepRunsToReplay(plan.grid, lines);
-  std::vector<std::string> mismatch(links.size());
-  RunReplayTasks(links.size(), options.jobs, [&](std::size_t k) {
+  outcome.mismatches = RunReplayTasks(links.size(), options.jobs, [&](std::size_t k) {
     SweepReplayLink& link = links[k];
     const std::string name = "cell_" + std::to_string(link.cell) + "_run_" +
                              std::to_string(link.index) + "_" + link.law;
@@ -26,13 +25,10 @@ SweepReportOutcome WriteSweepReport(const SweepOptions& options, const SweepPlan
     const WorldModel world = LoadSweepCellWorld(plan, link.cell, mission);
     const MissionResult result =
         FlyAndWriteReplay((fs::path(options.out_dir) / "replays" / name).string(), mission, world);
-    mismatch[k] = ReplayMismatch(name, nlohmann::json::parse(lines.at({link.index, link.law, link.cell})),
-                                 result);
     link.href = "replays/" + name + "/replay.html";
+    return ReplayMismatch(name, nlohmann::json::parse(lines.at({link.index, link.law, link.cell})),
+                          result);
   });
-  for (std::size_t k = 0; k < links.size(); ++k) {
-    if (!mismatch[k].empty()) outcome.mismatches.push_back(mismatch[k]);
-  }
   outcome.replays = links;
   outcome.report_path = (fs::path(options.out_dir) / "report.html").string();
   WriteFileAtomically(outcome.report_path,
