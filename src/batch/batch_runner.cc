@@ -142,9 +142,29 @@ nlohmann::json Finite(double value) {
 // One run: its mission, its world (shared unless the batch varies the world's seed), the flight.
 // A run that cannot be set up (its varied mission or its world refused) is a failed run, so one
 // bad draw does not end the batch.
+// The run's world, prepared once per world when the runs share a cache.
+std::shared_ptr<const PreparedWorld> PreparedFor(const MissionConfig& mission, const BatchWorlds& worlds) {
+  const auto load = [&]() -> std::shared_ptr<const WorldModel> {
+    if (worlds.shared != nullptr) {  // not owned: it outlives the batch's runs
+      return std::shared_ptr<const WorldModel>(std::shared_ptr<const WorldModel>(), worlds.shared);
+    }
+    if (worlds.load) return std::make_shared<const WorldModel>(worlds.load(mission));
+    WorldLoadReport report;
+    return std::make_shared<const WorldModel>(LoadWorld(mission.world_file, report, mission.world_seed));
+  };
+  if (worlds.cache == nullptr) return std::make_shared<const PreparedWorld>(load());
+  std::string key;
+  if (worlds.shared != nullptr) {
+    key = "shared world " + std::to_string(reinterpret_cast<std::uintptr_t>(worlds.shared));
+  } else {
+    key = "world seed " + (mission.world_seed ? std::to_string(*mission.world_seed) : std::string("none")) +
+          " of " + (worlds.key.empty() ? mission.world_file : worlds.key);
+  }
+  return worlds.cache->Get(key, load);
+}
+
 std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, const RunKey& run,
-                   const WorldModel* shared_world, const WorldLoadFunction& load_world,
-                   const FlyFunction& fly, bool* collided, bool* failed) {
+                   const BatchWorlds& worlds, const FlyFunction& fly, bool* collided, bool* failed) {
   MissionConfig mission = base;
   mission.avoidance.law = run.law;
   MissionResult result;
@@ -152,10 +172,13 @@ std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, const Ru
   try {
     mission = MissionForBatchRun(base, batch_seed, run.index, run.law);
     drawn = true;
-    if (shared_world != nullptr) {
-      result = fly(mission, *shared_world);
-    } else if (load_world) {
-      result = fly(mission, load_world(mission));
+    if (!fly) {  // RunMission, on the world prepared once for all the runs that fly it
+      CheckMissionRunnable(mission);  // a bad mission refused before its world is prepared
+      result = RunMission(mission, *PreparedFor(mission, worlds));
+    } else if (worlds.shared != nullptr) {
+      result = fly(mission, *worlds.shared);
+    } else if (worlds.load) {
+      result = fly(mission, worlds.load(mission));
     } else {
       WorldLoadReport report;
       const WorldModel world = LoadWorld(mission.world_file, report, mission.world_seed);
@@ -210,13 +233,41 @@ bool LineFailed(const nlohmann::json& line) {
 
 }  // namespace
 
-std::string FlyBatchRun(const MissionConfig& base, std::uint64_t batch_seed, const RunKey& run,
-                        const WorldModel* shared_world, const WorldLoadFunction& load_world,
-                        const FlyFunction& fly, bool* collided, bool* failed) {
-  const FlyFunction flight = fly ? fly : FlyFunction([](const MissionConfig& m, const WorldModel& w) {
-    return RunMission(m, w);
+PreparedWorldCache::PreparedWorldCache(std::size_t capacity) : capacity_(std::max<std::size_t>(1, capacity)) {}
+
+std::shared_ptr<const PreparedWorld> PreparedWorldCache::Get(
+    const std::string& key, const std::function<std::shared_ptr<const WorldModel>()>& load) {
+  std::shared_ptr<Entry> entry;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    recent_.remove(key);
+    recent_.push_front(key);
+    std::shared_ptr<Entry>& slot = entries_[key];
+    if (!slot) slot = std::make_shared<Entry>();
+    entry = slot;
+    while (recent_.size() > capacity_) {  // the least recently asked for go
+      entries_.erase(recent_.back());
+      recent_.pop_back();
+    }
+  }
+  // One preparation per entry; the others wait. A throw leaves the flag unset (retried).
+  std::call_once(entry->once, [&] {
+    entry->prepared = std::make_shared<const PreparedWorld>(load());
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++built_;
   });
-  return FlyRun(base, batch_seed, run, shared_world, load_world, flight, collided, failed);
+  return entry->prepared;
+}
+
+long PreparedWorldCache::built() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return built_;
+}
+
+std::string FlyBatchRun(const MissionConfig& base, std::uint64_t batch_seed, const RunKey& run,
+                        const BatchWorlds& worlds, const FlyFunction& fly, bool* collided,
+                        bool* failed) {
+  return FlyRun(base, batch_seed, run, worlds, fly, collided, failed);
 }
 
 bool RunLineFailed(const std::string& line) { return LineFailed(nlohmann::json::parse(line)); }
@@ -241,10 +292,7 @@ BatchResult RunBatch(const BatchOptions& options,
     throw std::invalid_argument(options.mission_path + ": " + e.what());
   }
   // The telemetry is kept: stuck and jerk are measured on it (run_metrics.h) before it is dropped.
-  const FlyFunction fly = options.fly ? options.fly
-                                      : FlyFunction([](const MissionConfig& m, const WorldModel& w) {
-                                          return RunMission(m, w);
-                                        });
+  const FlyFunction& fly = options.fly;  // empty: RunMission on the prepared worlds
   std::unique_ptr<WorldModel> shared_world;
   if (!base.batch.world_seed) {
     WorldLoadReport report;
@@ -304,6 +352,12 @@ BatchResult RunBatch(const BatchOptions& options,
   }
   if (progress) progress(state);
 
+  // The worlds prepared once each: the shared one, or the last 2 x jobs world seeds (run i's
+  // laws, scheduled together, fly one world).
+  PreparedWorldCache cache(2 * static_cast<std::size_t>(options.jobs) + 1);
+  BatchWorlds worlds;
+  worlds.shared = shared_world.get();
+  worlds.cache = &cache;
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
                               static_cast<std::size_t>(options.jobs));
   tbb::task_arena arena(options.jobs);
@@ -313,8 +367,8 @@ BatchResult RunBatch(const BatchOptions& options,
                         for (std::size_t k = range.begin(); k != range.end(); ++k) {
                           const RunKey& run = todo[k];
                           bool collided = false, failed = false;
-                          const std::string line = FlyRun(base, options.seed, run, shared_world.get(),
-                                                          {}, fly, &collided, &failed);
+                          const std::string line =
+                              FlyRun(base, options.seed, run, worlds, fly, &collided, &failed);
                           journal.Append(line);
                           std::lock_guard<std::mutex> lock(mutex);
                           finished[run] = BatchRun{run.index, run.law,

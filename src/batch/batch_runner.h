@@ -29,6 +29,10 @@
 
 #include <cstdint>
 #include <functional>
+#include <list>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +51,42 @@ using FlyFunction = std::function<MissionResult(const MissionConfig&, const Worl
 // mission.world_file with mission.world_seed. The sweep replaces it (its cells vary the world
 // file's content: src/batch/sweep_grid.h).
 using WorldLoadFunction = std::function<WorldModel(const MissionConfig&)>;
+
+// The prepared worlds (mission_runner.h PreparedWorld: ground truth, Embree scene) of a batch or
+// a sweep, shared read-only by the runs that fly the same world: keyed by a text naming the world
+// (its file or content, and its world seed), the `capacity` most recently asked for kept (a world
+// still being flown stays alive with its runs). Thread-safe: runs asking for a world another run
+// is preparing wait for it; a world whose preparation throws is not kept (the next run retries).
+class PreparedWorldCache {
+ public:
+  explicit PreparedWorldCache(std::size_t capacity);  // >= 1
+  std::shared_ptr<const PreparedWorld> Get(
+      const std::string& key, const std::function<std::shared_ptr<const WorldModel>()>& load);
+  long built() const;  // preparations that succeeded (tests)
+
+ private:
+  struct Entry {
+    std::once_flag once;
+    std::shared_ptr<const PreparedWorld> prepared;
+  };
+  std::size_t capacity_;
+  mutable std::mutex mutex_;
+  std::list<std::string> recent_;  // keys, most recently asked for first
+  std::map<std::string, std::shared_ptr<Entry>> entries_;
+  long built_ = 0;
+};
+
+// Where a batch's runs get their worlds. With the default flight (RunMission) each world is
+// prepared once and shared through `cache` (null: prepared per run); a test's FlyFunction gets the
+// WorldModel.
+struct BatchWorlds {
+  const WorldModel* shared = nullptr;  // every run's world (no batch.world_seed), or null
+  WorldLoadFunction load;              // else a run's world; empty: LoadWorld of mission.world_file
+  // Names the world the runs' loader reads (its file, or a sweep cell's world text): with the
+  // run's world seed, the cache key of a loaded world.
+  std::string key;
+  PreparedWorldCache* cache = nullptr;
+};
 
 struct BatchOptions {
   std::string mission_path;
@@ -111,14 +151,14 @@ struct BatchResult {
 std::string ReplayCommand(const BatchOptions& options, const RunKey& run, bool several_laws = false);
 
 // Flies run `run` (its index and law; run.cell is not read) of the batch made from `base` with
-// seed `batch_seed`, as RunBatch does, and returns its runs.jsonl line: on `shared_world` when
-// not null, else on load_world(mission) (or the mission's own world when load_world is empty).
+// seed `batch_seed`, as RunBatch does, and returns its runs.jsonl line: on worlds.shared when
+// not null, else on worlds.load(mission) (or the mission's own world when it is empty).
 // `fly` empty: RunMission. A run that fails, or whose mission or world is refused, is a line with
 // its "failure", never thrown. For callers that schedule runs themselves (the sweep,
 // src/batch/sweep_runner.h).
 std::string FlyBatchRun(const MissionConfig& base, std::uint64_t batch_seed, const RunKey& run,
-                        const WorldModel* shared_world, const WorldLoadFunction& load_world,
-                        const FlyFunction& fly, bool* collided, bool* failed);
+                        const BatchWorlds& worlds, const FlyFunction& fly, bool* collided,
+                        bool* failed);
 
 // Whether a runs.jsonl line is a failed run ("failure" not null, or "completed" false).
 bool RunLineFailed(const std::string& line);

@@ -187,26 +187,33 @@ SweepResult RunSweep(const SweepOptions& options,
   const SweepPlan& plan = result.plan;
   const SweepGrid& grid = plan.grid;
   const long cells = grid.CellCount();
-  const FlyFunction fly = options.fly ? options.fly
-                                      : FlyFunction([](const MissionConfig& m, const WorldModel& w) {
-                                          return RunMission(m, w);
-                                        });
+  const FlyFunction& fly = options.fly;  // empty: RunMission on the prepared worlds
   // Worlds: one per distinct cell world when the runs share it (no batch.world_seed), else each
   // run loads its own (its world seed), from the cell's world text.
   std::map<std::string, std::shared_ptr<const WorldModel>> shared_by_text;
   std::vector<std::shared_ptr<const WorldModel>> shared(static_cast<std::size_t>(cells));
-  std::vector<WorldLoadFunction> loaders(static_cast<std::size_t>(cells));
+  std::vector<BatchWorlds> worlds(static_cast<std::size_t>(cells));
   for (long c = 0; c < cells; ++c) {
     const MissionConfig& m = plan.cells[c];
     auto load = [&plan, c](const MissionConfig& run) { return LoadSweepCellWorld(plan, c, run); };
+    const std::string key = plan.world_yaml[c].value_or("");
     if (m.batch.world_seed) {
-      loaders[c] = load;
+      worlds[c].load = load;
+      // Cells of the same world text fly the same world at index i (its world seed): one key.
+      worlds[c].key = (plan.world_yaml[c] ? "text " : "file ") + m.world_file + "\n" + key;
     } else {
-      const std::string key = plan.world_yaml[c].value_or("");
       if (!shared_by_text.count(key)) shared_by_text[key] = std::make_shared<WorldModel>(load(m));
       shared[c] = shared_by_text[key];
+      worlds[c].shared = shared[c].get();
     }
   }
+  // The worlds prepared once each (PreparedWorldCache): every shared world, and the world seeds of
+  // the last 2 x jobs indices in flight (the runs are scheduled index-major, so all the cells and
+  // laws of index i, flying the same worlds, come together).
+  std::set<std::string> texts;  // distinct cell worlds
+  for (long c = 0; c < cells; ++c) texts.insert(plan.world_yaml[c].value_or(""));
+  PreparedWorldCache cache(shared_by_text.size() + 2 * static_cast<std::size_t>(options.jobs) * texts.size());
+  for (BatchWorlds& w : worlds) w.cache = &cache;
 
   PrepareDirectory(options, ManifestJson(options, plan));
   RunsJournal journal((fs::path(options.out_dir) / "runs.jsonl").string(), options.resume);
@@ -260,7 +267,7 @@ SweepResult RunSweep(const SweepOptions& options,
         const std::size_t c = static_cast<std::size_t>(run.cell);
         bool collided = false, failed = false;
         nlohmann::json line = nlohmann::json::parse(FlyBatchRun(
-            plan.cells[c], options.seed, run, shared[c].get(), loaders[c], fly, &collided, &failed));
+            plan.cells[c], options.seed, run, worlds[c], fly, &collided, &failed));
         line["cell"] = run.cell;
         nlohmann::json swept = nlohmann::json::object();
         for (std::size_t a = 0; a < grid.axes.size(); ++a) {
@@ -275,7 +282,7 @@ SweepResult RunSweep(const SweepOptions& options,
           bool oracle_collided = true;
           if (line.value("perception_mode", "") == "lidar" && options.attribute) {
             bool refly_failed = false;
-            FlyBatchRun(oracle_cells[c], options.seed, run, shared[c].get(), loaders[c], fly,
+            FlyBatchRun(oracle_cells[c], options.seed, run, worlds[c], fly,
                         &oracle_collided, &refly_failed);
           }
           attribution = {{"oracle_collided", oracle_collided},

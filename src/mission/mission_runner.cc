@@ -6,6 +6,7 @@
 #include <ctime>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 
 #include "control/parameter_checks.h"
 #include "sensing/embree_scene.h"
@@ -124,6 +125,23 @@ void RecordFaults(const FaultyPerception& faulty, const LoopState& state, double
 
 }  // namespace
 
+PreparedWorld::PreparedWorld(std::shared_ptr<const WorldModel> world)
+    : world_(std::move(world)), truth_(*world_) {}
+
+PreparedWorld::PreparedWorld(const WorldModel& world)
+    : PreparedWorld(std::shared_ptr<const WorldModel>(std::shared_ptr<const WorldModel>(), &world)) {}
+
+PreparedWorld::~PreparedWorld() = default;
+
+const EmbreeScene& PreparedWorld::scene() const {
+  std::call_once(scene_once_, [this] {
+    EmbreeSceneConfig config;
+    config.threads = 1;  // a run is single-threaded (batches run several side by side)
+    scene_ = std::make_unique<const EmbreeScene>(*world_, config);
+  });
+  return *scene_;
+}
+
 void CheckMissionRunnable(const MissionConfig& mission) {
   mission.Validate();
   MissionLoop(mission);
@@ -136,6 +154,13 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world) 
 
 MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
                          const MissionRunOptions& options) {
+  CheckMissionRunnable(mission);  // refused as before: before the world's structures are built
+  return RunMission(mission, PreparedWorld(world), options);
+}
+
+MissionResult RunMission(const MissionConfig& mission, const PreparedWorld& prepared,
+                         const MissionRunOptions& options) {
+  const WorldModel& world = prepared.world();
   mission.Validate();
   const LoopConfig config = MissionLoop(mission);
   const std::unique_ptr<AvoidanceLaw> law = MakeMissionLaw(mission);
@@ -143,18 +168,14 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
   const bool returns = law->needs().returns;
   const double d_star = mission.avoidance.chi.d_star, dt = mission.stack.dt;
 
-  // World consumers, built once from the same triangles.
-  const GroundTruth truth(world);
+  // World consumers, built once per world from the same triangles (PreparedWorld).
+  const GroundTruth& truth = prepared.truth();
   // The step's acceleration bound comes from the thrust applied in it (collision_monitor.h).
   const CollisionMonitor monitor(truth, mission.validation, mission.stack.vehicle, mission.stack.wind_I);
   const MissionJudge judge(mission, world, monitor);
-  std::unique_ptr<EmbreeScene> scene;
+  const EmbreeScene* scene = nullptr;
   const bool flow = mission.perception.flow == FlowSource::kOpticalFlow;
-  if (lidar || returns || flow) {
-    EmbreeSceneConfig scene_config;
-    scene_config.threads = 1;  // a run is single-threaded (batches run several side by side)
-    scene = std::make_unique<EmbreeScene>(world, scene_config);
-  }
+  if (lidar || returns || flow) scene = &prepared.scene();
   std::unique_ptr<Perception> perception;
   std::unique_ptr<PlaneScoringObserver> scoring;  // lidar mode: its planes against the oracle's
   if (lidar) {
@@ -165,7 +186,7 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
   } else {
     perception = std::make_unique<OracleSensing>(
         world, d_star + mission.perception.planes.range_margin, mission.perception.oracle,
-        returns ? scene.get() : nullptr, mission.perception.lidar);
+        returns ? scene : nullptr, mission.perception.lidar);
   }
   // Injected faults (issue 14): the perception seen through them.
   std::unique_ptr<FaultyPerception> faulty;

@@ -28,6 +28,8 @@
 
 #include <cmath>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -42,9 +44,12 @@
 #include "src/mission/mission_judge.h"
 #include "src/mission/plane_scoring.h"
 #include "src/mission/telemetry_sample.h"
+#include "src/validation/ground_truth.h"
 #include "src/world/world_model.h"
 
 namespace hoverguard {
+
+class EmbreeScene;
 
 // TelemetrySample: telemetry_sample.h.
 
@@ -99,6 +104,37 @@ struct MissionResult {
   std::vector<TelemetrySample> telemetry;
 };
 
+// What a run builds from its world and then only reads: the ground truth (GroundTruth: the
+// collision monitor's and the planes' scoring BVHs) and the Embree scene (lidar, the laws' range
+// returns, optical flow). Built once and shared, read-only, by every run flying that world (a
+// batch or a sweep flies many runs on one world: issue 12). Every const method is thread-safe:
+// the ground truth's queries are const traversals of immutable trees, the scene's rays are cast
+// on a committed Embree scene, and the scene itself is built on the first call of scene()
+// (std::call_once; with one Embree thread, as a run builds its own), so a world flown only by
+// oracle runs of laws that read no returns never builds one. A run on a PreparedWorld flies bit
+// for bit as on its WorldModel (tests/mission/prepared_world_test.cc).
+class PreparedWorld {
+ public:
+  // Builds the ground truth (throws what GroundTruth throws). The world is kept alive by `world`.
+  explicit PreparedWorld(std::shared_ptr<const WorldModel> world);
+  // A world the caller keeps alive for this object's lifetime (not owned).
+  explicit PreparedWorld(const WorldModel& world);
+  ~PreparedWorld();
+  PreparedWorld(const PreparedWorld&) = delete;
+  PreparedWorld& operator=(const PreparedWorld&) = delete;
+
+  const WorldModel& world() const { return *world_; }
+  const GroundTruth& truth() const { return truth_; }
+  // Built on the first call (throws what EmbreeScene throws, then again on the next call).
+  const EmbreeScene& scene() const;
+
+ private:
+  std::shared_ptr<const WorldModel> world_;
+  GroundTruth truth_;
+  mutable std::once_flag scene_once_;
+  mutable std::unique_ptr<const EmbreeScene> scene_;
+};
+
 // Runs the mission on an already loaded world (mission.world_file is only recorded). Throws
 // std::invalid_argument for an invalid mission (Validate) or a perception rate that is not a
 // whole number of dynamics steps, and whatever the setup (scene, ground truth) throws; once the
@@ -116,6 +152,9 @@ struct MissionRunOptions {
 };
 MissionResult RunMission(const MissionConfig& mission, const WorldModel& world,
                          const MissionRunOptions& options);
+// The same on a prepared world (its ground truth and scene reused, not rebuilt): the same result.
+MissionResult RunMission(const MissionConfig& mission, const PreparedWorld& prepared,
+                         const MissionRunOptions& options = {});
 
 // What RunMission refuses before flying, without a world (std::invalid_argument naming the field
 // and value): Validate(), a perception rate that is not a whole number of dynamics steps, and

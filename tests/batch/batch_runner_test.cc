@@ -66,6 +66,36 @@ nlohmann::json SummaryWithoutTiming(const std::string& dir) {
   return s;
 }
 
+// The prepared-world cache: one preparation per key while it is kept, the least recently asked
+// for dropped beyond the capacity, a failed preparation not kept.
+TEST(BatchRunner, PreparedWorldCacheBuildsEachWorldOnceWhileKept) {
+  const auto world = std::make_shared<const WorldModel>();  // empty: nothing to build but valid
+  long loads = 0;
+  const auto load = [&]() -> std::shared_ptr<const WorldModel> { ++loads; return world; };
+  PreparedWorldCache cache(2);
+  const auto a = cache.Get("a", load);
+  EXPECT_EQ(cache.Get("a", load), a);  // the same object, not rebuilt
+  EXPECT_EQ(&a->world(), world.get());
+  cache.Get("b", load);
+  EXPECT_EQ(loads, 2);
+  cache.Get("a", load);               // kept: "a", "b"
+  cache.Get("c", load);               // drops "b", the least recently asked for
+  EXPECT_EQ(loads, 3);
+  EXPECT_EQ(cache.Get("a", load), a);
+  cache.Get("b", load);               // built again
+  EXPECT_EQ(loads, 4);
+  EXPECT_EQ(cache.built(), 4);
+  const auto refused = [&]() -> std::shared_ptr<const WorldModel> {
+    ++loads;
+    throw std::invalid_argument("bad world");
+  };
+  EXPECT_THROW(cache.Get("d", refused), std::invalid_argument);
+  EXPECT_THROW(cache.Get("d", refused), std::invalid_argument);  // retried, not kept as a value
+  EXPECT_EQ(loads, 6);
+  EXPECT_NE(cache.Get("d", load), nullptr);
+  EXPECT_EQ(cache.built(), 5);
+}
+
 TEST(BatchRunner, ResultsDoNotDependOnTheNumberOfJobs) {
   const std::string one = FreshDir("jobs1"), two = FreshDir("jobs2");
   const BatchResult a = RunBatch(Options(one, 12, 1));

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -85,6 +86,36 @@ TEST(MissionRunnerTest, SameSeedSameRunDifferentSeedDifferentNoise) {
   mission.seed = 2;
   const MissionResult c = RunMission(mission, world);
   EXPECT_NE(a.telemetry.back().p_I, c.telemetry.back().p_I);
+}
+
+// Runs sharing one PreparedWorld (its ground truth and Embree scene), two at a time on two
+// threads, fly bit for bit as each on a world of its own: the shared structures hold no run's state.
+TEST(MissionRunnerTest, RunsSharingAPreparedWorldFlyAsOnTheirOwnWorld) {
+  MissionConfig lidar = TowardTheWall(3.0, PerceptionMode::kLidar);
+  lidar.duration = 8.0;
+  MissionConfig other = lidar;
+  other.seed = 2;
+  const WorldModel world = WallWorld();
+  const MissionResult own_a = RunMission(lidar, world), own_b = RunMission(other, world);
+  const PreparedWorld prepared(world);
+  MissionResult shared_a, shared_b;
+  std::thread t([&] { shared_a = RunMission(lidar, prepared); });
+  shared_b = RunMission(other, prepared);
+  t.join();
+  for (const auto& [own, shared] : {std::make_pair(&own_a, &shared_a), std::make_pair(&own_b, &shared_b)}) {
+    ASSERT_EQ(own->telemetry.size(), shared->telemetry.size());
+    for (std::size_t i = 0; i < own->telemetry.size(); ++i) {
+      ASSERT_EQ(own->telemetry[i].p_I, shared->telemetry[i].p_I) << i;
+    }
+    EXPECT_EQ(own->min_clearance_m, shared->min_clearance_m);
+    EXPECT_EQ(own->clearance_queries, shared->clearance_queries);
+    EXPECT_EQ(own->perception_errors.samples, shared->perception_errors.samples);
+    EXPECT_EQ(own->perception_errors.scored_by_ray, shared->perception_errors.scored_by_ray);
+  }
+  EXPECT_NE(shared_a.telemetry.back().p_I, shared_b.telemetry.back().p_I);  // two seeds, two runs
+  // And an oracle run after them on the same prepared world (its scene already built).
+  const MissionConfig oracle = TowardTheWall(3.0, PerceptionMode::kOracle);
+  EXPECT_EQ(RunMission(oracle, prepared).min_clearance_m, RunMission(oracle, world).min_clearance_m);
 }
 
 TEST(MissionRunnerTest, LidarStackStopsTheVehicleLikeTheOracle) {
