@@ -112,7 +112,7 @@ struct MissionResult {
 // on a committed Embree scene, and the scene itself is built on the first call of scene()
 // (std::call_once; with one Embree thread, as a run builds its own), so a world flown only by
 // oracle runs of laws that read no returns never builds one. A run on a PreparedWorld flies bit
-// for bit as on its WorldModel (tests/mission/prepared_world_test.cc).
+// for bit as on its WorldModel (tests/mission/mission_runner_test.cc).
 class PreparedWorld {
  public:
   // Builds the ground truth (throws what GroundTruth throws). The world is kept alive by `world`.
