@@ -6,6 +6,7 @@
 // perception (tests/batch/data/oracle_wall.yaml: 6 s runs), in about 40 s.
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <random>
@@ -40,6 +41,12 @@ std::string Scratch(const std::string& name) {
   return dir.string();
 }
 
+// The journal's whole lines so far (a torn tail has no newline); 0 when it does not exist yet.
+std::size_t WholeLines(const std::string& path) {
+  const std::string text = ReadFile(path);
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
 TEST(KillResume, RandomKillsResumeToTheUninterruptedBatch) {
   const std::string reference = Scratch("reference");
   const auto start = std::chrono::steady_clock::now();
@@ -52,6 +59,8 @@ TEST(KillResume, RandomKillsResumeToTheUninterruptedBatch) {
 
   // Kill moments uniform over the whole process's life (start-up, manifest, runs, summary) and a
   // little after it; one or two kills per trial, each followed by a resume that may be killed.
+  // Every other trial's first kill instead waits for the journal's first whole line, so that the
+  // mid-run kills do not depend on how the machine's load spreads the process's life.
   std::mt19937_64 random(14);
   std::uniform_real_distribution<double> moment(0.0, 1.2 * full_s);
   std::uniform_int_distribution<int> kills_per_trial(1, 2);
@@ -62,12 +71,20 @@ TEST(KillResume, RandomKillsResumeToTheUninterruptedBatch) {
     const int kills = kills_per_trial(random);
     for (int k = 0; k < kills; ++k) {
       const pid_t pid = StartHoverguard(BatchArguments(out, k > 0), out + ".log");
-      std::this_thread::sleep_for(std::chrono::duration<double>(moment(random)));
+      const double wait_s = moment(random);
+      if (trial % 2 == 0 && k == 0) {
+        const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(1.2 * full_s);
+        while (WholeLines(out + "/runs.jsonl") == 0 && std::chrono::steady_clock::now() < give_up) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+      } else {
+        std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
+      }
       ::kill(pid, SIGKILL);
       const int code = WaitHoverguard(pid);
       ASSERT_TRUE(code == 128 + SIGKILL || code == 0)
           << "trial " << trial << " kill " << k << ": exit " << code << "\n" << ReadFile(out + ".log");
-      const std::size_t lines = SortedLines(out + "/runs.jsonl").size();
+      const std::size_t lines = WholeLines(out + "/runs.jsonl");
       killed_mid_run += code != 0 && lines > 0 && lines < static_cast<std::size_t>(kRuns);
     }
     const int code = WaitHoverguard(StartHoverguard(BatchArguments(out, true), out + ".log"));
