@@ -365,6 +365,16 @@ struct GroundTruth::Impl {
     CollectOverlapping(node->children[0], query, indices);
     CollectOverlapping(node->children[1], query, indices);
   }
+  // Clearance's and NearestClearance's arguments checked, and the components their query
+  // searches: the broadphase's within `radius` of p, or every component for an infinite radius.
+  std::vector<int> ClearanceCandidates(const Eigen::Vector3d& p_I, double radius) const {
+    RequireFinitePoint("p_I", p_I);
+    if (!(radius > 0.0)) {
+      throw std::invalid_argument("radius = " + FormatValue(radius) + ": must be > 0");
+    }
+    return std::isinf(radius) ? AllComponents() : CandidatesNear(p_I, Eigen::Vector3d::Constant(radius));
+  }
+
   std::vector<int> AllComponents() const {
     std::vector<int> all(components.size());
     std::iota(all.begin(), all.end(), 0);
@@ -776,14 +786,9 @@ std::size_t GroundTruth::TriangleCount() const { return impl_->triangle_count; }
 const std::vector<ObjectTopology>& GroundTruth::Topology() const { return impl_->topology; }
 
 ClearanceResult GroundTruth::Clearance(const Eigen::Vector3d& p_I, double radius) const {
-  RequireFinitePoint("p_I", p_I);
-  if (!(radius > 0.0)) {
-    throw std::invalid_argument("radius = " + FormatValue(radius) + ": must be > 0");
-  }
   const Impl& impl = *impl_;
   ClearanceResult out;
-  const std::vector<int> candidates =
-      std::isinf(radius) ? impl.AllComponents() : impl.CandidatesNear(p_I, Eigen::Vector3d::Constant(radius));
+  const std::vector<int> candidates = impl.ClearanceCandidates(p_I, radius);
   Impl::ForEachObject(candidates, impl.components, [&](int object, std::size_t first, std::size_t last) {
     ++out.candidates_tested;
     Nearest nearest;
@@ -812,14 +817,9 @@ ClearanceResult GroundTruth::Clearance(const Eigen::Vector3d& p_I, double radius
 
 ClearanceResult GroundTruth::NearestClearance(const Eigen::Vector3d& p_I, double radius,
                                               const std::vector<char>* object_class) const {
-  RequireFinitePoint("p_I", p_I);
-  if (!(radius > 0.0)) {
-    throw std::invalid_argument("radius = " + FormatValue(radius) + ": must be > 0");
-  }
   const Impl& impl = *impl_;
   ClearanceResult out;
-  const std::vector<int> candidates =
-      std::isinf(radius) ? impl.AllComponents() : impl.CandidatesNear(p_I, Eigen::Vector3d::Constant(radius));
+  const std::vector<int> candidates = impl.ClearanceCandidates(p_I, radius);
   struct Run {
     double bound;  // [m] lower bound of the distance to the object's candidate components
     int object;
