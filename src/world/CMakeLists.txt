@@ -12,6 +12,7 @@ add_library(hoverguard_world
   generators.cc
   mesh_import.cc
   mesh_header_check.cc
+  isolated_run.cc
   file_status.cc
   grid_image.cc
   terrain.cc

@@ -259,6 +259,34 @@ void CheckStl(const std::string& file, const std::string& head, std::uintmax_t f
                  " (truncated, or not an STL file)");
 }
 
+// ---- Collada ----
+// assimp 5.2.5's Collada reader parses the index lists <p>, <vcount> and <v> with strtoul10,
+// which stops without advancing on any character but a digit: one stray byte (a letter, a
+// non-ASCII byte) in a list made it allocate 2.4 GB for a 17 KB file (found by fuzzing). Their
+// text must be what the schema allows: unsigned integers in <p> and <vcount>, integers in <v>
+// (a skin's joint index -1 is its bind shape).
+void CheckCollada(const std::string& file, std::uintmax_t file_size) {
+  const std::string text = Head(file, static_cast<std::size_t>(file_size));
+  for (const char* tag : {"<p", "<vcount", "<v"}) {
+    const std::size_t length = std::strlen(tag);
+    for (std::size_t at = text.find(tag); at != std::string::npos; at = text.find(tag, at + 1)) {
+      const char after = at + length < text.size() ? text[at + length] : '\0';
+      if (after != '>' && !std::isspace(static_cast<unsigned char>(after))) continue;  // <polylist
+      const std::size_t open_end = text.find('>', at);
+      if (open_end == std::string::npos) return;  // cut short: assimp refuses it
+      if (text[open_end - 1] == '/') continue;  // <p/>
+      for (std::size_t k = open_end + 1; k < text.size() && text[k] != '<'; ++k) {
+        const unsigned char c = static_cast<unsigned char>(text[k]);
+        if (std::isdigit(c) || std::isspace(c) || (c == '-' && std::strcmp(tag, "<v") == 0)) continue;
+        Fail(file, "Collada: the index list " + std::string(tag) + "> at byte " + std::to_string(at) +
+                       " holds '" + Printable(std::string(1, text[k])) + "' at byte " +
+                       std::to_string(k) + ", not an index: refused before assimp 5.2.5, which " +
+                       "allocates gigabytes on such a list");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void CheckMeshHeader(const std::string& file, std::uintmax_t file_size) {
@@ -271,6 +299,8 @@ void CheckMeshHeader(const std::string& file, std::uintmax_t file_size) {
     CheckOff(file, head, file_size);
   } else if (extension == ".stl") {
     CheckStl(file, head, file_size);
+  } else if (extension == ".dae") {
+    CheckCollada(file, file_size);
   }
 }
 

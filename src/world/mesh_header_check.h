@@ -7,7 +7,9 @@
 //        property) against the bytes after end_header;
 //   OFF: the vertex and face counts times their least text size (two bytes per number) against
 //        the bytes after the counts;
-//   STL: a binary STL's triangle count against the file size, which must be 84 + 50 n bytes.
+//   STL: a binary STL's triangle count against the file size, which must be 84 + 50 n bytes;
+//   Collada (.dae): the index lists <p>, <vcount> and <v> hold integers only (one stray
+//        byte in a list made assimp allocate 2.4 GB for a 17 KB file).
 // PLY and OFF are recognised by their extension or their signature, STL by its extension.
 
 #include <cstdint>

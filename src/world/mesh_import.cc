@@ -11,15 +11,18 @@
 #include <string>
 #include <system_error>
 
+#include <assimp/BaseImporter.h>
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/Logger.hpp>
 #include <assimp/postprocess.h>
+#include <assimp/importerdesc.h>
 #include <assimp/scene.h>
 #include <spdlog/spdlog.h>
 
 #include "control/parameter_checks.h"
 #include "src/world/file_status.h"
+#include "src/world/isolated_run.h"
 #include "src/world/mesh_header_check.h"
 #include "src/world/world_limits.h"
 
@@ -94,6 +97,44 @@ struct Collector {
     for (unsigned c = 0; c < node->mNumChildren; ++c) Visit(node->mChildren[c], T, depth + 1);
   }
 };
+
+std::string Lower(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+bool IsMeshExtension(const std::string& extension) {
+  return std::find(kMeshExtensions.begin(), kMeshExtensions.end(), extension) != kMeshExtensions.end();
+}
+
+// Refuses a file whose extension is not one of kMeshExtensions, naming them.
+void CheckMeshExtension(const std::string& file) {
+  std::string extension = Lower(std::filesystem::path(file).extension().string());
+  if (!extension.empty()) extension.erase(0, 1);  // the dot
+  if (IsMeshExtension(extension)) return;
+  std::string formats;
+  for (const char* known : kMeshExtensions) formats += (formats.empty() ? "" : ", ") + std::string(known);
+  Fail(file, (extension.empty() ? std::string("no file extension") : "extension '." + extension + "'") +
+                 " is not a mesh format hoverguard reads (" + formats +
+                 "; assimp's readers of the others crash on malformed files): convert it, e.g. with "
+                 "`assimp export " + std::filesystem::path(file).filename().string() + " out.obj`");
+}
+
+// Unregisters (and deletes) every reader of `importer` that reads none of kMeshExtensions, so
+// assimp's fallback to guessing a format by its signature cannot reach them.
+void KeepOnlyMeshReaders(Assimp::Importer& importer) {
+  std::vector<Assimp::BaseImporter*> others;
+  for (std::size_t i = 0; i < importer.GetImporterCount(); ++i) {
+    const aiImporterDesc* info = importer.GetImporterInfo(i);
+    std::istringstream extensions(info != nullptr && info->mFileExtensions != nullptr ? info->mFileExtensions : "");
+    bool reads_mesh_format = false;
+    for (std::string extension; extensions >> extension;) reads_mesh_format |= IsMeshExtension(Lower(extension));
+    if (!reads_mesh_format) others.push_back(importer.GetImporter(i));
+  }
+  for (Assimp::BaseImporter* reader : others) {
+    if (importer.UnregisterLoader(reader) == aiReturn_SUCCESS) delete reader;  // not deleted by assimp
+  }
+}
 
 // assimp's warnings and errors, caught per thread: a Logger installed once as assimp's
 // DefaultLogger (assimp's own DefaultLogger suppresses repeated lines and shares its buffers
@@ -182,29 +223,11 @@ void CheckPlacement(const MeshImportConfig& config, const Collector& collector) 
   }
 }
 
-}  // namespace
-
-void MeshImportConfig::Validate(const std::string& path) const {
-  if (file.empty()) throw std::invalid_argument(path + ".path: must be given");
-  static const char* kAxis[3] = {"[0]", "[1]", "[2]"};
-  for (int i = 0; i < 3; ++i) RequirePositive(path + ".scale" + kAxis[i], scale[i]);
-  if (!pose_IO.matrix().allFinite()) throw std::invalid_argument(path + ".pose: must be finite");
-  RequireNonNegative(path + ".min_triangle_area", min_triangle_area);
-}
-
-MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& name) {
-  config.Validate(name);
-  const std::string& file = config.file;
-  const std::string unreadable = UnreadableFileReason(file);
-  if (!unreadable.empty()) Fail(file, unreadable);
-  std::error_code error;
-  const std::uintmax_t file_size = std::filesystem::file_size(file, error);
-  if (error) Fail(file, "cannot be read: " + error.message());
-  if (file_size == 0) Fail(file, "empty file");
-  CheckMeshHeader(file, file_size);
-
-  AssimpMessages messages;
-  Assimp::Importer importer;
+// assimp's reading of `file` with the readers of kMeshExtensions: the validated raw import, the
+// checks that must come before post-processing, then post-processing. Throws MeshImportError.
+const aiScene* ReadScene(Assimp::Importer& importer, const std::string& file,
+                         const AssimpMessages& messages) {
+  KeepOnlyMeshReaders(importer);
   // First the raw import, validated (out-of-range indices and the like are refused here), then
   // a check for non-finite coordinates before aiProcess_JoinIdenticalVertices, which merges
   // NaN vertices with their neighbours and would hide them.
@@ -219,9 +242,7 @@ MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& n
   }
   // An index out of range is clamped by some readers (OFF): the faces would not be the file's.
   for (const std::string& m : messages.Summary()) {
-    std::string lower = m;
-    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (lower.find("out of range") != std::string::npos) {
+    if (Lower(m).find("out of range") != std::string::npos) {
       Fail(file, "vertex index out of range (assimp: '" + m +
                      "'; assimp 5.2.5 clamps such indices, so the faces would not be the file's)");
     }
@@ -251,6 +272,49 @@ MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& n
                                        aiProcess_SortByPType);
   if (scene == nullptr) Fail(file, std::string("assimp post-processing failed: ") + importer.GetErrorString());
   if (scene->mRootNode == nullptr) Fail(file, "no node hierarchy");
+  return scene;
+}
+
+}  // namespace
+
+void MeshImportConfig::Validate(const std::string& path) const {
+  if (file.empty()) throw std::invalid_argument(path + ".path: must be given");
+  static const char* kAxis[3] = {"[0]", "[1]", "[2]"};
+  for (int i = 0; i < 3; ++i) RequirePositive(path + ".scale" + kAxis[i], scale[i]);
+  if (!pose_IO.matrix().allFinite()) throw std::invalid_argument(path + ".pose: must be finite");
+  RequireNonNegative(path + ".min_triangle_area", min_triangle_area);
+}
+
+MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& name) {
+  config.Validate(name);
+  const std::string& file = config.file;
+  const std::string unreadable = UnreadableFileReason(file);
+  if (!unreadable.empty()) Fail(file, unreadable);
+  std::error_code error;
+  const std::uintmax_t file_size = std::filesystem::file_size(file, error);
+  if (error) Fail(file, "cannot be read: " + error.message());
+  if (file_size == 0) Fail(file, "empty file");
+  CheckMeshExtension(file);
+  CheckMeshHeader(file, file_size);
+
+  // assimp 5.2.5 crashes, loops or allocates without bound on some malformed files (found by
+  // fuzzing, tests/fuzz/README.md): it reads the file first in a child process, and only a file
+  // it reads there without dying is read here.
+  // Its memory: 256 MiB and 64 bytes per byte of the file (an OBJ takes ~10x its size in assimp;
+  // a 6.7 KB GLB claiming a 2 GB buffer made it allocate 2.2 GB, found by fuzzing).
+  IsolationLimits limits;
+  limits.memory_bytes = std::min<std::uint64_t>((std::uint64_t{256} << 20) + 64 * file_size, limits.memory_bytes);
+  const std::string isolated = RunIsolated(
+      [&file] {
+        AssimpMessages child_messages;
+        Assimp::Importer child_importer;
+        ReadScene(child_importer, file, child_messages);
+      },
+      limits);
+  if (!isolated.empty()) Fail(file, "assimp " + isolated + " reading it: refused (a malformed file)");
+  AssimpMessages messages;
+  Assimp::Importer importer;
+  const aiScene* scene = ReadScene(importer, file, messages);
 
   Collector collector;
   collector.scene = scene;

@@ -1,7 +1,8 @@
 #pragma once
-// Mesh files read with assimp (OBJ, STL, PLY, glTF, ... anything assimp reads) into world
-// objects in NED. assimp stays inside mesh_import.cc: consumers never see its headers.
+// Mesh files read with assimp (the formats of kMeshExtensions) into world objects in NED.
+// assimp stays inside mesh_import.cc: consumers never see its headers.
 
+#include <array>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -15,8 +16,17 @@
 
 namespace hoverguard {
 
+// The file extensions ImportMesh reads (case-insensitive): the formats CAD, GIS and modelling
+// tools export buildings and terrain in. assimp 5.2.5 reads ~70, but its readers of the others
+// crash on malformed files (its LightWave scene reader reads through a null pointer, found by
+// mesh_import_fuzz), so a file of another extension is refused before assimp opens it, and only
+// the readers of these formats stay registered (assimp falls back to guessing the format by
+// signature over all its readers when the ones of an extension decline a file).
+inline constexpr std::array<const char*, 10> kMeshExtensions = {
+    "obj", "stl", "ply", "off", "gltf", "glb", "dae", "fbx", "3ds", "ifc"};
+
 // A mesh file that cannot be used: unreadable (missing, a symbolic link loop or a dangling
-// link, not a regular file), not a mesh, a header claiming more elements than the file holds,
+// link, not a regular file), an extension not in kMeshExtensions, not a mesh, a header claiming more elements than the file holds,
 // no triangles, non-finite vertices.
 // The message starts with the file's path.
 class MeshImportError : public std::runtime_error {

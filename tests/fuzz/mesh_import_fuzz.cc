@@ -1,13 +1,13 @@
-// Fuzz harness: a mesh file of any format assimp 5.2.5 reads, through ImportMesh (the header
-// check of mesh_header_check.h, assimp, the project's validation and placement). Input: byte 0
-// picks the file's extension from kExtensions (assimp's GetExtensionList, the common six first),
-// the rest is the file's content, written to a scratch file on /dev/shm (ImportMesh reads a
-// path, as the world loader does). MeshImportError (and MeshPlacementError) is the only
-// exception it may throw (src/world/mesh_import.h); an accepted mesh has finite vertices and
-// triangles indexing them.
+// Fuzz harness: a mesh file through ImportMesh (its extension check, the header check of
+// mesh_header_check.h, assimp with only the readers of kMeshExtensions, the project's validation
+// and placement). Input: byte 0 picks the file's extension, (byte 0 - '0') mod 11 into
+// kMeshExtensions (the digits '0'..'9' pick obj .. ifc, so a seed's first byte is readable) and
+// one extension ImportMesh refuses (':', LightWave's lws); the rest is the file's content,
+// written to a scratch file on /dev/shm (ImportMesh reads a path, as the world loader does).
+// MeshImportError (and MeshPlacementError) is the only exception it may throw
+// (src/world/mesh_import.h); an accepted mesh has finite vertices and triangles indexing them.
 #include <cstddef>
 #include <cstdint>
-#include <iterator>
 #include <string>
 
 #include <spdlog/spdlog.h>
@@ -17,14 +17,11 @@
 
 namespace {
 
-const char* const kExtensions[] = {
-    "obj", "stl", "ply", "off", "gltf", "glb", "3d", "3ds", "3mf", "ac", "ac3d", "acc", "amf",
-    "ase", "ask", "assbin", "b3d", "blend", "bsp", "bvh", "cob", "csm", "dae", "dxf", "enff",
-    "fbx", "hmp", "ifc", "ifczip", "iqm", "irr", "irrmesh", "lwo", "lws", "lxo", "md2", "md3",
-    "md5anim", "md5camera", "md5mesh", "mdc", "mdl", "mesh", "mesh.xml", "mot", "ms3d", "ndo",
-    "nff", "ogex", "pk3", "pmx", "prj", "q3o", "q3s", "raw", "scn", "sib", "smd", "step", "stp",
-    "ter", "uc", "vta", "x", "x3d", "x3db", "xgl", "xml", "zae", "zgl"};
-constexpr std::size_t kExtensionCount = std::size(kExtensions);
+std::string Extension(std::uint8_t byte) {
+  constexpr std::size_t kCount = hoverguard::kMeshExtensions.size() + 1;
+  const std::size_t k = static_cast<std::uint8_t>(byte - '0') % kCount;
+  return k < hoverguard::kMeshExtensions.size() ? hoverguard::kMeshExtensions[k] : "lws";
+}
 
 }  // namespace
 
@@ -33,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)quiet;
   if (size < 1) return 0;
   hoverguard::MeshImportConfig config;
-  config.file = hoverguard::fuzz::ScratchDir() + "/input." + kExtensions[data[0] % kExtensionCount];
+  config.file = hoverguard::fuzz::ScratchDir() + "/input." + Extension(data[0]);
   hoverguard::fuzz::WriteBytes(config.file, data + 1, size - 1);
   try {
     const hoverguard::MeshImportResult result = hoverguard::ImportMesh(config, "fuzz");

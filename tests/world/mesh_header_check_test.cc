@@ -43,6 +43,10 @@ TEST(CheckMeshHeader, CountsTheFileCannotHoldAreRefused) {
                 "but the file has 184"},
            // 84 + 50 n wraps to the file's size in 32 bits: assimp would read it as binary.
            Case{"stl_wrapping_count.stl", "claims 2147483650 triangles"},
+           // A byte 0xff in a <p> list (found by fuzzing: in a 17 KB file it made assimp 5.2.5
+           // allocate 2.4 GB).
+           Case{"collada_stray_index_byte.dae",
+                "Collada: the index list <p> at byte 2720 holds '\\xff' at byte 2727, not an index"},
        }) {
     const std::string message = HeaderError(c.file);
     EXPECT_EQ(message.rfind(kData + c.file + ": ", 0), 0u) << message;
@@ -52,13 +56,24 @@ TEST(CheckMeshHeader, CountsTheFileCannotHoldAreRefused) {
 
 TEST(CheckMeshHeader, ConsistentHeadersPass) {
   for (const char* file : {"off_ok.off", "ply_binary_ok.ply", "stl_ok_binary.stl",
-                           "ply_face_without_indices.ply", "two_parts.obj"}) {
+                           "ply_face_without_indices.ply", "two_parts.obj",
+                           "y_up_triangle_assimp_export.dae"}) {
     EXPECT_EQ(HeaderError(file), "(no error)") << file;
   }
   const std::string meshes = std::string(HOVERGUARD_SOURCE_DIR) + "/meshes/";
   for (const char* file : {"wall_window.ply", "tree_trunk.stl"}) {
     EXPECT_NO_THROW(CheckMeshHeader(meshes + file, std::filesystem::file_size(meshes + file))) << file;
   }
+}
+
+// A Collada file (assimp's export of y_up_triangle.obj) passes the check and imports whole.
+TEST(CheckMeshHeader, ColladaWithIntegerIndexListsImports) {
+  MeshImportConfig config;
+  config.file = kData + "y_up_triangle_assimp_export.dae";
+  const MeshImportResult result = ImportMesh(config, "m");
+  ASSERT_EQ(result.objects.size(), 1u);
+  EXPECT_EQ(result.objects[0].mesh.triangles.size(), 1u);
+  EXPECT_EQ(result.objects[0].mesh.vertices_I.size(), 3u);
 }
 
 // Through ImportMesh: the 309-byte OFF is refused before assimp runs. (Loosely timed: assimp

@@ -140,7 +140,21 @@ TEST(ImportMesh, UnusableFilesAreRefusedWithTheFileAndTheReason) {
            // (files found by fuzzing).
            Case{"ply_header_truncated.ply", "PLY header without an end_header line"},
            Case{"ply_header_unterminated.ply", "PLY header line 8 'property ement face 1': malformed"},
-           Case{"ply_header_truncated.mesh", "PLY header without an end_header line"},  // by signature
+           // Extensions outside kMeshExtensions are refused before assimp opens the file: its
+           // LightWave scene reader reads through a null pointer on this one (found by fuzzing).
+           Case{"lightwave_scene_null_read.lws", "extension '.lws' is not a mesh format hoverguard reads (obj, stl, ply, off, gltf, glb, dae, fbx, 3ds, ifc;"},
+           Case{"ply_header_truncated.mesh", "extension '.mesh' is not a mesh format"},
+           // A DirectX file named .gltf: both glTF readers decline it, and assimp's guess by
+           // signature would read it with its DirectX reader; only the readers of
+           // kMeshExtensions are registered, so it is refused.
+           Case{"directx_named_gltf.gltf", "assimp cannot read it"},
+           // assimp 5.2.5's glTF 2 reader reads through a null pointer on this GLB (an
+           // exported one with a byte inserted, found by fuzzing): read first in a child
+           // process, whose crash is the refusal.
+           Case{"gltf_binary_null_read.glb", "assimp crashed (signal 11, Segmentation fault) reading it"},
+           // A 6.7 KB GLB on which assimp allocates 2.2 GB (found by fuzzing): beyond its child's
+           // limit of 256 MiB + 64 bytes per byte of the file.
+           Case{"gltf_binary_huge_buffer.glb", "more than its limit of 256 MiB"},
            Case{"ply_header_nul.ply", "PLY header line 11 '\\x00end_header': a control character"},
            Case{"ply_header_mangled.ply", "PLY header line 3 'element vertex\\x103': a control character"},
            // assimp 5.2.5 aborts on an assertion in aiProcess_Triangulate for this one.
@@ -151,6 +165,16 @@ TEST(ImportMesh, UnusableFilesAreRefusedWithTheFileAndTheReason) {
     EXPECT_EQ(message.rfind(kData + c.file + ": ", 0), 0u) << message;
     EXPECT_NE(message.find(c.reason), std::string::npos) << c.file << ": " << message;
   }
+}
+
+// The extension is compared without regard to case (CAD tools on Windows write BUILDING.OBJ).
+TEST(ImportMesh, ExtensionsAreCaseInsensitive) {
+  const std::string file = ::testing::TempDir() + "/Y_UP_TRIANGLE.OBJ";
+  std::filesystem::copy_file(kData + "y_up_triangle.obj", file, std::filesystem::copy_options::overwrite_existing);
+  MeshImportConfig config;
+  config.file = file;
+  EXPECT_EQ(ImportMesh(config, "m").objects.at(0).mesh.triangles.size(), 1u);
+  std::filesystem::remove(file);
 }
 
 // A file assimp reads only in part: a warning naming the file and what assimp dropped, kept in
