@@ -304,13 +304,18 @@ MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& n
   // a 6.7 KB GLB claiming a 2 GB buffer made it allocate 2.2 GB, found by fuzzing).
   IsolationLimits limits;
   limits.memory_bytes = std::min<std::uint64_t>((std::uint64_t{256} << 20) + 64 * file_size, limits.memory_bytes);
-  const std::string isolated = RunIsolated(
-      [&file] {
-        AssimpMessages child_messages;
-        Assimp::Importer child_importer;
-        ReadScene(child_importer, file, child_messages);
-      },
-      limits);
+  std::string isolated;
+  try {
+    isolated = RunIsolated(
+        [&file] {
+          AssimpMessages child_messages;
+          Assimp::Importer child_importer;
+          ReadScene(child_importer, file, child_messages);
+        },
+        limits);
+  } catch (const std::runtime_error& e) {  // fork or waitpid failed: the machine, not the file
+    Fail(file, std::string("cannot read it in a child process: ") + e.what());
+  }
   if (!isolated.empty()) Fail(file, "assimp " + isolated + " reading it: refused (a malformed file)");
   AssimpMessages messages;
   Assimp::Importer importer;
