@@ -300,8 +300,9 @@ MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& n
   // assimp 5.2.5 crashes, loops or allocates without bound on some malformed files (found by
   // fuzzing, tests/fuzz/README.md): it reads the file first in a child process, and only a file
   // it reads there without dying is read here.
-  // Its memory: 256 MiB and 64 bytes per byte of the file (an OBJ takes ~10x its size in assimp;
-  // a 6.7 KB GLB claiming a 2 GB buffer made it allocate 2.2 GB, found by fuzzing).
+  // Its memory: 256 MiB and 64 bytes per byte of the file (a 38 MB OBJ of 977 202 triangles:
+  // all of `hoverguard world` peaks at 925 MB, 24x; a 6.7 KB GLB claiming a 2 GB buffer made
+  // assimp allocate 2.2 GB, found by fuzzing).
   IsolationLimits limits;
   limits.memory_bytes = std::min<std::uint64_t>((std::uint64_t{256} << 20) + 64 * file_size, limits.memory_bytes);
   std::string isolated;
