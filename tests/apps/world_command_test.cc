@@ -75,6 +75,12 @@ TEST(WorldCommand, BadInputExitsWithCodeTwoAndTheLoadersMessage) {
   };
   for (const Case& c : {Case{data + "negative_scale.yaml", "negative_scale.yaml:6:12: objects[2].scale = -1"},
                         Case{data + "mesh_garbage_stl.yaml", "objects[0].path = garbage.stl"},
+                        // assimp 5.2.5 crashes on both (found by fuzzing): the first is read in a
+                        // child process that dies of it, the second refused by its extension.
+                        Case{data + "mesh_crashing_glb.yaml",
+                             "gltf_binary_null_read.glb: assimp crashed (signal 11, Segmentation fault) reading it"},
+                        Case{data + "mesh_refused_format_lws.yaml",
+                             "lightwave_scene_null_read.lws: extension '.lws' is not a mesh format hoverguard reads"},
                         Case{data + "tab_indent.yaml", "malformed YAML"},
                         Case{data + "no_such_world.yaml", "no_such_world.yaml: no such file"}}) {
     const CommandResult r = RunCli("world " + c.file);

@@ -1,0 +1,3 @@
+objects:
+  - type: mesh
+    path: gltf_binary_null_read.glb

@@ -1,0 +1,3 @@
+objects:
+  - type: mesh
+    path: lightwave_scene_null_read.lws
