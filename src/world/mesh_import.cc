@@ -305,6 +305,9 @@ MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& n
   // assimp allocate 2.2 GB, found by fuzzing).
   IsolationLimits limits;
   limits.memory_bytes = std::min<std::uint64_t>((std::uint64_t{256} << 20) + 64 * file_size, limits.memory_bytes);
+  // (Made here, before the fork: its one-time installation of assimp's logger must not be under
+  // way in another thread when the child is made, or the child would wait for it forever.)
+  AssimpMessages messages;
   std::string isolated;
   try {
     isolated = RunIsolated(
@@ -318,7 +321,6 @@ MeshImportResult ImportMesh(const MeshImportConfig& config, const std::string& n
     Fail(file, std::string("cannot read it in a child process: ") + e.what());
   }
   if (!isolated.empty()) Fail(file, "assimp " + isolated + " reading it: refused (a malformed file)");
-  AssimpMessages messages;
   Assimp::Importer importer;
   const aiScene* scene = ReadScene(importer, file, messages);
 
