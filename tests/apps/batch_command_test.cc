@@ -10,20 +10,21 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/apps/run_cli.h"
+#include "tests/scratch_dir.h"
 
 namespace {
 
 using hoverguard::testing::CommandResult;
 using hoverguard::testing::RunCli;
-using hoverguard::testing::FreshDir;
 using hoverguard::testing::ReadText;
+using hoverguard::testing::ScratchDir;
 namespace fs = std::filesystem;
 
 const std::string kRoot = HOVERGUARD_SOURCE_DIR;
 
 TEST(BatchCommand, CollidedRunsFailTheAssertionWithACommandThatReplaysThem) {
-  const std::string out = FreshDir("batch_cli_collide"), junit = out + "_junit.xml";
-  fs::remove(junit);
+  const ScratchDir scratch("batch_cli_collide");
+  const std::string out = scratch.Path("out"), junit = out + "_junit.xml";
   const std::string mission = kRoot + "/tests/batch/data/oracle_wall_no_avoidance.yaml";
   const CommandResult r = RunCli("batch " + mission + " --runs 6 --jobs 2 --seed 3 --out " + out +
                                  " --assert-no-collision --junit " + junit);
@@ -59,14 +60,14 @@ TEST(BatchCommand, CollidedRunsFailTheAssertionWithACommandThatReplaysThem) {
 // Failed runs (here a speed bound of 4 m/s under sticks of 2-8 m/s) are recorded and listed; they
 // fail --assert-no-collision and the JUnit report, and their replay exits 4 with the same failure.
 TEST(BatchCommand, FailedRunsFailTheAssertionAndReplayWithExitFour) {
-  const std::string out = FreshDir("batch_cli_fail"), junit = out + "_junit.xml";
+  const ScratchDir scratch("batch_cli_fail");
+  const std::string out = scratch.Path("out"), junit = out + "_junit.xml";
   const std::string mission = out + "_mission.yaml";
   std::ofstream(mission) << "name: failing\nworld: " << kRoot << "/worlds/wall.yaml\nduration: 6\n"
                          << "start: {position: [-12, 0, -2], yaw: 0}\n"
                          << "goal: {position: [10, 0, -2], radius: 1}\npilot: {kind: careless}\n"
                          << "perception: {mode: oracle}\nfailure: {max_speed_mps: 4.0}\n"
                          << "batch:\n  pilot_speed: {min: 2, max: 8}\n";
-  fs::remove(junit);
   const CommandResult r = RunCli("batch " + mission + " --runs 6 --jobs 2 --seed 3 --out " + out +
                                  " --assert-no-collision --junit " + junit);
   ASSERT_EQ(r.exit_code, 3) << r.output;
@@ -90,11 +91,11 @@ TEST(BatchCommand, FailedRunsFailTheAssertionAndReplayWithExitFour) {
       ReadText(out + "/replay_" + std::to_string(index) + "/summary.json"));
   EXPECT_EQ(alone["failure"], s["failed_runs"][0]["failure"]);
   EXPECT_EQ(s["failed_runs"][0]["index"].get<long>(), index);
-  fs::remove(mission);
 }
 
 TEST(BatchCommand, BadInputExitsTwoAndWritesNothing) {
-  const std::string out = FreshDir("batch_cli_bad");
+  const ScratchDir scratch("batch_cli_bad");
+  const std::string out = scratch.Path("out");
   const std::string mission = kRoot + "/tests/batch/data/oracle_wall.yaml";
   for (const std::string& args : {std::string("--runs 0"), std::string("--runs 3 --jobs 0"),
                                   std::string("--runs 3 --shard 0/2"),
@@ -119,8 +120,9 @@ TEST(BatchCommand, BadInputExitsTwoAndWritesNothing) {
 
 TEST(BatchCommand, ShardsMergeIntoOneBatch) {
   const std::string mission = kRoot + "/tests/batch/data/oracle_wall.yaml";
-  const std::string whole = FreshDir("batch_cli_whole"), a = FreshDir("batch_cli_shard_a"),
-                    b = FreshDir("batch_cli_shard_b"), merged = FreshDir("batch_cli_merged");
+  const ScratchDir scratch("batch_cli_shards");
+  const std::string whole = scratch.Path("whole"), a = scratch.Path("shard_a"),
+                    b = scratch.Path("shard_b"), merged = scratch.Path("merged");
   ASSERT_EQ(RunCli("batch " + mission + " --runs 6 --out " + whole).exit_code, 0);
   ASSERT_EQ(RunCli("batch " + mission + " --runs 6 --shard 1/2 --out " + a).exit_code, 0);
   ASSERT_EQ(RunCli("batch " + mission + " --runs 6 --shard 2/2 --out " + b).exit_code, 0);
@@ -139,7 +141,8 @@ class BundledBatch : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(BundledBatch, TensOfFullStackRunsDoNotCollide) {
   const std::string name = GetParam();
-  const std::string out = FreshDir(std::string("batch_cli_ci_") + name);
+  const ScratchDir scratch(std::string("batch_cli_ci_") + name);
+  const std::string out = scratch.Path("out");
   const int runs = name == std::string("corridor") ? 10 : 12;  // the corridor costs 4x per run
   const CommandResult r =
       RunCli("batch " + kRoot + "/worlds/missions/" + name + ".yaml --runs " +

@@ -11,15 +11,16 @@
 #include "src/output/output_error.h"
 #include "src/world/load_error.h"
 #include "tests/apps/run_cli.h"
+#include "tests/scratch_dir.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 namespace codes = hoverguard::exit_codes;
 using hoverguard::testing::CommandResult;
-using hoverguard::testing::FreshDir;
 using hoverguard::testing::RunCli;
 using hoverguard::testing::RunShell;
+using hoverguard::testing::ScratchDir;
 
 const std::string kRoot = HOVERGUARD_SOURCE_DIR;
 
@@ -98,7 +99,8 @@ TEST(ExitCodes, BareCommandPrintsUsageWithTheProgramsNameAndExitsTwo) {
 // CLI11's own codes (106 for a missing required option, 105 for a value outside its set, 109
 // for an extra argument, ...) are all the table's 2, with CLI11's message.
 TEST(ExitCodes, TwoForEveryBadCommandLine) {
-  const std::string out = FreshDir("exit_codes_bad");
+  const ScratchDir scratch("exit_codes_bad");
+  const std::string out = scratch.Path("out");
   const std::pair<std::string, std::string> cases[] = {
       {"paper", "--out is required"},
       {"paper sim4 --out " + out, "sim4 not in {sim1,sim2a,sim2b,sim3,all}"},
@@ -118,41 +120,40 @@ TEST(ExitCodes, TwoForEveryBadCommandLine) {
 }
 
 TEST(ExitCodes, ThreeForACollisionUnderAssertNoCollision) {
-  const std::string out = FreshDir("exit_codes_collision");
+  const ScratchDir scratch("exit_codes_collision");
+  const std::string out = scratch.Path("out");
   const CommandResult r = RunCli("run " + kRoot + "/tests/apps/data/no_avoidance_wall.yaml --out " +
                                  out + " --assert-no-collision");
   EXPECT_EQ(r.exit_code, codes::kAssertionFailed) << r.output;
   EXPECT_TRUE(Contains(r.output, "COLLISION")) << r.output;
-  fs::remove_all(out);
 }
 
 // A gain the bounds of the braking envelope refuse mid-flight (run_command_test has more).
 TEST(ExitCodes, FourForAFailedRun) {
-  const std::string mission = FreshDir("exit_codes_failing") + ".yaml";
+  const ScratchDir scratch("exit_codes_failed_run");
+  const std::string mission = scratch.Path("failing.yaml");
   std::ofstream(mission) << "name: failing\nworld: " << kRoot << "/worlds/forest.yaml\n"
                          << "duration: 40\ngoal: {position: [60, 0, -2], radius: 2}\n"
                          << "pilot: {kind: careless, speed: 4}\n"
                          << "timing: {dt: 0.01, control_rate_hz: 100}\ncontroller: {k_omega: 300}\n";
-  const std::string out = FreshDir("exit_codes_failed_run");
+  const std::string out = scratch.Path("out");
   const CommandResult r = RunCli("run " + mission + " --out " + out);
   EXPECT_EQ(r.exit_code, codes::kRunFailed) << r.output;
   EXPECT_TRUE(Contains(r.output, "the run failed (bound_violated)")) << r.output;
   EXPECT_TRUE(fs::exists(out + "/summary.json"));
-  fs::remove_all(out);
-  fs::remove(mission);
 }
 
 // RLIMIT_FSIZE (ulimit -f, SIGXFSZ ignored so that write() fails with EFBIG) stands for a full
 // disk without privileges; tests/batch/disk_full_test.cc fills a real tmpfs.
 TEST(ExitCodes, FiveWhenAnOutputFileCannotBeWritten) {
-  const std::string out = FreshDir("exit_codes_output");
+  const ScratchDir scratch("exit_codes_output");
+  const std::string out = scratch.Path("out");
   const CommandResult r =
       RunShell("trap '' XFSZ; ulimit -f 1; " + std::string(HOVERGUARD_BINARY) + " batch " + kRoot +
                "/tests/apps/data/no_avoidance_wall.yaml --runs 2 --jobs 1 --out " + out);
   EXPECT_EQ(r.exit_code, codes::kOutputFailed) << r.output;
   EXPECT_TRUE(Contains(r.output, out + "/")) << r.output;
   EXPECT_TRUE(Contains(r.output, "File too large")) << r.output;
-  fs::remove_all(out);
 }
 
 }  // namespace

@@ -7,7 +7,6 @@
 
 #include <array>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -34,15 +33,6 @@ inline CommandResult RunShell(const std::string& command_line) {
 
 inline CommandResult RunCli(const std::string& arguments) {
   return RunShell(std::string(HOVERGUARD_BINARY) + " " + arguments);
-}
-
-// An empty path under the temporary directory, named after the test (removed if it existed).
-inline std::string FreshDir(const std::string& name) {
-  // The process id keeps two test runs apart (two build trees' suites running at once).
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("hoverguard_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  return dir.string();
 }
 
 inline std::string ReadText(const std::string& path) {

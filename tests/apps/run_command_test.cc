@@ -11,12 +11,13 @@
 
 #include "src/mission/telemetry_sample.h"
 #include "tests/apps/run_cli.h"
+#include "tests/scratch_dir.h"
 
 namespace {
 
 using hoverguard::testing::CommandResult;
 using hoverguard::testing::RunCli;
-using hoverguard::testing::FreshDir;
+using hoverguard::testing::ScratchDir;
 namespace fs = std::filesystem;
 
 const std::string kRoot = HOVERGUARD_SOURCE_DIR;
@@ -41,7 +42,8 @@ std::string FirstLine(const std::string& path) {
 }
 
 TEST(RunCommand, DefaultMissionFliesTheForestWithoutCollision) {
-  const std::string out = FreshDir("run_test_default");
+  const ScratchDir scratch("run_test_default");
+  const std::string out = scratch.Path("out");
   const CommandResult r = RunCli("run --out " + out + " --assert-no-collision");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("mission \"forest\""), std::string::npos) << r.output;
@@ -66,7 +68,8 @@ TEST(RunCommand, DefaultMissionFliesTheForestWithoutCollision) {
 
 TEST(RunCommand, ACollisionIsACompletedRunUnlessAsserted) {
   const std::string mission = kRoot + "/tests/apps/data/no_avoidance_wall.yaml";
-  const std::string out = FreshDir("run_test_collision");
+  const ScratchDir scratch("run_test_collision");
+  const std::string out = scratch.Path("out");
   const CommandResult plain = RunCli("run " + mission + " --out " + out);
   EXPECT_EQ(plain.exit_code, 0) << plain.output;
   const nlohmann::json s = ReadJson(out + "/summary.json");
@@ -81,7 +84,8 @@ TEST(RunCommand, ACollisionIsACompletedRunUnlessAsserted) {
 
 TEST(RunCommand, SameSeedGivesTheSameTelemetry) {
   const std::string mission = kRoot + "/worlds/missions/wall.yaml";
-  const std::string a = FreshDir("run_test_seed_a"), b = FreshDir("run_test_seed_b");
+  const ScratchDir scratch("run_test_seed");
+  const std::string a = scratch.Path("a"), b = scratch.Path("b");
   ASSERT_EQ(RunCli("run " + mission + " --seed 5 --out " + a).exit_code, 0);
   ASSERT_EQ(RunCli("run " + mission + " --seed 5 --out " + b).exit_code, 0);
   std::ifstream fa(a + "/telemetry.csv"), fb(b + "/telemetry.csv");
@@ -95,8 +99,8 @@ TEST(RunCommand, SameSeedGivesTheSameTelemetry) {
 
 // --law flies a mission with another law than its own; the file is still checked against its own.
 TEST(RunCommand, LawOverridesTheMissionsAvoidanceLaw) {
-  const std::string dir = FreshDir("run_test_law");
-  fs::create_directories(dir);
+  const ScratchDir scratch("run_test_law");
+  const std::string dir = scratch.path().string();
   const std::string mission = dir + "/law_none.yaml";
   std::ofstream(mission) << "world: " << kRoot << "/worlds/wall.yaml\nduration: 2\n"
                          << "perception: {mode: oracle}\navoidance: {law: none}\n";
@@ -119,13 +123,12 @@ TEST(RunCommand, LawOverridesTheMissionsAvoidanceLaw) {
   EXPECT_NE(empty.output.find("error: --law = \"\": must name a law"), std::string::npos)
       << empty.output;
   EXPECT_FALSE(fs::exists(dir + "/empty"));
-  fs::remove_all(dir);
 }
 
 // A parameter of another law is refused before the run: file, line:column, field and value.
 TEST(RunCommand, AParameterOfAnotherLawExitsTwo) {
-  const std::string dir = FreshDir("run_test_law_bad");
-  fs::create_directories(dir);
+  const ScratchDir scratch("run_test_law_bad");
+  const std::string dir = scratch.path().string();
   const std::string hua_field = dir + "/hua_field.yaml";
   std::ofstream(hua_field) << "world: " << kRoot << "/worlds/wall.yaml\n"
                            << "avoidance:\n  law: none\n  d_star: 3\n";
@@ -145,11 +148,11 @@ TEST(RunCommand, AParameterOfAnotherLawExitsTwo) {
             std::string::npos)
       << o.output;
   EXPECT_FALSE(fs::exists(dir + "/out"));
-  fs::remove_all(dir);
 }
 
 TEST(RunCommand, BadInputExitsTwoAndWritesNothing) {
-  const std::string out = FreshDir("run_test_bad");
+  const ScratchDir scratch("run_test_bad");
+  const std::string out = scratch.Path("out");
   const CommandResult missing = RunCli("run " + kRoot + "/worlds/missions/nope.yaml --out " + out);
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.output.find("nope.yaml"), std::string::npos) << missing.output;
@@ -162,25 +165,24 @@ TEST(RunCommand, BadInputExitsTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 
   // --out under a regular file cannot be created.
-  const std::string file = FreshDir("run_test_bad_file");
+  const std::string file = scratch.Path("file");
   { std::ofstream(file) << "x"; }
   const CommandResult unwritable =
       RunCli("run " + kRoot + "/worlds/missions/wall.yaml --out " + file + "/sub");
   EXPECT_EQ(unwritable.exit_code, 2);
   EXPECT_NE(unwritable.output.find("--out"), std::string::npos) << unwritable.output;
-  fs::remove(file);
 }
 
 // The divergence issue, as reported: the bundled forest with dynamics and control at 100 Hz and
 // k_omega = 300 printed "error: div.yaml: p_I = (nan, nan, nan): must be finite", exited 2 and
 // wrote nothing. It is a failed run: exit 4, its summary and telemetry up to the failure written.
 // open_air: in a world without obstacles (over the forest, without the bounds, the exploding
-// state is found inside the ground's solid first: a collision, rightly).
-std::string DivergingMission(const std::string& name, const std::string& extra, bool open_air = false) {
-  const std::string path = FreshDir(name) + ".yaml";
+// state is found inside the ground's solid first: a collision, rightly). Written into `dir`.
+std::string DivergingMission(const ScratchDir& dir, const std::string& extra, bool open_air = false) {
+  const std::string path = dir.Path("div.yaml");
   std::string world = std::string(kRoot) + "/worlds/forest.yaml";
   if (open_air) {
-    world = FreshDir(name + "_world") + ".yaml";
+    world = dir.Path("open_air.yaml");
     std::ofstream(world) << "name: open_air\nobjects: []\n";
   }
   std::ofstream(path) << "name: div\nworld: " << world << "\nduration: 40\n"
@@ -195,8 +197,9 @@ TEST(RunCommand, ADivergingRunExitsFourWithItsFailureWritten) {
        {std::pair<std::string, std::string>{"", "bound_violated"},
         std::pair<std::string, std::string>{"failure: {max_speed_mps: 1.0e300, max_distance_m: 1.0e300}\n",
                                             "diverged"}}) {
-    const std::string mission = DivergingMission("run_test_div_mission_" + kind, extra, kind == "diverged");
-    const std::string out = FreshDir("run_test_div_" + kind);
+    const ScratchDir scratch("run_test_div_" + kind);
+    const std::string mission = DivergingMission(scratch, extra, kind == "diverged");
+    const std::string out = scratch.Path("out");
     const CommandResult r = RunCli("run " + mission + " --out " + out + " --assert-no-collision");
     EXPECT_EQ(r.exit_code, 4) << r.output;
     EXPECT_NE(r.output.find("FAILED (" + kind + ")"), std::string::npos) << r.output;
@@ -208,18 +211,17 @@ TEST(RunCommand, ADivergingRunExitsFourWithItsFailureWritten) {
     EXPECT_LT(s["failure"]["time_s"].get<double>(), 0.5);
     EXPECT_FALSE(s["failure"]["message"].get<std::string>().empty());
     EXPECT_EQ(FirstLine(out + "/telemetry.csv").rfind(TelemetryHeaderStart(), 0), 0u);
-    fs::remove(mission);
   }
 }
 
 TEST(RunCommand, ABadFailureBoundIsBadInput) {
-  const std::string mission = DivergingMission("run_test_bad_bound", "failure: {max_speed_mps: -1}\n");
-  const std::string out = FreshDir("run_test_bad_bound_out");
+  const ScratchDir scratch("run_test_bad_bound");
+  const std::string mission = DivergingMission(scratch, "failure: {max_speed_mps: -1}\n");
+  const std::string out = scratch.Path("out");
   const CommandResult r = RunCli("run " + mission + " --out " + out);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("failure.max_speed_mps"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
-  fs::remove(mission);
 }
 
 TEST(RunCommand, HelpDocumentsTheExitCodes) {

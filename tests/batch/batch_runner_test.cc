@@ -8,7 +8,6 @@
 #include <map>
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -19,18 +18,13 @@
 #include "src/mission/mission_runner.h"
 #include "src/mission/mission_variation.h"
 #include "src/world/world_loader.h"
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
 namespace fs = std::filesystem;
 
 const std::string kMission = std::string(HOVERGUARD_SOURCE_DIR) + "/tests/batch/data/oracle_wall.yaml";
-
-std::string FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hoverguard_batch_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  return dir.string();
-}
 
 BatchOptions Options(const std::string& out, long runs = 12, int jobs = 1) {
   BatchOptions o;
@@ -97,7 +91,8 @@ TEST(BatchRunner, PreparedWorldCacheBuildsEachWorldOnceWhileKept) {
 }
 
 TEST(BatchRunner, ResultsDoNotDependOnTheNumberOfJobs) {
-  const std::string one = FreshDir("jobs1"), two = FreshDir("jobs2");
+  const testing::ScratchDir scratch("batch_test_jobs");
+  const std::string one = scratch.Path("jobs1"), two = scratch.Path("jobs2");
   const BatchResult a = RunBatch(Options(one, 12, 1));
   const BatchResult b = RunBatch(Options(two, 12, 2));
   ASSERT_EQ(a.runs.size(), 12u);
@@ -109,7 +104,8 @@ TEST(BatchRunner, ResultsDoNotDependOnTheNumberOfJobs) {
 }
 
 TEST(BatchRunner, ARunReplaysAloneBitForBit) {
-  const std::string dir = FreshDir("replay");
+  const testing::ScratchDir scratch("batch_test_replay");
+  const std::string dir = scratch.Path("replay");
   RunBatch(Options(dir, 4, 2));
   const MissionConfig base = LoadMission(kMission);
   const MissionConfig run3 = MissionForRun(base, 42, 3);
@@ -135,28 +131,29 @@ TEST(BatchRunner, ARunReplaysAloneBitForBit) {
 }
 
 TEST(BatchRunner, MergedShardsEqualOneBatch) {
-  const std::string whole = FreshDir("whole");
+  const testing::ScratchDir scratch("batch_test_shards");
+  const std::string whole = scratch.Path("whole");
   RunBatch(Options(whole, 10, 2));
   std::vector<std::string> shards;
   for (int k = 1; k <= 3; ++k) {
-    BatchOptions o = Options(FreshDir("shard" + std::to_string(k)), 10, 1);
+    BatchOptions o = Options(scratch.Path("shard" + std::to_string(k)), 10, 1);
     o.shard_index = k;
     o.shard_count = 3;
     const BatchResult r = RunBatch(o);
     EXPECT_EQ(r.runs.size(), k == 1 ? 4u : 3u);  // 0 3 6 9 | 1 4 7 | 2 5 8
     shards.push_back(o.out_dir);
   }
-  const std::string merged = FreshDir("merged");
+  const std::string merged = scratch.Path("merged");
   const MergeResult m = MergeShards(shards, merged);
   EXPECT_EQ(m.runs, 10);
   EXPECT_EQ(Lines(merged), Lines(whole));
   EXPECT_EQ(SummaryWithoutTiming(merged), SummaryWithoutTiming(whole));
 
   // A shard missing, given twice, or from another batch: refused, nothing written.
-  const std::string refused = FreshDir("refused");
+  const std::string refused = scratch.Path("refused");
   EXPECT_THROW(MergeShards({shards[0], shards[1]}, refused), std::runtime_error);
   EXPECT_THROW(MergeShards({shards[0], shards[0], shards[1], shards[2]}, refused), std::runtime_error);
-  BatchOptions other = Options(FreshDir("other_seed"), 10, 1);
+  BatchOptions other = Options(scratch.Path("other_seed"), 10, 1);
   other.seed = 7;
   other.shard_index = 3;
   other.shard_count = 3;
@@ -171,7 +168,8 @@ TEST(BatchRunner, MergedShardsEqualOneBatch) {
 }
 
 TEST(BatchRunner, ResumeRedoesOnlyMissingAndTornRuns) {
-  const std::string full = FreshDir("resume_full"), cut = FreshDir("resume_cut");
+  const testing::ScratchDir scratch("batch_test_resume");
+  const std::string full = scratch.Path("resume_full"), cut = scratch.Path("resume_cut");
   RunBatch(Options(full, 8, 2));
   RunBatch(Options(cut, 8, 2));
   // Keep the first 5 lines and half of the 6th: a batch killed while writing.
@@ -199,7 +197,8 @@ TEST(BatchRunner, ResumeRedoesOnlyMissingAndTornRuns) {
 }
 
 TEST(BatchRunner, RefusesAnExistingBatchWithoutResumeAndAnotherBatchWithIt) {
-  const std::string dir = FreshDir("existing");
+  const testing::ScratchDir scratch("batch_test_existing");
+  const std::string dir = scratch.Path("existing");
   RunBatch(Options(dir, 2, 1));
   const std::string before = fs::file_size(dir + "/runs.jsonl") > 0 ? "ok" : "";
   EXPECT_THROW(RunBatch(Options(dir, 2, 1)), std::runtime_error);
@@ -217,7 +216,8 @@ TEST(BatchRunner, RefusesAnExistingBatchWithoutResumeAndAnotherBatchWithIt) {
 }
 
 TEST(BatchRunner, RefusesBadOptionsBeforeWritingAnything) {
-  const std::string dir = FreshDir("bad_options");
+  const testing::ScratchDir scratch("batch_test_bad_options");
+  const std::string dir = scratch.Path("bad_options");
   auto expect_refused = [&](BatchOptions o, const std::string& part) {
     try {
       RunBatch(o);
@@ -246,7 +246,8 @@ TEST(BatchRunner, RefusesBadOptionsBeforeWritingAnything) {
 // whole number of 1 ms steps) is bad input of the batch, refused before anything is written, not
 // N failed runs.
 TEST(BatchRunner, AMissionNoRunCanFlyIsRefusedBeforeWritingAnything) {
-  const std::string dir = FreshDir("unrunnable");
+  const testing::ScratchDir scratch("batch_test_unrunnable");
+  const std::string dir = scratch.Path("unrunnable");
   const std::string mission = dir + ".yaml";
   std::ofstream(mission) << "world: " << HOVERGUARD_SOURCE_DIR
                          << "/worlds/wall.yaml\nperception: {mode: oracle, lidar: {rate_hz: 7}}\n";
@@ -260,7 +261,6 @@ TEST(BatchRunner, AMissionNoRunCanFlyIsRefusedBeforeWritingAnything) {
               std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(dir));
-  fs::remove(mission);
 }
 
 TEST(BatchRunner, AMissionThatVariesAnUnknownFieldIsRefused) {
@@ -278,7 +278,8 @@ TEST(BatchRunner, AMissionThatVariesAnUnknownFieldIsRefused) {
 }
 
 TEST(BatchRunner, CollisionsAreCountedWithAWilsonInterval) {
-  const std::string dir = FreshDir("collisions");
+  const testing::ScratchDir scratch("batch_test_collisions");
+  const std::string dir = scratch.Path("collisions");
   BatchOptions o = Options(dir, 10, 2);
   o.mission_path = std::string(HOVERGUARD_SOURCE_DIR) + "/tests/batch/data/oracle_wall_no_avoidance.yaml";
   const BatchResult r = RunBatch(o);
@@ -309,9 +310,9 @@ TEST(BatchRunner, CollisionsAreCountedWithAWilsonInterval) {
 }
 
 // The oracle wall with a speed bound of 4 m/s and sticks of 2-8 m/s: the runs with a fast stick
-// fail (bound_violated) within a second, the others fly their 6 s.
-std::string FailingMission() {
-  const std::string path = (fs::temp_directory_path() / ("hoverguard_batch_test_failing_" + std::to_string(::getpid()) + ".yaml")).string();
+// fail (bound_violated) within a second, the others fly their 6 s. Written into `dir`.
+std::string FailingMission(const testing::ScratchDir& dir) {
+  const std::string path = dir.Path("failing.yaml");
   std::ofstream(path) << "name: failing\nworld: " << HOVERGUARD_SOURCE_DIR
                       << "/worlds/wall.yaml\nduration: 6\nstart: {position: [-12, 0, -2], yaw: 0}\n"
                          "goal: {position: [10, 0, -2], radius: 1}\npilot: {kind: careless, speed: 4}\n"
@@ -321,9 +322,10 @@ std::string FailingMission() {
 }
 
 TEST(BatchRunner, FailedRunsAreRecordedCountedAndTheBatchGoesOn) {
-  const std::string dir = FreshDir("failures");
+  const testing::ScratchDir scratch("batch_test_failures");
+  const std::string dir = scratch.Path("failures");
   BatchOptions o = Options(dir, 10, 2);
-  o.mission_path = FailingMission();
+  o.mission_path = FailingMission(scratch);
   const BatchResult r = RunBatch(o);
   ASSERT_EQ(r.runs.size(), 10u);  // every run was flown and recorded
   const std::map<long, nlohmann::json> lines = Lines(dir);
@@ -397,13 +399,13 @@ TEST(BatchRunner, FailedRunsAreRecordedCountedAndTheBatchGoesOn) {
   std::vector<std::string> shards;
   for (int k = 1; k <= 2; ++k) {
     BatchOptions shard = o;
-    shard.out_dir = FreshDir("failures_shard" + std::to_string(k));
+    shard.out_dir = scratch.Path("failures_shard" + std::to_string(k));
     shard.shard_index = k;
     shard.shard_count = 2;
     RunBatch(shard);
     shards.push_back(shard.out_dir);
   }
-  const MergeResult merged = MergeShards(shards, FreshDir("failures_merged"));
+  const MergeResult merged = MergeShards(shards, scratch.Path("failures_merged"));
   EXPECT_EQ(merged.failures, failed);
   nlohmann::json m = nlohmann::json::parse(merged.summary_json);
   m.erase("timing");
@@ -411,10 +413,11 @@ TEST(BatchRunner, FailedRunsAreRecordedCountedAndTheBatchGoesOn) {
 }
 
 TEST(BatchRunner, AThrowingRunIsAnExceptionFailureAndTheBatchGoesOn) {
+  const testing::ScratchDir scratch("batch_test_exception");
   // Runs 3 and 6 throw (as a world that cannot be set up or a flight that throws would); the
   // others fly for real. Each thrown run is a line with failure kind "exception", its message,
   // no clearance and its drawn values; the summary counts them as failures, not collisions.
-  const std::string dir = FreshDir("exception");
+  const std::string dir = scratch.Path("exception");
   BatchOptions o = Options(dir, 8, 2);
   o.fly = [](const MissionConfig& mission, const WorldModel& world) {
     if (mission.seed == BatchRunSeed(42, 3) || mission.seed == BatchRunSeed(42, 6)) {

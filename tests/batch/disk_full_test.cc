@@ -22,6 +22,7 @@
 
 #include "tests/apps/run_cli.h"
 #include "tests/batch/batch_process.h"
+#include "tests/scratch_dir.h"
 
 namespace {
 
@@ -40,8 +41,6 @@ std::string BatchCommand(const std::string& out, bool resume) {
 class DiskFull : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = (fs::temp_directory_path() / ("hoverguard_disk_full_" + std::to_string(::getpid()))).string();
-    fs::remove_all(root_);
     fs::create_directories(root_ + "/disk");
     // HOVERGUARD_DISK_FULL_NO_MOUNT=1 forces the fallback (to test it where mounting works).
     mounted_ = std::getenv("HOVERGUARD_DISK_FULL_NO_MOUNT") == nullptr &&
@@ -54,9 +53,9 @@ class DiskFull : public ::testing::Test {
   }
   void TearDown() override {
     if (mounted_) ::umount2((root_ + "/disk").c_str(), MNT_DETACH);
-    fs::remove_all(root_);
   }
-  std::string root_;
+  const ScratchDir scratch_{"disk_full"};  // removed after TearDown has unmounted the disk
+  const std::string root_ = scratch_.path().string();
   bool mounted_ = false;
 };
 

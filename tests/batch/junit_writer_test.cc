@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/scratch_dir.h"
+
 namespace hoverguard {
 namespace {
 
@@ -220,10 +222,6 @@ class XmlReader {
 
 // --- Helpers ------------------------------------------------------------------------------------
 
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "hoverguard_junit_" + std::to_string(::getpid()) + "_" + name;
-}
-
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream out;
@@ -235,12 +233,12 @@ bool Exists(const std::string& path) { return ::access(path.c_str(), F_OK) == 0;
 
 Element WriteAndRead(const std::string& name, const std::string& suite,
                      const std::vector<JUnitCase>& cases, std::string* xml = nullptr) {
-  const std::string path = TempPath(name);
+  const testing::ScratchDir scratch("junit_write");
+  const std::string path = scratch.Path(name);
   WriteJUnit(path, suite, cases);
   const std::string text = ReadFile(path);
   if (xml != nullptr) *xml = text;
   EXPECT_FALSE(Exists(path + ".tmp"));
-  std::remove(path.c_str());
   Element root;
   XmlReader reader(text);
   EXPECT_TRUE(reader.Read(&root)) << reader.error() << "\n" << text;
@@ -382,7 +380,8 @@ TEST(WriteJUnit, AnEmptyBatchIsAValidEmptySuite) {
 }
 
 TEST(WriteJUnit, ReplacesAnExistingReport) {
-  const std::string path = TempPath("replace.xml");
+  const testing::ScratchDir scratch("junit_replace");
+  const std::string path = scratch.Path("replace.xml");
   { std::ofstream(path) << "old"; }
   JUnitCase c;
   c.name = "run 0";
@@ -390,7 +389,6 @@ TEST(WriteJUnit, ReplacesAnExistingReport) {
   const std::string xml = ReadFile(path);
   EXPECT_NE(xml.find("<testsuites name=\"new\""), std::string::npos) << xml;
   EXPECT_FALSE(Exists(path + ".tmp"));
-  std::remove(path.c_str());
 }
 
 TEST(WriteJUnit, ThrowsNamingThePathWhenItCannotBeWritten) {
@@ -402,7 +400,8 @@ TEST(WriteJUnit, ThrowsNamingThePathWhenItCannotBeWritten) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
   // The path is a non-empty directory: the .tmp is written, the rename fails and the .tmp is removed.
-  const std::string dir = TempPath("dir.xml");
+  const testing::ScratchDir scratch("junit_unwritable");
+  const std::string dir = scratch.Path("dir.xml");
   ASSERT_EQ(::mkdir(dir.c_str(), 0755), 0);
   { std::ofstream(dir + "/keep") << "x"; }
   try {
@@ -412,17 +411,17 @@ TEST(WriteJUnit, ThrowsNamingThePathWhenItCannotBeWritten) {
     EXPECT_NE(std::string(e.what()).find(dir), std::string::npos) << e.what();
   }
   EXPECT_FALSE(Exists(dir + ".tmp"));
-  std::remove((dir + "/keep").c_str());
-  ::rmdir(dir.c_str());
 }
 
 TEST(WriteJUnit, RejectsNegativeOrNonFiniteTimes) {
   JUnitCase c;
   c.time_s = -1;
-  EXPECT_THROW(WriteJUnit(TempPath("bad_time.xml"), "s", {c}), std::invalid_argument);
+  const testing::ScratchDir scratch("junit_bad_time");
+  const std::string path = scratch.Path("bad_time.xml");
+  EXPECT_THROW(WriteJUnit(path, "s", {c}), std::invalid_argument);
   c.time_s = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(WriteJUnit(TempPath("bad_time.xml"), "s", {c}), std::invalid_argument);
-  EXPECT_FALSE(Exists(TempPath("bad_time.xml")));
+  EXPECT_THROW(WriteJUnit(path, "s", {c}), std::invalid_argument);
+  EXPECT_FALSE(Exists(path));
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/batch/batch_process.h"
+#include "tests/scratch_dir.h"
 
 namespace {
 
@@ -33,14 +34,6 @@ std::vector<std::string> BatchArguments(const std::string& out, bool resume) {
   return a;
 }
 
-std::string Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("hoverguard_kill_resume_" + std::to_string(::getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir.parent_path());
-  return dir.string();
-}
-
 // The journal's whole lines so far (a torn tail has no newline); 0 when it does not exist yet.
 std::size_t WholeLines(const std::string& path) {
   const std::string text = ReadFile(path);
@@ -48,7 +41,8 @@ std::size_t WholeLines(const std::string& path) {
 }
 
 TEST(KillResume, RandomKillsResumeToTheUninterruptedBatch) {
-  const std::string reference = Scratch("reference");
+  const ScratchDir scratch("kill_resume");
+  const std::string reference = scratch.Path("reference");
   const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(WaitHoverguard(StartHoverguard(BatchArguments(reference, false), reference + ".log")), 0)
       << ReadFile(reference + ".log");
@@ -67,7 +61,7 @@ TEST(KillResume, RandomKillsResumeToTheUninterruptedBatch) {
   int killed_mid_run = 0;  // trials where a kill left a journal with some, not all, runs
   constexpr int kTrials = 20;
   for (int trial = 0; trial < kTrials; ++trial) {
-    const std::string out = Scratch("trial_" + std::to_string(trial));
+    const std::string out = scratch.Path("trial_" + std::to_string(trial));
     const int kills = kills_per_trial(random);
     for (int k = 0; k < kills; ++k) {
       const pid_t pid = StartHoverguard(BatchArguments(out, k > 0), out + ".log");
@@ -96,19 +90,18 @@ TEST(KillResume, RandomKillsResumeToTheUninterruptedBatch) {
   }
   // The seeded moments must have hit the runs themselves, not only start-up and the end.
   EXPECT_GE(killed_mid_run, 5);
-  fs::remove_all(fs::path(reference).parent_path());
 }
 
 // The narrowest window: killed between batch.json.tmp and its rename, the directory holds only
 // the temporary manifest. --resume must start the batch, not refuse the directory.
 TEST(KillResume, KilledWhileWritingTheManifestResumes) {
-  const std::string out = Scratch("manifest_only_tmp");
+  const ScratchDir scratch("kill_resume_manifest");
+  const std::string out = scratch.Path("manifest_only_tmp");
   fs::create_directories(out);
   std::ofstream(out + "/batch.json.tmp") << "{\"mission\": ";
   const int code = WaitHoverguard(StartHoverguard(BatchArguments(out, true), out + ".log"));
   ASSERT_EQ(code, 0) << ReadFile(out + ".log");
   EXPECT_EQ(SortedLines(out + "/runs.jsonl").size(), static_cast<std::size_t>(kRuns));
-  fs::remove_all(fs::path(out).parent_path());
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 // law on the same draws; the journal, resume, merge, summary (by_law, McNemar) and JUnit names
 // carry the law. Most tests inject a fake flight (BatchOptions::fly) whose outcome is a known
 // function of (index, law); one flies the real oracle wall with two laws.
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,6 +24,7 @@
 #include "src/batch/batch_summary.h"
 #include "src/mission/mission_loader.h"
 #include "src/mission/mission_variation.h"
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
@@ -33,18 +33,9 @@ namespace fs = std::filesystem;
 const std::string kRoot = HOVERGUARD_SOURCE_DIR;
 const std::vector<std::string> kLaws = {"hua", "px4_cp", "cbf"};
 
-std::string FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("hoverguard_paired_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir.string();
-}
-
-// A mission varying everything a batch can vary, flown with three laws.
-std::string PairedMission(const std::string& laws = "[hua, px4_cp, cbf]") {
-  const std::string path = (fs::temp_directory_path() /
-                            ("hoverguard_paired_test_mission_" + std::to_string(::getpid()) + ".yaml"))
-                               .string();
+// A mission varying everything a batch can vary, flown with three laws, written into `dir`.
+std::string PairedMission(const fs::path& dir, const std::string& laws = "[hua, px4_cp, cbf]") {
+  const std::string path = (dir / "paired.yaml").string();
   std::ofstream(path) << "name: paired\nworld: " << kRoot << "/worlds/wall.yaml\nduration: 8\n"
                       << "start: {position: [-12, 0, -2], yaw: 0}\n"
                       << "goal: {position: [10, 0, -2], radius: 1}\n"
@@ -126,9 +117,10 @@ class FakeFlights {
   std::set<const WorldModel*> worlds_;
 };
 
+// The mission is written beside `out` (in the test's scratch folder).
 BatchOptions Options(const std::string& out, FakeFlights& fake, long runs = 20, int jobs = 2) {
   BatchOptions o;
-  o.mission_path = PairedMission();
+  o.mission_path = PairedMission(fs::path(out).parent_path());
   o.runs = runs;
   o.jobs = jobs;
   o.seed = 11;
@@ -157,7 +149,8 @@ nlohmann::json Summary(const std::string& dir) {
 }
 
 TEST(PairedLaws, TheMissionFileListsTheLawsAndBadListsAreRefusedNamingTheItem) {
-  const MissionConfig m = LoadMission(PairedMission());
+  const testing::ScratchDir scratch("paired_test_laws");
+  const MissionConfig m = LoadMission(PairedMission(scratch.path()));
   EXPECT_EQ(m.batch.laws, kLaws);
   EXPECT_EQ(BatchLaws(m), kLaws);
   MissionConfig alone = m;
@@ -170,7 +163,7 @@ TEST(PairedLaws, TheMissionFileListsTheLawsAndBadListsAreRefusedNamingTheItem) {
                                    std::pair{std::string("[]"), std::string("batch.laws")},
                                    std::pair{std::string("hua"), std::string("batch.laws")}}) {
     try {
-      LoadMission(PairedMission(laws));
+      LoadMission(PairedMission(scratch.path(), laws));
       FAIL() << "accepted batch.laws: " << laws;
     } catch (const MissionLoadError& e) {
       EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
@@ -182,8 +175,9 @@ TEST(PairedLaws, TheMissionFileListsTheLawsAndBadListsAreRefusedNamingTheItem) {
 // noise, random pilot), world, start, yaw, goal, stick, wind, noise and perception mode — and
 // the runs of different indices differ.
 TEST(PairedLaws, EveryIndexIsFlownOnceWithEveryLawOnIdenticalDraws) {
+  const testing::ScratchDir scratch("paired_test_pairing");
   FakeFlights fake;
-  const std::string dir = FreshDir("pairing");
+  const std::string dir = scratch.Path("pairing");
   const BatchResult r = RunBatch(Options(dir, fake));
   EXPECT_EQ(r.laws, kLaws);
   ASSERT_EQ(r.runs.size(), 60u);
@@ -192,7 +186,7 @@ TEST(PairedLaws, EveryIndexIsFlownOnceWithEveryLawOnIdenticalDraws) {
   for (const auto& [key, n] : calls) EXPECT_EQ(n, 1) << key.index << " " << key.law;
   EXPECT_EQ(fake.worlds(), 1u);  // one shared world
   const auto& missions = fake.missions();
-  const MissionConfig base = LoadMission(PairedMission());
+  const MissionConfig base = LoadMission(PairedMission(scratch.path()));
   for (long i = 0; i < 20; ++i) {
     const MissionConfig& a = missions.at({i, "hua"});
     // Exactly MissionForRun's draws for index i.
@@ -270,8 +264,9 @@ TEST(PairedLaws, EveryIndexIsFlownOnceWithEveryLawOnIdenticalDraws) {
 // The by_law table against counts and statistics computed here from the fake's pattern: Wilson
 // intervals in closed form, McNemar's p by brute-force binomial sums.
 TEST(PairedLaws, TheByLawTableHoldsEachLawsRatesAndThePairedExactTest) {
+  const testing::ScratchDir scratch("paired_test_by_law");
   FakeFlights fake;
-  const std::string dir = FreshDir("by_law");
+  const std::string dir = scratch.Path("by_law");
   const BatchResult r = RunBatch(Options(dir, fake));
   const nlohmann::json s = nlohmann::json::parse(r.summary_json);
   EXPECT_EQ(s["laws"], nlohmann::json(kLaws));
@@ -354,8 +349,9 @@ TEST(PairedLaws, TheByLawTableHoldsEachLawsRatesAndThePairedExactTest) {
 }
 
 TEST(PairedLaws, JUnitCasesAndReportLinesNameTheLaw) {
+  const testing::ScratchDir scratch("paired_test_junit");
   FakeFlights fake;
-  const BatchOptions o = Options(FreshDir("junit"), fake, 6);
+  const BatchOptions o = Options(scratch.Path("junit"), fake, 6);
   const BatchResult r = RunBatch(o);
   const std::vector<JUnitCase> cases = BatchJUnitCases(o, r);
   ASSERT_EQ(cases.size(), 18u);
@@ -375,8 +371,9 @@ TEST(PairedLaws, JUnitCasesAndReportLinesNameTheLaw) {
 // Resume after a kill that lost some laws' runs of an index but not others (and tore a line):
 // exactly the missing (index, law) runs are flown again, and the batch equals the uncut one.
 TEST(PairedLaws, ResumeRedoesExactlyTheMissingLawsOfEachIndex) {
+  const testing::ScratchDir scratch("paired_test_resume");
   FakeFlights fake;
-  const std::string full = FreshDir("resume_full"), cut = FreshDir("resume_cut");
+  const std::string full = scratch.Path("resume_full"), cut = scratch.Path("resume_cut");
   RunBatch(Options(full, fake, 10));
   RunBatch(Options(cut, fake, 10));
   std::vector<std::string> kept, dropped_keys;
@@ -422,12 +419,13 @@ TEST(PairedLaws, ResumeRedoesExactlyTheMissingLawsOfEachIndex) {
 }
 
 TEST(PairedLaws, ShardsKeepEveryLawOfAnIndexAndMergeIntoTheWholeBatch) {
+  const testing::ScratchDir scratch("paired_test_shards");
   FakeFlights fake;
-  const std::string whole = FreshDir("whole");
+  const std::string whole = scratch.Path("whole");
   RunBatch(Options(whole, fake, 10));
   std::vector<std::string> shards;
   for (int k = 1; k <= 3; ++k) {
-    BatchOptions o = Options(FreshDir("shard" + std::to_string(k)), fake, 10);
+    BatchOptions o = Options(scratch.Path("shard" + std::to_string(k)), fake, 10);
     o.shard_index = k;
     o.shard_count = 3;
     const BatchResult r = RunBatch(o);
@@ -435,7 +433,7 @@ TEST(PairedLaws, ShardsKeepEveryLawOfAnIndexAndMergeIntoTheWholeBatch) {
     for (const BatchRun& run : r.runs) EXPECT_EQ(run.index % 3, k - 1);
     shards.push_back(o.out_dir);
   }
-  const std::string merged = FreshDir("merged");
+  const std::string merged = scratch.Path("merged");
   const MergeResult m = MergeShards(shards, merged);
   EXPECT_EQ(m.runs, 30);
   EXPECT_EQ(Lines(merged), Lines(whole));
@@ -455,7 +453,7 @@ TEST(PairedLaws, ShardsKeepEveryLawOfAnIndexAndMergeIntoTheWholeBatch) {
     for (const std::string& line : lines) out << line << "\n";
   }
   try {
-    MergeShards(shards, FreshDir("merged_refused"));
+    MergeShards(shards, scratch.Path("merged_refused"));
     FAIL() << "merged a shard that lacks a law's run";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("lacks run 4 with law px4_cp"), std::string::npos) << e.what();
@@ -465,11 +463,12 @@ TEST(PairedLaws, ShardsKeepEveryLawOfAnIndexAndMergeIntoTheWholeBatch) {
 // A directory of another list of laws is another batch (the mission changed, and the manifest
 // says which laws differ).
 TEST(PairedLaws, AnotherListOfLawsIsAnotherBatch) {
+  const testing::ScratchDir scratch("paired_test_other_laws");
   FakeFlights fake;
-  const std::string dir = FreshDir("other_laws");
+  const std::string dir = scratch.Path("other_laws");
   RunBatch(Options(dir, fake, 3));
   BatchOptions o = Options(dir, fake, 3);
-  o.mission_path = PairedMission("[hua, cbf]");
+  o.mission_path = PairedMission(scratch.path(), "[hua, cbf]");
   o.resume = true;
   try {
     RunBatch(o);
@@ -486,13 +485,14 @@ TEST(PairedLaws, AnotherListOfLawsIsAnotherBatch) {
 // Batches written before laws existed: lines without "law", a batch.json without "laws". They
 // are batches of the paper's law; they resume and merge as they are.
 TEST(PairedLaws, JournalsWrittenBeforeLawsExistedResumeAndMergeAsBatchesOfHua) {
+  const testing::ScratchDir scratch("paired_test_legacy");
   const std::string mission = kRoot + "/tests/batch/data/oracle_wall.yaml";
   BatchOptions o;
   o.mission_path = mission;
   o.runs = 4;
   o.jobs = 2;
   o.seed = 5;
-  o.out_dir = FreshDir("legacy");
+  o.out_dir = scratch.Path("legacy");
   const BatchResult fresh = RunBatch(o);
   const nlohmann::json expected = nlohmann::json::parse(fresh.summary_json);
   // Make it an old directory: no "laws" in batch.json, no "law" (nor the newer fields) in lines.
@@ -532,7 +532,8 @@ TEST(PairedLaws, JournalsWrittenBeforeLawsExistedResumeAndMergeAsBatchesOfHua) {
 // checks the mechanics on real flights (draws, seeds, journal) — after the loop's law registry
 // lands, "none" flies without avoidance and its outcomes will differ from hua's.
 TEST(PairedLaws, RealFlightsOfTwoLawsShareTheirDraws) {
-  const std::string path = (fs::temp_directory_path() / ("hoverguard_paired_real_" + std::to_string(::getpid()) + ".yaml")).string();
+  const testing::ScratchDir scratch("paired_test_real");
+  const std::string path = scratch.Path("real.yaml");
   {
     std::ifstream in(kRoot + "/tests/batch/data/oracle_wall.yaml");
     std::ofstream out(path);
@@ -547,7 +548,7 @@ TEST(PairedLaws, RealFlightsOfTwoLawsShareTheirDraws) {
   o.runs = 3;
   o.jobs = 2;
   o.seed = 42;
-  o.out_dir = FreshDir("real");
+  o.out_dir = scratch.Path("real");
   const BatchResult r = RunBatch(o);
   ASSERT_EQ(r.runs.size(), 6u);
   const std::map<RunKey, nlohmann::json> lines = Lines(o.out_dir);
@@ -565,7 +566,6 @@ TEST(PairedLaws, RealFlightsOfTwoLawsShareTheirDraws) {
   }
   const nlohmann::json s = nlohmann::json::parse(r.summary_json);
   EXPECT_EQ(s["by_law"]["none"]["paired"]["pairs"].get<long>(), 3);
-  fs::remove(path);
 }
 
 }  // namespace

@@ -1,8 +1,5 @@
 #include "src/batch/runs_journal.h"
 
-#include <unistd.h>
-
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -12,16 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/scratch_dir.h"
+
 namespace hoverguard {
 namespace {
-
-// A fresh, absent path per test.
-std::string TempPath(const std::string& name) {
-  const std::string path = ::testing::TempDir() + "hoverguard_journal_" +
-                           std::to_string(::getpid()) + "_" + name + ".jsonl";
-  std::remove(path.c_str());
-  return path;
-}
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -53,7 +44,8 @@ std::string ErrorOf(F f) {
 }
 
 TEST(RunsJournal, AppendedLinesReloadByIndex) {
-  const std::string path = TempPath("round_trip");
+  const testing::ScratchDir scratch("journal_round_trip");
+  const std::string path = scratch.Path("runs.jsonl");
   {
     RunsJournal journal(path, /*resume=*/false);
     EXPECT_EQ(journal.path(), path);
@@ -80,11 +72,11 @@ TEST(RunsJournal, AppendedLinesReloadByIndex) {
     journal.Append(Line(3));
   }
   EXPECT_EQ(ReadJournal(path).lines.size(), 4u);
-  std::remove(path.c_str());
 }
 
 TEST(RunsJournal, ResumeCutsATornLastLineAndKeepsTheGoodOnes) {
-  const std::string path = TempPath("torn");
+  const testing::ScratchDir scratch("journal_torn");
+  const std::string path = scratch.Path("runs.jsonl");
   const std::string good = Line(0) + "\n" + Line(1) + "\n";
   WriteFile(path, good + "{\"index\":2,\"outc");  // killed mid-write
 
@@ -107,11 +99,11 @@ TEST(RunsJournal, ResumeCutsATornLastLineAndKeepsTheGoodOnes) {
   const JournalLoad after = ReadJournal(path);
   EXPECT_FALSE(after.torn_tail);
   EXPECT_EQ(after.lines.at(Key(2)), Line(2, "redone"));
-  std::remove(path.c_str());
 }
 
 TEST(RunsJournal, ALastLineWithoutNewlineIsTornEvenIfItParses) {
-  const std::string path = TempPath("no_newline");
+  const testing::ScratchDir scratch("journal_no_newline");
+  const std::string path = scratch.Path("runs.jsonl");
   WriteFile(path, Line(0) + "\n" + Line(1));
   {
     RunsJournal journal(path, /*resume=*/true);
@@ -119,11 +111,11 @@ TEST(RunsJournal, ALastLineWithoutNewlineIsTornEvenIfItParses) {
     EXPECT_EQ(journal.loaded().lines.count(Key(1)), 0u);
   }
   EXPECT_EQ(ReadFile(path), Line(0) + "\n");
-  std::remove(path.c_str());
 }
 
 TEST(RunsJournal, ACompleteButInvalidLastLineIsTorn) {
-  const std::string path = TempPath("bad_last");
+  const testing::ScratchDir scratch("journal_bad_last");
+  const std::string path = scratch.Path("runs.jsonl");
   WriteFile(path, Line(0) + "\n{\"index\":1,\"x\":\x01}\n");
   {
     RunsJournal journal(path, /*resume=*/true);
@@ -131,11 +123,11 @@ TEST(RunsJournal, ACompleteButInvalidLastLineIsTorn) {
     EXPECT_EQ(journal.loaded().lines.size(), 1u);
   }
   EXPECT_EQ(ReadFile(path), Line(0) + "\n");
-  std::remove(path.c_str());
 }
 
 TEST(RunsJournal, ABadLineBeforeTheLastIsCorruptionNamingPathAndLine) {
-  const std::string path = TempPath("corrupt");
+  const testing::ScratchDir scratch("journal_corrupt");
+  const std::string path = scratch.Path("runs.jsonl");
   const std::string content = Line(0) + "\n" + "{\"index\":1,\"outc\n" + Line(2) + "\n";
   WriteFile(path, content);
   const std::string resume_error = ErrorOf([&] { RunsJournal journal(path, true); });
@@ -150,25 +142,25 @@ TEST(RunsJournal, ABadLineBeforeTheLastIsCorruptionNamingPathAndLine) {
     const std::string error = ErrorOf([&] { ReadJournal(path); });
     EXPECT_NE(error.find(path + ":2:"), std::string::npos) << bad << ": " << error;
   }
-  std::remove(path.c_str());
 }
 
 TEST(RunsJournal, DuplicateIndicesKeepTheFirstAndAreCounted) {
-  const std::string path = TempPath("duplicates");
+  const testing::ScratchDir scratch("journal_duplicates");
+  const std::string path = scratch.Path("runs.jsonl");
   WriteFile(path, Line(0, "first") + "\n" + Line(1) + "\n" + Line(0, "second") + "\n" +
                       Line(0, "third") + "\n");
   const JournalLoad load = ReadJournal(path);
   EXPECT_EQ(load.duplicates, 2);
   EXPECT_EQ(load.lines.size(), 2u);
   EXPECT_EQ(load.lines.at(Key(0)), Line(0, "first"));
-  std::remove(path.c_str());
 }
 
 // A paired batch writes one line per (index, law): the same index under two laws is two runs, not
 // a duplicate; a line without "law" (an older journal) is the paper's law's; a "law" that is not
 // a name is a bad line.
 TEST(RunsJournal, LinesAreKeyedByIndexAndLaw) {
-  const std::string path = TempPath("laws");
+  const testing::ScratchDir scratch("journal_laws");
+  const std::string path = scratch.Path("runs.jsonl");
   const std::string a = "{\"index\":3,\"law\":\"px4_cp\"}", b = "{\"index\":3,\"law\":\"cbf\"}";
   const std::string legacy = Line(3), hua = "{\"index\":3,\"law\":\"hua\",\"x\":2}";
   {
@@ -189,11 +181,11 @@ TEST(RunsJournal, LinesAreKeyedByIndexAndLaw) {
   WriteFile(path, a + "\n{\"index\":4,\"law\":null}\n" + b + "\n");
   const std::string error = ErrorOf([&] { ReadJournal(path); });
   EXPECT_NE(error.find(path + ":2: \"law\" is not a law's name"), std::string::npos) << error;
-  std::remove(path.c_str());
 }
 
 TEST(RunsJournal, WithoutResumeANonEmptyFileIsRefused) {
-  const std::string path = TempPath("exists");
+  const testing::ScratchDir scratch("journal_exists");
+  const std::string path = scratch.Path("runs.jsonl");
   WriteFile(path, Line(0) + "\n");
   const std::string error = ErrorOf([&] { RunsJournal journal(path, /*resume=*/false); });
   EXPECT_NE(error.find(path), std::string::npos) << error;
@@ -202,11 +194,11 @@ TEST(RunsJournal, WithoutResumeANonEmptyFileIsRefused) {
   WriteFile(path, "");  // an empty file is fine
   { RunsJournal journal(path, /*resume=*/false); journal.Append(Line(5)); }
   EXPECT_EQ(ReadFile(path), Line(5) + "\n");
-  std::remove(path.c_str());
 }
 
 TEST(RunsJournal, ResumeWithoutAFileStartsEmpty) {
-  const std::string path = TempPath("resume_new");
+  const testing::ScratchDir scratch("journal_resume_new");
+  const std::string path = scratch.Path("runs.jsonl");
   {
     RunsJournal journal(path, /*resume=*/true);
     EXPECT_TRUE(journal.loaded().lines.empty());
@@ -214,11 +206,11 @@ TEST(RunsJournal, ResumeWithoutAFileStartsEmpty) {
     journal.Append(Line(0));
   }
   EXPECT_EQ(ReadFile(path), Line(0) + "\n");
-  std::remove(path.c_str());
 }
 
 TEST(RunsJournal, ConcurrentAppendsFromFourThreadsGiveIntactLines) {
-  const std::string path = TempPath("threads");
+  const testing::ScratchDir scratch("journal_threads");
+  const std::string path = scratch.Path("runs.jsonl");
   const std::string payload(3000, 'x');  // long lines, so an unlocked interleaving would show
   {
     RunsJournal journal(path, /*resume=*/false);
@@ -240,11 +232,11 @@ TEST(RunsJournal, ConcurrentAppendsFromFourThreadsGiveIntactLines) {
     bytes += Line(index, payload).size() + 1;
   }
   EXPECT_EQ(ReadFile(path).size(), bytes);  // nothing but the 400 lines
-  std::remove(path.c_str());
 }
 
 TEST(RunsJournal, AppendRefusesALineWithANewlineOrThatCouldNotBeReadBack) {
-  const std::string path = TempPath("refuse");
+  const testing::ScratchDir scratch("journal_refuse");
+  const std::string path = scratch.Path("runs.jsonl");
   {
     RunsJournal journal(path, /*resume=*/false);
     EXPECT_THROW(journal.Append(Line(0) + "\n"), std::invalid_argument);
@@ -254,11 +246,11 @@ TEST(RunsJournal, AppendRefusesALineWithANewlineOrThatCouldNotBeReadBack) {
     EXPECT_THROW(journal.Append(""), std::invalid_argument);
   }
   EXPECT_EQ(ReadFile(path), "");
-  std::remove(path.c_str());
 }
 
 TEST(RunsJournal, ReadingAMissingJournalThrowsNamingIt) {
-  const std::string path = TempPath("missing");
+  const testing::ScratchDir scratch("journal_missing");
+  const std::string path = scratch.Path("runs.jsonl");
   const std::string error = ErrorOf([&] { ReadJournal(path); });
   EXPECT_NE(error.find(path), std::string::npos) << error;
   const std::string open_error =

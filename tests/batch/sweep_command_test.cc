@@ -7,19 +7,21 @@
 #include <gtest/gtest.h>
 
 #include "tests/apps/run_cli.h"
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
 namespace fs = std::filesystem;
-using testing::FreshDir;
 using testing::RunCli;
+using testing::ScratchDir;
 
 const std::string kRoot = HOVERGUARD_SOURCE_DIR;
 const std::string kMission = kRoot + "/worlds/missions/sweep/forest_envelope.yaml";
 
 // Runs `arguments`, expects exit 2 with `message` in the output and no output directory.
 void ExpectRefused(const std::string& arguments, const std::string& message) {
-  const std::string out = FreshDir("sweep_cli_refused");
+  const ScratchDir scratch("sweep_cli_refused");
+  const std::string out = scratch.Path("out");
   const testing::CommandResult r = RunCli(arguments + " --out " + out);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
@@ -39,7 +41,8 @@ TEST(SweepCommand, BadInputExitsTwoNamingTheFieldAndValue) {
                 "give --force to fly it");
   ExpectRefused("sweep " + kMission + " --runs 0", "--runs = 0: must be >= 1");
   // A bad `sweep:` section: the file, its line and the field.
-  const std::string bad = FreshDir("sweep_cli_mission") + ".yaml";
+  const ScratchDir scratch("sweep_cli_mission");
+  const std::string bad = scratch.Path("mission.yaml");
   std::ofstream(bad) << "world: " << kRoot << "/worlds/forest.yaml\nsweep:\n  speed: [1, 2]\n  fog: [1]\n";
   ExpectRefused("sweep " + bad + " --runs 2", bad + ":4: sweep.fog: unknown sweep field \"fog\"");
   std::ofstream(bad) << "world: " << kRoot << "/worlds/forest.yaml\nsweep:\n  speed: []\n";
@@ -48,11 +51,11 @@ TEST(SweepCommand, BadInputExitsTwoNamingTheFieldAndValue) {
   std::ofstream(bad) << "world: " << kRoot << "/worlds/forest.yaml\nsweep:\n  speed: [1, 2]\n"
                      << "duration: -1\n";
   ExpectRefused("sweep " + bad + " --runs 2", bad + ":4:");
-  fs::remove(bad);
 }
 
 TEST(SweepCommand, MergeOfANonSweepDirectoryExitsTwo) {
-  const std::string dir = FreshDir("sweep_cli_not_a_sweep");
+  const ScratchDir scratch("sweep_cli_not_a_sweep");
+  const std::string dir = scratch.Path("dir");
   fs::create_directories(dir);
   const testing::CommandResult r = RunCli("sweep-merge " + dir + " --out " + dir + "_merged");
   EXPECT_EQ(r.exit_code, 2) << r.output;

@@ -3,8 +3,6 @@
 // journal keyed by (cell, index, law), resume after a torn journal and --jobs giving byte-identical
 // envelopes, shards merging into the single sweep, and the attribution of collisions to
 // perception or control by the oracle re-flight.
-#include <unistd.h>
-
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -18,19 +16,13 @@
 
 #include "src/batch/runs_journal.h"
 #include "src/batch/sweep_runner.h"
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
 namespace fs = std::filesystem;
 
 const std::string kRoot = HOVERGUARD_SOURCE_DIR;
-
-std::string FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("hoverguard_sweep_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir.string();
-}
 
 std::string Read(const std::string& path) {
   std::ifstream in(path);
@@ -40,9 +32,9 @@ std::string Read(const std::string& path) {
 }
 
 // Lidar perception, two laws, starts across a 4 m line; the grid: 2 densities x 3 speeds.
-std::string SweepMission() {
-  const std::string path =
-      (fs::temp_directory_path() / ("hoverguard_sweep_test_" + std::to_string(::getpid()) + ".yaml")).string();
+// Written into `dir`.
+std::string SweepMission(const fs::path& dir) {
+  const std::string path = (dir / "sweep.yaml").string();
   std::ofstream(path) << "name: sweep_test\nworld: " << kRoot << "/worlds/forest.yaml\nduration: 8\n"
                       << "goal: {position: [60, 0, -2], radius: 2}\n"
                       << "pilot: {kind: careless, speed: 3}\nperception: {mode: lidar}\n"
@@ -84,9 +76,10 @@ FlyFunction Fake(std::atomic<long>* calls) {
   };
 }
 
+// The mission is written beside `out` (in the test's scratch folder).
 SweepOptions Options(const std::string& out, std::atomic<long>* calls, int jobs = 2) {
   SweepOptions o;
-  o.mission_path = SweepMission();
+  o.mission_path = SweepMission(fs::path(out).parent_path());
   o.runs = 8;
   o.jobs = jobs;
   o.seed = 5;
@@ -103,8 +96,9 @@ std::map<RunKey, nlohmann::json> Lines(const std::string& dir) {
 }
 
 TEST(SweepRunner, RunIOfEveryCellFliesTheSameDrawsButTheSweptValues) {
+  const testing::ScratchDir scratch("sweep_test_pairing");
   std::atomic<long> calls{0};
-  const std::string dir = FreshDir("pairing");
+  const std::string dir = scratch.Path("pairing");
   const SweepResult r = RunSweep(Options(dir, &calls));
   EXPECT_EQ(r.runs, 6 * 8 * 2);
   const auto lines = Lines(dir);
@@ -134,8 +128,9 @@ TEST(SweepRunner, RunIOfEveryCellFliesTheSameDrawsButTheSweptValues) {
 }
 
 TEST(SweepRunner, CollisionsAreAttributedToPerceptionOrControlByTheOracleReflight) {
+  const testing::ScratchDir scratch("sweep_test_attribution");
   std::atomic<long> calls{0};
-  const std::string dir = FreshDir("attribution");
+  const std::string dir = scratch.Path("attribution");
   RunSweep(Options(dir, &calls));
   long collided = 0, perception = 0, control = 0;
   for (const auto& [key, j] : Lines(dir)) {
@@ -170,8 +165,9 @@ TEST(SweepRunner, CollisionsAreAttributedToPerceptionOrControlByTheOracleRefligh
 }
 
 TEST(SweepRunner, EnvelopeIsTheSameWhateverTheJobs) {
+  const testing::ScratchDir scratch("sweep_test_jobs");
   std::atomic<long> calls{0};
-  const std::string one = FreshDir("jobs1"), two = FreshDir("jobs2");
+  const std::string one = scratch.Path("jobs1"), two = scratch.Path("jobs2");
   RunSweep(Options(one, &calls, 1));
   RunSweep(Options(two, &calls, 2));
   EXPECT_EQ(Read(one + "/envelope.csv"), Read(two + "/envelope.csv"));
@@ -182,8 +178,9 @@ TEST(SweepRunner, EnvelopeIsTheSameWhateverTheJobs) {
 }
 
 TEST(SweepRunner, ResumeAfterATornJournalGivesTheSameEnvelope) {
+  const testing::ScratchDir scratch("sweep_test_resume");
   std::atomic<long> calls{0};
-  const std::string full = FreshDir("full"), cut = FreshDir("cut");
+  const std::string full = scratch.Path("full"), cut = scratch.Path("cut");
   RunSweep(Options(full, &calls));
   // The interrupted sweep: its manifest, its first 30 lines and half of the 31st.
   fs::create_directories(cut);
@@ -215,9 +212,10 @@ TEST(SweepRunner, ResumeAfterATornJournalGivesTheSameEnvelope) {
 }
 
 TEST(SweepRunner, ShardsMergeIntoTheSingleSweep) {
+  const testing::ScratchDir scratch("sweep_test_shards");
   std::atomic<long> calls{0};
-  const std::string whole = FreshDir("whole"), s1 = FreshDir("s1"), s2 = FreshDir("s2"),
-                    merged = FreshDir("merged");
+  const std::string whole = scratch.Path("whole"), s1 = scratch.Path("s1"), s2 = scratch.Path("s2"),
+                    merged = scratch.Path("merged");
   RunSweep(Options(whole, &calls));
   SweepOptions a = Options(s1, &calls), b = Options(s2, &calls);
   a.shard_index = 1;
@@ -233,12 +231,12 @@ TEST(SweepRunner, ShardsMergeIntoTheSingleSweep) {
 
 // A sweep of one cell is the batch: the same lines but for the sweep's own fields.
 TEST(SweepRunner, AOneCellSweepFliesTheBatchsRuns) {
+  const testing::ScratchDir scratch("sweep_test_one_cell");
   std::atomic<long> calls{0};
-  const std::string mission =
-      (fs::temp_directory_path() / ("hoverguard_sweep_test_plain_" + std::to_string(::getpid()) + ".yaml")).string();
-  std::string text = Read(SweepMission());
+  const std::string mission = scratch.Path("plain.yaml");
+  std::string text = Read(SweepMission(scratch.path()));
   std::ofstream(mission) << text.substr(0, text.find("sweep:"));
-  const std::string sweep_dir = FreshDir("one_cell"), batch_dir = FreshDir("one_cell_batch");
+  const std::string sweep_dir = scratch.Path("one_cell"), batch_dir = scratch.Path("one_cell_batch");
   SweepOptions s = Options(sweep_dir, &calls);
   s.mission_path = mission;
   s.vary = {"law=hua,none"};
@@ -264,7 +262,8 @@ TEST(SweepRunner, AOneCellSweepFliesTheBatchsRuns) {
 }
 
 TEST(SweepRunner, TheJournalKeysLinesByCell) {
-  const std::string dir = FreshDir("journal");
+  const testing::ScratchDir scratch("sweep_test_journal");
+  const std::string dir = scratch.Path("journal");
   fs::create_directories(dir);
   {
     RunsJournal journal(dir + "/runs.jsonl", false);

@@ -17,6 +17,7 @@
 #include "src/mission/mission_runner.h"
 #include "src/mission/mission_variation.h"
 #include "src/world/world_loader.h"
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
@@ -224,10 +225,8 @@ std::map<long, nlohmann::json> Lines(const std::string& dir) {
 }
 
 TEST(FaultBatch, DrawsEachRunsFaultsAndRecordsThemTheSameWithAnyJobs) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("hoverguard_fault_batch_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::ScratchDir scratch("fault_batch");
+  const fs::path& dir = scratch.path();
   const std::string mission = (dir / "m.yaml").string();
   std::ofstream(mission)
       << "world: " << kRoot << "/worlds/wall.yaml\n"
@@ -277,7 +276,6 @@ TEST(FaultBatch, DrawsEachRunsFaultsAndRecordsThemTheSameWithAnyJobs) {
   MissionConfig plain = base;
   plain.batch.faults.clear();
   EXPECT_EQ(MissionForRun(plain, 9, 2).seed, MissionForRun(base, 9, 2).seed);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -2,8 +2,6 @@
 // Shared by the fuzz harnesses (tests/fuzz/README.md): where the source tree is, and a private
 // scratch directory for inputs that must be files.
 
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -11,23 +9,25 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
+
+#include "tests/scratch_dir.h"
 
 namespace hoverguard::fuzz {
 
 // The repository the harness was built from (worlds/, meshes/ for relative paths).
 inline std::string SourceDir() { return HOVERGUARD_SOURCE_DIR; }
 
-// A directory of this process's own under /dev/shm (else the temporary directory), created once.
+// A directory of this process's own under /dev/shm (else the temporary directory), created once
+// and removed when the process exits normally (a crash leaves it, with the input being read).
 inline const std::string& ScratchDir() {
-  static const std::string dir = [] {
-    std::filesystem::path base = "/dev/shm";
+  static const testing::ScratchDir dir("fuzz", [] {
     std::error_code error;
-    if (!std::filesystem::is_directory(base, error)) base = std::filesystem::temp_directory_path();
-    const std::filesystem::path d = base / ("hoverguard_fuzz_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d.string();
-  }();
-  return dir;
+    return std::filesystem::is_directory("/dev/shm", error) ? std::filesystem::path("/dev/shm")
+                                                           : std::filesystem::temp_directory_path();
+  }());
+  static const std::string path = dir.path().string();
+  return path;
 }
 
 inline void WriteBytes(const std::string& path, const std::uint8_t* data, std::size_t size) {

@@ -20,6 +20,7 @@
 #include "src/mission/mission_runner.h"
 #include "src/world/world_loader.h"
 #include "tests/apps/run_cli.h"
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
@@ -313,8 +314,8 @@ TEST(FlowConfig, ARateThatIsNotOnControlTicksIsRefusedBeforeTheRun) {
 }
 
 TEST(FlowConfig, HoverguardRunExitsTwoOnABadFlowField) {
-  const std::string dir = testing::FreshDir("flow_bad_config");
-  std::filesystem::create_directories(dir);
+  const testing::ScratchDir scratch("flow_bad_config");
+  const std::string dir = scratch.path().string();
   const std::string file = dir + "/bad.yaml";
   std::ofstream(file) << "world: " << std::string(HOVERGUARD_SOURCE_DIR)
                       << "/worlds/wall.yaml\navoidance: {mode: optical_flow}\nperception:\n"
@@ -324,7 +325,6 @@ TEST(FlowConfig, HoverguardRunExitsTwoOnABadFlowField) {
   EXPECT_NE(r.output.find(file), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("perception.optical_flow.max_range"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("0"), std::string::npos) << r.output;
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

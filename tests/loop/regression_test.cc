@@ -25,6 +25,7 @@
 #include "src/paper/paper_report.h"
 #include "src/paper/paper_simulations.h"
 #include "src/world/world_loader.h"
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
@@ -166,12 +167,9 @@ TEST(SectionVRegression, SummaryAndTracesAreUnchanged) {
                                                          {"digest", TraceDigest(run.result)}};
     }
   }
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("hoverguard_regression_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  WritePaperOutputs(reports, stack, dir.string());
-  nlohmann::json summary = ReadJson((dir / "summary.json").string());
-  std::filesystem::remove_all(dir);
+  const testing::ScratchDir dir("regression");
+  WritePaperOutputs(reports, stack, dir.path().string());
+  nlohmann::json summary = ReadJson(dir.Path("summary.json"));
   // wall_seconds: the measured time of each run.
   for (auto& sim : summary["simulations"]) {
     for (auto& run : sim["runs"]) run.erase("wall_seconds");

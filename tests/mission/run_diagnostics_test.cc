@@ -17,6 +17,7 @@
 #include "src/mission/mission_runner.h"
 #include "src/validation/point_triangle.h"
 #include "src/world/primitives.h"
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
@@ -114,8 +115,8 @@ TEST(RunDiagnosticsTest, ClearancesApartAndNearestObjectPerRowMatchBruteForce) {
   EXPECT_GT(post_rows, 10);  // the post was the nearest other object for a while
 
   // telemetry.csv: the header is kTelemetryColumns, each row's cells those values, names quoted.
-  const std::string dir = ::testing::TempDir() + "/run_diagnostics_csv";
-  std::filesystem::create_directories(dir);
+  const testing::ScratchDir scratch("run_diagnostics_csv");
+  const std::string dir = scratch.path().string();
   WriteMissionOutputs(r, dir);
   std::ifstream in(dir + "/telemetry.csv");
   std::string line;

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/scratch_dir.h"
+
 namespace hoverguard {
 namespace {
 
@@ -41,16 +43,8 @@ double TenDigits(double v) {
 
 class CsvWriterTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "csv_writer_test_XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-  fs::path dir_;
+  const testing::ScratchDir scratch_{"csv_writer_test"};
+  const fs::path dir_ = scratch_.path();
 };
 
 TEST_F(CsvWriterTest, HeaderAndRowsRoundTrip) {

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -12,6 +11,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
@@ -81,16 +82,8 @@ Figure TwoPanelFigure() {
 
 class FigureWriterTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "figure_writer_test_XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-  fs::path dir_;
+  const testing::ScratchDir scratch_{"figure_writer_test"};
+  const fs::path dir_ = scratch_.path();
 };
 
 TEST_F(FigureWriterTest, WritesTwoPanelPngOfTheRequestedSize) {

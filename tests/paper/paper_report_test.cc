@@ -9,17 +9,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/scratch_dir.h"
+
 namespace hoverguard {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path FreshDirectory(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hoverguard_" + name + "_" +
-                                                    std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
-  fs::remove_all(dir);
-  return dir;
-}
 
 std::string FirstLine(const fs::path& path) {
   std::ifstream in(path);
@@ -29,7 +24,8 @@ std::string FirstLine(const fs::path& path) {
 }
 
 TEST(PaperReport, WritesCsvFigureAndSummaryWithEquilibria) {
-  const fs::path dir = FreshDirectory("report");
+  const testing::ScratchDir scratch("paper_report");
+  const fs::path& dir = scratch.path();
   const FlightStackConfig stack = PaperFlightStack();
   const PaperSimulationReport report = RunPaperSimulation(MakePaperSimulation("sim2b"), stack);
   WritePaperOutputs({report}, stack, dir.string());
@@ -51,11 +47,11 @@ TEST(PaperReport, WritesCsvFigureAndSummaryWithEquilibria) {
   EXPECT_DOUBLE_EQ(phases[0]["d_end"].get<double>(), report.runs.front().phases[0].d_end);
   EXPECT_TRUE(phases.back()["d_analytic"].is_null());  // eta = -1: no equilibrium
   EXPECT_EQ(summary["simulations"]["sim2b"]["runs"][0]["sigma_mode"], "static");
-  fs::remove_all(dir);
 }
 
 TEST(PaperReport, Simulation3AloneStillChecksTheClaimAgainstSimulation1) {
-  const fs::path dir = FreshDirectory("claim");
+  const testing::ScratchDir scratch("paper_claim");
+  const fs::path& dir = scratch.path();
   const FlightStackConfig stack = PaperFlightStack();
   WritePaperOutputs({RunPaperSimulation(MakePaperSimulation("sim3"), stack)}, stack, dir.string());
   std::ifstream in(dir / "summary.json");
@@ -65,11 +61,11 @@ TEST(PaperReport, Simulation3AloneStillChecksTheClaimAgainstSimulation1) {
   EXPECT_GT(comparisons[0]["max_abs_d_difference_vs_sim1"].get<double>(), 2.0);
   EXPECT_LT(comparisons[1]["max_abs_d_difference_vs_sim1"].get<double>(), 0.05);
   EXPECT_FALSE(fs::exists(dir / "sim1.csv"));  // the reference run is not written
-  fs::remove_all(dir);
 }
 
 TEST(PaperReport, UnwritableDirectoryIsReportedByPath) {
-  const fs::path file = FreshDirectory("blocker");
+  const testing::ScratchDir scratch("paper_blocker");
+  const fs::path file = scratch.path() / "blocker";
   std::ofstream(file.string()) << "not a directory";
   const std::string out = (file / "sub").string();
   const FlightStackConfig stack = PaperFlightStack();
@@ -79,7 +75,6 @@ TEST(PaperReport, UnwritableDirectoryIsReportedByPath) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(out), std::string::npos) << e.what();
   }
-  fs::remove(file);
 }
 
 }  // namespace

@@ -16,13 +16,14 @@
 #include "src/mission/telemetry_sample.h"
 #include "src/report/replay_document.h"
 #include "tests/apps/run_cli.h"
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
 
-using testing::FreshDir;
 using testing::ReadText;
 using testing::RunCli;
+using testing::ScratchDir;
 
 const std::string kSource = HOVERGUARD_SOURCE_DIR;
 
@@ -101,7 +102,8 @@ class ReplayBrowserTest : public ::testing::Test {
 };
 
 TEST_F(ReplayBrowserTest, ForestReplayShowsTheRecordedRunAndSeeksToTheTelemetry) {
-  const std::string dir = FreshDir("replay_browser_forest");
+  const ScratchDir scratch("replay_browser_forest");
+  const std::string dir = scratch.Path("out");
   const testing::CommandResult r = RunCli("run " + kSource + "/worlds/missions/forest.yaml --replay --out " + dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const ReplayCounts counts = CheckReplayDocument(ReadText(dir + "/replay.json"), "replay.json");
@@ -138,7 +140,8 @@ TEST_F(ReplayBrowserTest, ForestReplayShowsTheRecordedRunAndSeeksToTheTelemetry)
 }
 
 TEST_F(ReplayBrowserTest, ReplayCommandRebuildsThePageAndRefusesBadRunDirectories) {
-  const std::string dir = FreshDir("replay_browser_wall");
+  const ScratchDir scratch("replay_browser_wall");
+  const std::string dir = scratch.Path("out");
   const std::string mission = kSource + "/tests/apps/data/no_avoidance_wall.yaml";
   ASSERT_EQ(RunCli("run " + mission + " --replay --out " + dir).exit_code, 0);
   const std::string page = ReadText(dir + "/replay.html");
@@ -170,7 +173,8 @@ TEST_F(ReplayBrowserTest, ReplayCommandRebuildsThePageAndRefusesBadRunDirectorie
 }
 
 TEST_F(ReplayBrowserTest, BatchReportCountsItsRunsAndLinksReplaysOfTheCollidedRuns) {
-  const std::string dir = FreshDir("replay_browser_batch");
+  const ScratchDir scratch("replay_browser_batch");
+  const std::string dir = scratch.Path("out");
   const std::string mission = kSource + "/tests/apps/data/no_avoidance_wall.yaml";
   const testing::CommandResult r = RunCli("batch " + mission + " --runs 2 --jobs 1 --out " + dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -197,7 +201,8 @@ TEST_F(ReplayBrowserTest, BatchReportCountsItsRunsAndLinksReplaysOfTheCollidedRu
 }
 
 TEST_F(ReplayBrowserTest, SweepReportDrawsTheEnvelopeAndLinksTheFirstCollisionOfEachCurve) {
-  const std::string dir = FreshDir("replay_browser_sweep");
+  const ScratchDir scratch("replay_browser_sweep");
+  const std::string dir = scratch.Path("out");
   const std::string mission = kSource + "/tests/batch/data/oracle_wall.yaml";
   const testing::CommandResult r = RunCli("sweep " + mission + " --runs 2 --jobs 1 --vary speed=1,3 "
                                           "--vary law=hua,none --bootstrap 20 --out " + dir);

@@ -6,11 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <set>
-#include <cstdio>
-#include <filesystem>
 #include <random>
 #include <stdexcept>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -18,6 +15,7 @@
 #include "sensing/embree_scene.h"
 #include "sensing/lidar.h"
 #include "src/world/primitives.h"
+#include "tests/scratch_dir.h"
 #include "tests/sensing/far_world.h"
 #include "tests/sensing/synthetic_scan.h"
 
@@ -231,7 +229,8 @@ TEST(LocalMap, WritesABinaryTreeOctovisCanRead) {
   const Eigen::Isometry3d T = Pose({0, 0, -1});
   const auto scan = ScanBoxes(T, boxes);
   map.InsertScan(T, scan.points_L, scan.miss_directions_S, 100.0);
-  const std::string path = (std::filesystem::temp_directory_path() / ("hoverguard_local_map_" + std::to_string(::getpid()) + ".bt")).string();
+  const testing::ScratchDir scratch("local_map");
+  const std::string path = scratch.Path("map.bt");
   map.WriteBinary(path);
   octomap::OcTree tree(0.1);
   ASSERT_TRUE(tree.readBinary(path));
@@ -240,7 +239,6 @@ TEST(LocalMap, WritesABinaryTreeOctovisCanRead) {
   const octomap::OcTreeNode* node = tree.search(hit.x(), hit.y(), hit.z());
   ASSERT_NE(node, nullptr);
   EXPECT_TRUE(tree.isNodeOccupied(node));
-  std::remove(path.c_str());
   EXPECT_THROW(map.WriteBinary("/nonexistent_dir/map.bt"), std::runtime_error);
 }
 

@@ -6,7 +6,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>
@@ -15,6 +14,7 @@
 #include <pcl/point_types.h>
 
 #include "src/world/primitives.h"
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
@@ -39,10 +39,6 @@ LidarScan TestScan() {
   return Lidar(config).Scan(scene, {2.3, 1.1, -2.2},
                             Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())), 0.0,
                             rng);
-}
-
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("hoverguard_scan_export_test_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
 // The returns as the file should hold them, in ray order.
@@ -70,25 +66,26 @@ TEST(ScanExport, BinaryPcdReadsBackWithTheSamePoints) {
   const LidarScan scan = TestScan();
   ASSERT_GT(scan.return_count, 20000u);
   ASSERT_LT(scan.return_count, scan.size());  // some dropouts: only returns are written
-  const std::string path = TempPath("binary.pcd");
+  const testing::ScratchDir scratch("scan_export_test");
+  const std::string path = scratch.Path("binary.pcd");
   EXPECT_EQ(WriteScanFile(scan, path), scan.return_count);
   pcl::PointCloud<pcl::PointXYZL> cloud;
   ASSERT_EQ(pcl::io::loadPCDFile(path, cloud), 0);
   ExpectSameReturns(scan, cloud, ScanFrame::kWorld, 0.0f);  // binary: bit for bit
   EXPECT_NEAR(cloud.sensor_origin_.x(), scan.T_IS.translation().x(), 1e-6);
   EXPECT_NEAR(cloud.sensor_origin_.z(), scan.T_IS.translation().z(), 1e-6);
-  std::remove(path.c_str());
 }
 
 TEST(ScanExport, PlyReadsBackWithTheSamePointsInEitherFrame) {
   const LidarScan scan = TestScan();
+  const testing::ScratchDir scratch("scan_export_test");
   for (bool binary : {true, false}) {
     for (ScanFrame frame : {ScanFrame::kWorld, ScanFrame::kSensor, ScanFrame::kLocal}) {
       ScanExportOptions options;
       options.format = ScanFileFormat::kPly;
       options.frame = frame;
       options.binary = binary;
-      const std::string path = TempPath(binary ? "binary.ply" : "ascii.ply");
+      const std::string path = scratch.Path(binary ? "binary.ply" : "ascii.ply");
       EXPECT_EQ(WriteScanFile(scan, path, options), scan.return_count);
       pcl::PointCloud<pcl::PointXYZL> cloud;
       pcl::PLYReader reader;
@@ -105,12 +102,12 @@ TEST(ScanExport, AsciiPcdReadsBack) {
   const LidarScan scan = TestScan();
   ScanExportOptions options;
   options.binary = false;
-  const std::string path = TempPath("ascii.pcd");
+  const testing::ScratchDir scratch("scan_export_test");
+  const std::string path = scratch.Path("ascii.pcd");
   WriteScanFile(scan, path, options);
   pcl::PointCloud<pcl::PointXYZL> cloud;
   ASSERT_EQ(pcl::io::loadPCDFile(path, cloud), 0);
   ExpectSameReturns(scan, cloud, ScanFrame::kWorld, 1e-5f);
-  std::remove(path.c_str());
 }
 
 // 1e6 m from the origin a float rounds by 3 cm: the world frame is refused, the local frame
@@ -125,7 +122,8 @@ TEST(ScanExport, AFarScanIsRefusedInTheWorldFrameAndWrittenInTheLocalFrame) {
   const LidarScan scan =
       Lidar(Spinning16Lidar()).Scan(scene, {1e6 + 2.3, 2e5 + 1.1, -2.2}, Eigen::Quaterniond::Identity(), 0.0, rng);
   ASSERT_GT(scan.return_count, 20000u);
-  const std::string path = TempPath("far.pcd");
+  const testing::ScratchDir scratch("scan_export_test");
+  const std::string path = scratch.Path("far.pcd");
   ScanExportOptions options;
   try {
     WriteScanFile(scan, path, options);
@@ -138,7 +136,6 @@ TEST(ScanExport, AFarScanIsRefusedInTheWorldFrameAndWrittenInTheLocalFrame) {
   pcl::PointCloud<pcl::PointXYZL> cloud;
   ASSERT_EQ(pcl::io::loadPCDFile(path, cloud), 0);
   ExpectSameReturns(scan, cloud, ScanFrame::kLocal, 0.0f);
-  std::remove(path.c_str());
 }
 
 TEST(ScanExport, UnwritablePathIsRefusedWithItsName) {
@@ -158,8 +155,9 @@ TEST(ScanExport, UnwritablePathIsRefusedWithItsName) {
 TEST(ScanExport, ValidateNamesTheField) {
   ScanExportOptions options;
   options.format = static_cast<ScanFileFormat>(7);
+  const testing::ScratchDir scratch("scan_export_test");
   try {
-    WriteScanFile(LidarScan{}, TempPath("never.pcd"), options);
+    WriteScanFile(LidarScan{}, scratch.Path("never.pcd"), options);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "export.format = 7: must be pcd or ply");
@@ -172,13 +170,13 @@ TEST(ScanExport, ScanWithoutReturnsWritesAnEmptyPcdAndIsRefusedAsPly) {
   const LidarScan scan =
       Lidar(Spinning16Lidar()).Scan(empty, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), 0.0, rng);
   ASSERT_EQ(scan.return_count, 0u);
-  const std::string path = TempPath("empty.pcd");
+  const testing::ScratchDir scratch("scan_export_test");
+  const std::string path = scratch.Path("empty.pcd");
   EXPECT_EQ(WriteScanFile(scan, path), 0u);
   EXPECT_TRUE(std::filesystem::exists(path));
-  std::remove(path.c_str());
   ScanExportOptions ply;
   ply.format = ScanFileFormat::kPly;
-  EXPECT_THROW(WriteScanFile(scan, TempPath("empty.ply"), ply), std::runtime_error);
+  EXPECT_THROW(WriteScanFile(scan, scratch.Path("empty.ply"), ply), std::runtime_error);
 }
 
 }  // namespace

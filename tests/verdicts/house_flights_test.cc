@@ -11,10 +11,10 @@
 #include <sstream>
 #include <string>
 #include <tuple>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
+#include "tests/scratch_dir.h"
 #include "tests/verdicts/building_model.h"
 #include "tests/verdicts/verdict_check.h"
 
@@ -71,13 +71,8 @@ std::string Vec2(const Eigen::Vector3d& p) {
   return s.str();
 }
 
-// Writes house.obj, world.yaml and mission.yaml into a fresh folder; returns the mission's path.
-std::string WriteMission(const Variant& v, const Approach& a, double speed) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("hoverguard_verdicts_" + std::to_string(::getpid()) + "_" + Name(v) + "_" +
-                        a.name + "_" + std::to_string(static_cast<int>(speed)));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+// Writes house.obj, world.yaml and mission.yaml into `dir`; returns the mission's path.
+std::string WriteMission(const fs::path& dir, const Variant& v, const Approach& a, double speed) {
   BuildingModelOptions model;
   model.offset_I = Offset(v);
   model.flip_some_parts = v.flipped;
@@ -98,7 +93,9 @@ std::string WriteMission(const Variant& v, const Approach& a, double speed) {
 }
 
 Flight Fly(const Variant& v, const Approach& a, double speed) {
-  return FlyMission(LoadMission(WriteMission(v, a, speed)));
+  const testing::ScratchDir dir("verdicts_" + Name(v) + "_" + a.name + "_" +
+                                std::to_string(static_cast<int>(speed)));
+  return FlyMission(LoadMission(WriteMission(dir.path(), v, a, speed)));
 }
 
 using Case = std::tuple<Variant, int, double>;  // variant, approach index, stick speed

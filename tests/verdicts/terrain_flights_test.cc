@@ -11,10 +11,10 @@
 #include <fstream>
 #include <string>
 #include <tuple>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
+#include "tests/scratch_dir.h"
 #include "tests/verdicts/verdict_check.h"
 
 namespace hoverguard::verdicts {
@@ -38,13 +38,8 @@ MissionConfig ValleyMission(double speed) {
 }
 
 // Fractal hills 200 m square; the pilot crosses them south to north, 1.5 m above the highest
-// ground under its straight line.
-MissionConfig HillsMission(double speed) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("hoverguard_terrain_" + std::to_string(::getpid()) + "_" +
-                        std::to_string(static_cast<int>(speed)));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+// ground under its straight line. The world and mission files are written into `dir`.
+MissionConfig HillsMission(double speed, const fs::path& dir) {
   std::ofstream(dir / "hills.yaml")
       << "name: hills\nobjects:\n  - {type: fractal_terrain, name: hills, seed: 4, size: [200, 200]}\n";
   const WorldModel world = LoadWorld((dir / "hills.yaml").string());
@@ -71,7 +66,9 @@ class TerrainFlight : public ::testing::TestWithParam<Case> {};
 
 TEST_P(TerrainFlight, IsJudgedRightAndCommandsWithinTheBound) {
   const auto& [terrain, mode, speed] = GetParam();
-  MissionConfig mission = terrain == Terrain::kValley ? ValleyMission(speed) : HillsMission(speed);
+  const testing::ScratchDir dir("terrain_" + std::to_string(static_cast<int>(speed)));
+  MissionConfig mission =
+      terrain == Terrain::kValley ? ValleyMission(speed) : HillsMission(speed, dir.path());
   mission.perception.mode = mode;
   const Flight f = FlyMission(mission);
   const MissionResult& r = f.result;

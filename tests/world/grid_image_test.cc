@@ -8,7 +8,8 @@
 
 #include <gtest/gtest.h>
 #include <png.h>
-#include <unistd.h>
+
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
@@ -17,12 +18,6 @@ namespace fs = std::filesystem;
 
 class GridFiles : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hoverguard_grid_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string Write(const std::string& name, const std::string& bytes) {
     const std::string path = (dir_ / name).string();
     std::ofstream(path, std::ios::binary) << bytes;
@@ -68,7 +63,8 @@ class GridFiles : public ::testing::Test {
     return "(no error)";
   }
 
-  fs::path dir_;
+  const testing::ScratchDir scratch_{"grid"};
+  const fs::path dir_ = scratch_.path();
 };
 
 TEST_F(GridFiles, BinaryPgmSixteenAndEightBit) {

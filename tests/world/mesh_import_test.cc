@@ -4,10 +4,9 @@
 #include <filesystem>
 #include <string>
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
+#include "tests/scratch_dir.h"
 #include "tests/world/test_geometry.h"
 
 namespace hoverguard {
@@ -169,12 +168,12 @@ TEST(ImportMesh, UnusableFilesAreRefusedWithTheFileAndTheReason) {
 
 // The extension is compared without regard to case (CAD tools on Windows write BUILDING.OBJ).
 TEST(ImportMesh, ExtensionsAreCaseInsensitive) {
-  const std::string file = ::testing::TempDir() + "/Y_UP_TRIANGLE.OBJ";
+  const testing::ScratchDir scratch("mesh_case");
+  const std::string file = scratch.Path("Y_UP_TRIANGLE.OBJ");
   std::filesystem::copy_file(kData + "y_up_triangle.obj", file, std::filesystem::copy_options::overwrite_existing);
   MeshImportConfig config;
   config.file = file;
   EXPECT_EQ(ImportMesh(config, "m").objects.at(0).mesh.triangles.size(), 1u);
-  std::filesystem::remove(file);
 }
 
 // A file assimp reads only in part: a warning naming the file and what assimp dropped, kept in
@@ -203,8 +202,8 @@ TEST(ImportMesh, PartialLoadsWarnAndClampedIndicesAreRefused) {
 
 TEST(ImportMesh, SymbolicLinkLoopsAndDanglingLinksAreNamed) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("hoverguard_links_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const testing::ScratchDir scratch("links");
+  const fs::path& dir = scratch.path();
   fs::create_symlink(dir / "b.obj", dir / "a.obj");
   fs::create_symlink(dir / "a.obj", dir / "b.obj");
   fs::create_symlink(dir / "gone.obj", dir / "dangling.obj");
@@ -223,7 +222,6 @@ TEST(ImportMesh, SymbolicLinkLoopsAndDanglingLinksAreNamed) {
   EXPECT_EQ(error("dangling.obj"), (dir / "dangling.obj").string() +
                                        ": a symbolic link to a missing file (" +
                                        (dir / "gone.obj").string() + ")");
-  fs::remove_all(dir);
 }
 
 // Vertices pushed out of the world's limits (world_limits.h) by the scale or the pose: refused

@@ -7,10 +7,10 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "src/world/generators.h"
 #include "src/world/terrain.h"
+#include "tests/scratch_dir.h"
 #include "tests/world/test_geometry.h"
 
 namespace hoverguard {
@@ -406,13 +406,12 @@ TEST(LoadWorld, PartialMeshLoadsAreReportedPerEntry) {
 
 TEST(LoadWorld, AWorldFileThatIsASymbolicLinkLoopSaysSo) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("hoverguard_world_links_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const testing::ScratchDir scratch("world_links");
+  const fs::path& dir = scratch.path();
   fs::create_symlink(dir / "b.yaml", dir / "a.yaml");
   fs::create_symlink(dir / "a.yaml", dir / "b.yaml");
   EXPECT_EQ(LoadError((dir / "a.yaml").string()),
             (dir / "a.yaml").string() + ": too many levels of symbolic links (a symbolic link loop)");
-  fs::remove_all(dir);
 }
 
 // ---- the bundled worlds ----
