@@ -1,8 +1,19 @@
 #!/usr/bin/env bash
 # hoverguard set-up: installs the Debian packages the project needs (only the missing ones,
-# after an apt-get update), then configures and builds everything in ./build (Release).
+# after an apt-get update), then configures ./build (Release) and builds the program and the
+# installable library; with --tests, everything: the tests, benchmarks and fuzz replays too.
+#   ./setup.sh            the program (build/apps/hoverguard) and libhoverguard.so
+#   ./setup.sh --tests    all targets, for ctest
 set -euo pipefail
 cd "$(dirname "$0")"
+
+build_tests=0
+for argument in "$@"; do
+  case "$argument" in
+    --tests) build_tests=1 ;;
+    *) echo "setup.sh: unknown argument '$argument' (the only one is --tests)" >&2; exit 2 ;;
+  esac
+done
 
 PACKAGES=(
   build-essential cmake pkg-config
@@ -38,4 +49,8 @@ if ((${#missing[@]})); then
 fi
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$(nproc)"
+if ((build_tests)); then
+  cmake --build build -j"$(nproc)"
+else
+  cmake --build build -j"$(nproc)" --target hoverguard hoverguard_shared
+fi
