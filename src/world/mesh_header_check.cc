@@ -259,6 +259,36 @@ void CheckStl(const std::string& file, const std::string& head, std::uintmax_t f
                  " (truncated, or not an STL file)");
 }
 
+// ---- binary glTF (GLB): "glTF", uint32 version, uint32 length (the whole file), then chunks of
+// uint32 length, uint32 type and the data; the first chunk is the JSON. assimp 5.2.5's glTF 2
+// reader allocates the JSON chunk by its claimed length before reading it (a 26-byte GLB
+// claiming 3.5 GB, found by fuzzing), and takes the binary body's length from the header's. ----
+
+std::uint32_t LittleEndian32(const std::string& head, std::size_t at) {
+  const unsigned char* b = reinterpret_cast<const unsigned char*>(head.data()) + at;
+  return static_cast<std::uint32_t>(b[0]) | (static_cast<std::uint32_t>(b[1]) << 8) |
+         (static_cast<std::uint32_t>(b[2]) << 16) | (static_cast<std::uint32_t>(b[3]) << 24);
+}
+
+void CheckGlb(const std::string& file, const std::string& head, std::uintmax_t file_size) {
+  if (head.size() < 12) return;  // too short for its header: assimp's message says it
+  const std::uint64_t length = LittleEndian32(head, 8);
+  if (length > file_size) {
+    Fail(file, "binary glTF: the header claims a length of " + std::to_string(length) +
+                   " bytes, but the file has " + std::to_string(file_size) +
+                   " (truncated, or not a GLB file)");
+  }
+  if (head.size() < 20) return;
+  const std::uint64_t json_chunk = LittleEndian32(head, 12);
+  if (20 + json_chunk > file_size) {
+    Fail(file, "binary glTF: the JSON chunk claims " + std::to_string(json_chunk) +
+                   " bytes, which need 20 + " + std::to_string(json_chunk) + " = " +
+                   std::to_string(20 + json_chunk) + " bytes, but the file has " +
+                   std::to_string(file_size) +
+                   ": refused before assimp, which would allocate for the claimed length");
+  }
+}
+
 // ---- Collada ----
 // assimp 5.2.5's Collada reader parses the index lists <p>, <vcount> and <v> with strtoul10,
 // which stops without advancing on any character but a digit: one stray byte (a letter, a
@@ -302,6 +332,9 @@ void CheckMeshHeader(const std::string& file, std::uintmax_t file_size) {
   } else if (extension == ".dae") {
     CheckCollada(file, file_size);
   }
+  // By its signature whatever the extension: assimp guesses the reader by signature when the
+  // extension's readers decline a file.
+  if (head.compare(0, 4, "glTF") == 0) CheckGlb(file, head, file_size);
 }
 
 }  // namespace hoverguard

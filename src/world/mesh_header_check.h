@@ -9,8 +9,11 @@
 //        the bytes after the counts;
 //   STL: a binary STL's triangle count against the file size, which must be 84 + 50 n bytes;
 //   Collada (.dae): the index lists <p>, <vcount> and <v> hold integers only (one stray
-//        byte in a list made assimp allocate 2.4 GB for a 17 KB file).
-// PLY and OFF are recognised by their extension or their signature, STL by its extension.
+//        byte in a list made assimp allocate 2.4 GB for a 17 KB file);
+//   GLB: the header's length and the JSON chunk's against the file size (a 26-byte GLB made
+//        assimp allocate 3.5 GB).
+// PLY and OFF are recognised by their extension or their signature, STL and Collada by their
+// extension, GLB by its signature ("glTF").
 
 #include <cstdint>
 #include <string>

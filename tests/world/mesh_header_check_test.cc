@@ -47,6 +47,14 @@ TEST(CheckMeshHeader, CountsTheFileCannotHoldAreRefused) {
            // allocate 2.4 GB).
            Case{"collada_stray_index_byte.dae",
                 "Collada: the index list <p> at byte 2720 holds '\\xff' at byte 2727, not an index"},
+           // GLBs found by fuzzing: 25 bytes claiming 4 GB, on which assimp 5.2.5 allocated 3.5 GB
+           // for the JSON chunk; an exported GLB with 3 bytes inserted into its JSON chunk's
+           // length (assimp allocated 2.2 GB). Named .glb; a GLB is recognised by its signature.
+           Case{"gltf_binary_huge_json_chunk.glb",
+                "binary glTF: the header claims a length of 4294908496 bytes, but the file has 25"},
+           Case{"gltf_binary_huge_buffer.glb",
+                "binary glTF: the JSON chunk claims 2037149940 bytes, which need 20 + 2037149940 = "
+                "2037149960 bytes, but the file has 6765: refused before assimp"},
        }) {
     const std::string message = HeaderError(c.file);
     EXPECT_EQ(message.rfind(kData + c.file + ": ", 0), 0u) << message;
@@ -57,7 +65,7 @@ TEST(CheckMeshHeader, CountsTheFileCannotHoldAreRefused) {
 TEST(CheckMeshHeader, ConsistentHeadersPass) {
   for (const char* file : {"off_ok.off", "ply_binary_ok.ply", "stl_ok_binary.stl",
                            "ply_face_without_indices.ply", "two_parts.obj",
-                           "y_up_triangle_assimp_export.dae"}) {
+                           "y_up_triangle_assimp_export.dae", "small_room_assimp_export.glb"}) {
     EXPECT_EQ(HeaderError(file), "(no error)") << file;
   }
   const std::string meshes = std::string(HOVERGUARD_SOURCE_DIR) + "/meshes/";
@@ -74,6 +82,21 @@ TEST(CheckMeshHeader, ColladaWithIntegerIndexListsImports) {
   ASSERT_EQ(result.objects.size(), 1u);
   EXPECT_EQ(result.objects[0].mesh.triangles.size(), 1u);
   EXPECT_EQ(result.objects[0].mesh.vertices_I.size(), 3u);
+}
+
+// A GLB (assimp's export of meshes/small_room.obj) passes the check and imports whole: the
+// triangles of the OBJ it was written from.
+TEST(CheckMeshHeader, ExportedGlbImportsWhole) {
+  MeshImportConfig glb;
+  glb.file = kData + "small_room_assimp_export.glb";
+  MeshImportConfig obj;
+  obj.file = std::string(HOVERGUARD_SOURCE_DIR) + "/meshes/small_room.obj";
+  std::size_t glb_triangles = 0;
+  for (const WorldObject& object : ImportMesh(glb, "m").objects) glb_triangles += object.mesh.triangles.size();
+  std::size_t obj_triangles = 0;
+  for (const WorldObject& object : ImportMesh(obj, "m").objects) obj_triangles += object.mesh.triangles.size();
+  EXPECT_GT(obj_triangles, 0u);
+  EXPECT_EQ(glb_triangles, obj_triangles);
 }
 
 // Through ImportMesh: the 309-byte OFF is refused before assimp runs. (Loosely timed: assimp

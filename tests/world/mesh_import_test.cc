@@ -151,9 +151,10 @@ TEST(ImportMesh, UnusableFilesAreRefusedWithTheFileAndTheReason) {
            // exported one with a byte inserted, found by fuzzing): read first in a child
            // process, whose crash is the refusal.
            Case{"gltf_binary_null_read.glb", "assimp crashed (signal 11, Segmentation fault) reading it"},
-           // A 6.7 KB GLB on which assimp allocates 2.2 GB (found by fuzzing): beyond its child's
-           // limit of 256 MiB + 64 bytes per byte of the file.
-           Case{"gltf_binary_huge_buffer.glb", "more than its limit of 256 MiB"},
+           // A 6.7 KB GLB on which assimp allocates 2.2 GB (found by fuzzing): its JSON chunk's
+           // claimed length is refused by the header check (mesh_header_check.h). (Before that
+           // check, by the child's limit of 256 MiB + 64 bytes per byte of the file.)
+           Case{"gltf_binary_huge_buffer.glb", "binary glTF: the JSON chunk claims 2037149940 bytes"},
            Case{"ply_header_nul.ply", "PLY header line 11 '\\x00end_header': a control character"},
            Case{"ply_header_mangled.ply", "PLY header line 3 'element vertex\\x103': a control character"},
            // assimp 5.2.5 aborts on an assertion in aiProcess_Triangulate for this one.
