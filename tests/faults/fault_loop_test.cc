@@ -215,7 +215,9 @@ TEST(Blackout, NoUpdateIsTakenOrDeliveredAndTheLawKeepsItsPlanes) {
   int planes_at_start = -1;
   for (const Recorder::Tick& t : r.ticks) {
     if (std::abs(t.t - 1.998) < 1e-9) planes_at_start = t.planes;
-    if (In(t.t, 2.0, 3.5)) EXPECT_EQ(t.planes, planes_at_start) << t.t;
+    if (In(t.t, 2.0, 3.5)) {
+      EXPECT_EQ(t.planes, planes_at_start) << t.t;
+    }
   }
   EXPECT_GT(planes_at_start, 0);
 }
@@ -252,7 +254,9 @@ TEST(Frozen, RepeatsTheFirstUpdateOfItsIntervalIdentically) {
   EXPECT_GT(first->returns.points_L.size(), 100u);
   // After the interval the scans are taken again, from where the vehicle has moved.
   for (const Recorder::Perceived& p : r.perceived) {
-    if (std::abs(p.t - 2.0) < 1e-9) EXPECT_FALSE(Same(p.returns.origin_I, first->returns.origin_I));
+    if (std::abs(p.t - 2.0) < 1e-9) {
+      EXPECT_FALSE(Same(p.returns.origin_I, first->returns.origin_I));
+    }
   }
 }
 
