@@ -34,6 +34,12 @@ std::string Head(const std::string& file, std::size_t bytes) {
   return head;
 }
 
+std::uint32_t LittleEndian32(const std::string& head, std::size_t at) {
+  const unsigned char* b = reinterpret_cast<const unsigned char*>(head.data()) + at;
+  return static_cast<std::uint32_t>(b[0]) | (static_cast<std::uint32_t>(b[1]) << 8) |
+         (static_cast<std::uint32_t>(b[2]) << 16) | (static_cast<std::uint32_t>(b[3]) << 24);
+}
+
 std::string Printable(const std::string& text) {  // control characters as \xNN
   std::string out;
   for (char c : text.substr(0, 60)) {
@@ -244,9 +250,7 @@ void CheckStl(const std::string& file, const std::string& head, std::uintmax_t f
   const std::size_t first = head.find_first_not_of(" \t\r\n");
   const bool ascii_candidate = first != std::string::npos && head.compare(first, 5, "solid") == 0;
   if (file_size < 84) return;  // too short to be binary: assimp's message says it
-  const unsigned char* b = reinterpret_cast<const unsigned char*>(head.data()) + 80;
-  const std::uint64_t count = static_cast<std::uint64_t>(b[0]) | (static_cast<std::uint64_t>(b[1]) << 8) |
-                              (static_cast<std::uint64_t>(b[2]) << 16) | (static_cast<std::uint64_t>(b[3]) << 24);
+  const std::uint64_t count = LittleEndian32(head, 80);
   const std::uint64_t needed = 84 + 50 * count;
   if (needed == file_size) return;
   // assimp 5.2.5 takes the file as binary when 84 + 50 n equals the size in 32-bit arithmetic:
@@ -263,12 +267,6 @@ void CheckStl(const std::string& file, const std::string& head, std::uintmax_t f
 // uint32 length, uint32 type and the data; the first chunk is the JSON. assimp 5.2.5's glTF 2
 // reader allocates the JSON chunk by its claimed length before reading it (a 26-byte GLB
 // claiming 3.5 GB, found by fuzzing), and takes the binary body's length from the header's. ----
-
-std::uint32_t LittleEndian32(const std::string& head, std::size_t at) {
-  const unsigned char* b = reinterpret_cast<const unsigned char*>(head.data()) + at;
-  return static_cast<std::uint32_t>(b[0]) | (static_cast<std::uint32_t>(b[1]) << 8) |
-         (static_cast<std::uint32_t>(b[2]) << 16) | (static_cast<std::uint32_t>(b[3]) << 24);
-}
 
 void CheckGlb(const std::string& file, const std::string& head, std::uintmax_t file_size) {
   if (head.size() < 12) return;  // too short for its header: assimp's message says it
