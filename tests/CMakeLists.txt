@@ -27,3 +27,8 @@ add_subdirectory(benchmarks)
 add_subdirectory(install)
 add_subdirectory(slurm)
 add_subdirectory(fuzz)
+
+# setup.sh refuses an argument it does not know, with exit 2, before installing or building anything.
+add_test(NAME setup_sh_refuses_unknown_argument
+  COMMAND bash -c "out=$(\"$0\" --bogus 2>&1); rc=$?; echo \"$out (exit $rc)\"; [ $rc -eq 2 ] && [[ $out == *\"unknown argument '--bogus'\"* ]]"
+          ${HOVERGUARD_ROOT}/setup.sh)
