@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "src/world/mesh_import.h"
+#include "src/world/world_model.h"
+#include "tests/scratch_dir.h"
 
 namespace hoverguard {
 namespace {
@@ -87,16 +89,30 @@ TEST(CheckMeshHeader, ColladaWithIntegerIndexListsImports) {
 // A GLB (assimp's export of meshes/small_room.obj) passes the check and imports whole: the
 // triangles of the OBJ it was written from.
 TEST(CheckMeshHeader, ExportedGlbImportsWhole) {
-  MeshImportConfig glb;
-  glb.file = kData + "small_room_assimp_export.glb";
-  MeshImportConfig obj;
-  obj.file = std::string(HOVERGUARD_SOURCE_DIR) + "/meshes/small_room.obj";
-  std::size_t glb_triangles = 0;
-  for (const WorldObject& object : ImportMesh(glb, "m").objects) glb_triangles += object.mesh.triangles.size();
-  std::size_t obj_triangles = 0;
-  for (const WorldObject& object : ImportMesh(obj, "m").objects) obj_triangles += object.mesh.triangles.size();
-  EXPECT_GT(obj_triangles, 0u);
-  EXPECT_EQ(glb_triangles, obj_triangles);
+  MeshImportConfig glb_config;
+  glb_config.file = kData + "small_room_assimp_export.glb";
+  MeshImportConfig obj_config;
+  obj_config.file = std::string(HOVERGUARD_SOURCE_DIR) + "/meshes/small_room.obj";
+  const WorldModel glb{"glb", ImportMesh(glb_config, "m").objects};
+  const WorldModel obj{"obj", ImportMesh(obj_config, "m").objects};
+  EXPECT_GT(obj.TriangleCount(), 0u);
+  EXPECT_EQ(glb.TriangleCount(), obj.TriangleCount());
+}
+
+// A GLB is checked by its signature whatever its extension: assimp 5.2.5 hands a file the
+// readers of its extension decline to the reader whose signature matches.
+TEST(CheckMeshHeader, GlbUnderAnotherExtensionIsCheckedToo) {
+  const testing::ScratchDir scratch("mesh_header_glb_as_fbx");
+  const std::string file = scratch.Path("huge_json_chunk.fbx");
+  std::filesystem::copy_file(kData + "gltf_binary_huge_json_chunk.glb", file);
+  try {
+    CheckMeshHeader(file, std::filesystem::file_size(file));
+    FAIL() << "passed";
+  } catch (const MeshImportError& e) {
+    EXPECT_NE(std::string(e.what()).find(file + ": binary glTF: the header claims a length of 4294908496 bytes"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // Through ImportMesh: the 309-byte OFF is refused before assimp runs. (Loosely timed: assimp
