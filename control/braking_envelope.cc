@@ -1,6 +1,7 @@
 #include "control/braking_envelope.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -58,7 +59,15 @@ StickLimit LimitStick(const BrakingEnvelopeParams& p, const Eigen::Vector3d& sti
   StickLimit out;
   out.stick_I = stick_I;
   if (!p.enabled || planes.empty()) return out;
-  std::vector<double> allowed(planes.size());
+  // v(d_i) per plane, on the stack for up to kOnStack planes (no allocation per control tick).
+  constexpr std::size_t kOnStack = 64;
+  std::array<double, kOnStack> allowed_on_stack;
+  std::vector<double> allowed_on_heap;
+  double* allowed = allowed_on_stack.data();
+  if (planes.size() > kOnStack) {
+    allowed_on_heap.resize(planes.size());
+    allowed = allowed_on_heap.data();
+  }
   for (size_t i = 0; i < planes.size(); ++i) {
     allowed[i] = AllowedApproachSpeed(p, planes[i].Distance(p_I));
   }

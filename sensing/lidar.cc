@@ -90,6 +90,11 @@ void LidarScan::CopyReturnPoints(bool sensor_frame, std::vector<Eigen::Vector3f>
 Lidar::Lidar(const LidarConfig& config) : config_(config) {
   config_.Validate("lidar");
   directions_S_ = config_.pattern.Directions();
+  for (const Eigen::Vector3f& d : directions_S_) {
+    const double elevation = std::asin(std::clamp(-static_cast<double>(d.z()), -1.0, 1.0));
+    min_elevation_rad_ = std::min(min_elevation_rad_, elevation);
+    max_elevation_rad_ = std::max(max_elevation_rad_, elevation);
+  }
 }
 
 double Lidar::ColumnTimeOffset(int column) const {

@@ -18,6 +18,7 @@
 // Random numbers are drawn only for the stages whose parameter is non-zero, ray after ray, so a
 // noise-free lidar never touches the generator and the same seed gives an identical scan.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <random>
@@ -124,6 +125,10 @@ class Lidar {
 
   const LidarConfig& config() const { return config_; }
   const std::vector<Eigen::Vector3f>& directions_S() const { return directions_S_; }
+  // The span of the beams' elevations in the sensor frame, asin(-z) of each direction [rad]
+  // (computed once: an avoidance law's returns carry it every scan, src/mission/scan_returns.h).
+  double min_elevation_rad() const { return min_elevation_rad_; }
+  double max_elevation_rad() const { return max_elevation_rad_; }
   double period() const { return 1.0 / config_.rate_hz; }  // [s] between scans
   // [s] when `column` is fired, after the revolution starts (a real sensor's sweep).
   double ColumnTimeOffset(int column) const;
@@ -131,6 +136,7 @@ class Lidar {
  private:
   LidarConfig config_;
   std::vector<Eigen::Vector3f> directions_S_;  // unit, ray order
+  double min_elevation_rad_ = M_PI / 2.0, max_elevation_rad_ = -M_PI / 2.0;
 };
 
 }  // namespace hoverguard

@@ -174,7 +174,9 @@ std::string FlyRun(const MissionConfig& base, std::uint64_t batch_seed, const Ru
     drawn = true;
     if (!fly) {  // RunMission, on the world prepared once for all the runs that fly it
       CheckMissionRunnable(mission);  // a bad mission refused before its world is prepared
-      result = RunMission(mission, *PreparedFor(mission, worlds));
+      MissionRunOptions options;
+      options.time_stages = false;  // a batch reports no stage times (mission_runner.h)
+      result = RunMission(mission, *PreparedFor(mission, worlds), options);
     } else if (worlds.shared != nullptr) {
       result = fly(mission, *worlds.shared);
     } else if (worlds.load) {

@@ -62,17 +62,19 @@ LoopConfig MissionLoop(const MissionConfig& mission) {
 
 // What the loop's state holds at the end of the run, into the result (after its duration).
 void Summarise(const LoopState& state, const WorldModel& world, const PlaneScoringObserver* scoring,
-               MissionResult* r) {
+               bool time_stages, MissionResult* r) {
   const auto& j = static_cast<const MissionJudgeState&>(*state.judge);
   if (r->failure.kind == FailureKind::kNone) r->failure = j.failure;  // else: an exception
   r->completed = r->failure.kind == FailureKind::kNone;
   const LoopTiming& stages = state.timing;
-  r->timing.dynamics_ms = stages.dynamics_ms;
-  r->timing.control_ms = stages.control_ms;
+  const double not_timed = std::numeric_limits<double>::quiet_NaN();  // null in the summary
+  r->timing.dynamics_ms = time_stages ? stages.dynamics_ms : not_timed;
+  r->timing.control_ms = time_stages ? stages.control_ms : not_timed;
   r->timing.lidar_ms = stages.lidar_ms;
   r->timing.map_ms = stages.map_ms;
   r->timing.planes_ms = stages.planes_ms;
-  r->timing.validation_ms = stages.validation_ms + (scoring ? scoring->validation_ms() : 0.0);
+  r->timing.validation_ms =
+      time_stages ? stages.validation_ms + (scoring ? scoring->validation_ms() : 0.0) : not_timed;
   const LoopStatistics& s = state.statistics;
   const double ticks = std::max(1L, s.control_ticks);
   r->goal_reached = j.goal_reached;
@@ -241,7 +243,8 @@ MissionResult RunMission(const MissionConfig& mission, const PreparedWorld& prep
                          const MissionRunOptions& options) {
   const WorldModel& world = prepared.world();
   mission.Validate();
-  const LoopConfig config = MissionLoop(mission);
+  LoopConfig config = MissionLoop(mission);
+  config.time_stages = options.time_stages;
   const std::unique_ptr<AvoidanceLaw> law = MakeMissionLaw(mission);
   const bool lidar = mission.perception.mode == PerceptionMode::kLidar;
   const bool returns = law->needs().returns;
@@ -326,7 +329,7 @@ MissionResult RunMission(const MissionConfig& mission, const PreparedWorld& prep
   timing.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - run_start).count();
   timing.cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   timing.real_time_factor = timing.total_ms > 0 ? 1000.0 * result.duration / timing.total_ms : 0;
-  Summarise(state, world, scoring.get(), &result);
+  Summarise(state, world, scoring.get(), config.time_stages, &result);
   if (faulty) RecordFaults(*faulty, state, result.duration, &result.faults);
   DecideGoalStatus(mission, world, truth, result.telemetry, &result);
   result.clearance_apart = ClearancesApart(result.telemetry);

@@ -1,8 +1,5 @@
 #include "src/mission/scan_returns.h"
 
-#include <algorithm>
-#include <cmath>
-
 namespace hoverguard {
 
 RangeReturns ScanReturns(const LidarScan& scan, const Lidar& lidar) {
@@ -15,13 +12,8 @@ RangeReturns ScanReturns(const LidarScan& scan, const Lidar& lidar) {
   }
   r.min_range = lidar.config().min_range;
   r.max_range = lidar.config().max_range;
-  r.min_elevation_rad = M_PI / 2.0;
-  r.max_elevation_rad = -M_PI / 2.0;
-  for (const Eigen::Vector3f& d : lidar.directions_S()) {
-    const double elevation = std::asin(std::clamp(-static_cast<double>(d.z()), -1.0, 1.0));
-    r.min_elevation_rad = std::min(r.min_elevation_rad, elevation);
-    r.max_elevation_rad = std::max(r.max_elevation_rad, elevation);
-  }
+  r.min_elevation_rad = lidar.min_elevation_rad();
+  r.max_elevation_rad = lidar.max_elevation_rad();
   return r;
 }
 

@@ -493,8 +493,10 @@ void GroundTruth::Impl::AddObject(const WorldObject& object, std::size_t index) 
   const std::string path = "world.objects[" + std::to_string(index) + "].mesh";
   const TriangleMesh& mesh = object.mesh;
   const int n = static_cast<int>(mesh.vertices_I.size());
-  for (int i = 0; i < n; ++i) {
-    RequireFinitePoint(path + ".vertices_I[" + std::to_string(i) + "]", mesh.vertices_I[i]);
+  for (int i = 0; i < n; ++i) {  // the message (a string per vertex) built only on failure
+    if (!mesh.vertices_I[i].allFinite()) {
+      RequireFinitePoint(path + ".vertices_I[" + std::to_string(i) + "]", mesh.vertices_I[i]);
+    }
   }
   const std::vector<Eigen::Vector3d>& vertices = mesh.vertices_I;
   std::vector<int> kept;  // non-degenerate triangles (indices into mesh.triangles)

@@ -5,6 +5,7 @@
 #include "src/loop/closed_loop.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -203,6 +204,35 @@ nlohmann::json Comparable(const MissionResult& r) {
   nlohmann::json j = nlohmann::json::parse(MissionSummaryJson(r));
   j.erase("timing");
   return j;
+}
+
+// Stage timing off (MissionRunOptions::time_stages, as batches fly): the same summary and telemetry
+// bit for bit, the loop's own stage times not measured (null), the perception's and the run's wall
+// time still there.
+TEST(ClosedLoop, StageTimingOffChangesNothingButTheStageTimes) {
+  MissionConfig mission =
+      LoadMission(std::string(HOVERGUARD_SOURCE_DIR) + "/worlds/missions/forest.yaml");
+  mission.duration = 6.0;
+  const WorldModel world = LoadWorld(mission.world_file);
+  const MissionResult timed = RunMission(mission, world);
+  MissionRunOptions options;
+  options.time_stages = false;
+  const MissionResult untimed = RunMission(mission, world, options);
+  ASSERT_TRUE(untimed.completed) << untimed.failure.message;
+  EXPECT_EQ(Comparable(untimed).dump(), Comparable(timed).dump());
+  ExpectSameRows(untimed.telemetry, timed.telemetry);
+  EXPECT_GT(timed.timing.dynamics_ms, 0.0);
+  EXPECT_GT(timed.timing.control_ms, 0.0);
+  EXPECT_GT(timed.timing.validation_ms, 0.0);
+  EXPECT_TRUE(std::isnan(untimed.timing.dynamics_ms));  // not measured: null in the summary
+  EXPECT_TRUE(std::isnan(untimed.timing.control_ms));
+  EXPECT_TRUE(std::isnan(untimed.timing.validation_ms));
+  const nlohmann::json stages = nlohmann::json::parse(MissionSummaryJson(untimed))["timing"]["stages_ms"];
+  EXPECT_TRUE(stages["dynamics"].is_null());
+  EXPECT_TRUE(stages["validation"].is_null());
+  EXPECT_TRUE(stages["lidar"].is_number());
+  EXPECT_GT(untimed.timing.lidar_ms, 0.0);
+  EXPECT_GT(untimed.timing.total_ms, 0.0);
 }
 
 // A lidar run (the bundled forest, 12 s; and forest_flow, with the optical-flow sensor's generator

@@ -71,7 +71,9 @@ void ExpectRecordingMatchesTheRun(const RecordedRun& run, std::size_t max_points
   for (const ReplayScan& scan : rec.scans) {
     EXPECT_LE(scan.points_L.size(), max_points);
     EXPECT_LE(scan.points_L.size(), scan.returns_total);
-    if (scan.returns_total > 0) EXPECT_GE(scan.points_L.size(), std::min<std::size_t>(scan.returns_total, max_points / 2));
+    if (scan.returns_total > 0) {
+      EXPECT_GE(scan.points_L.size(), std::min<std::size_t>(scan.returns_total, max_points / 2));
+    }
     for (const ReplayPlane& plane : scan.planes) {
       ++planes;
       EXPECT_NEAR(plane.n_I.norm(), 1.0, 1e-9);

@@ -154,6 +154,19 @@ TEST(Lidar, GyroStabilisedRingsHitLevelGroundAtHOverSinElevation) {
   EXPECT_NEAR(std::atan2(p.y(), p.x()), yaw, 1e-5);
 }
 
+// The beams' elevation span (what a law's returns carry): the pattern's lowest and highest beam,
+// within the float directions' rounding; an explicit pattern's from its directions.
+TEST(Lidar, ElevationSpanIsThePatternsLowestAndHighestBeam) {
+  const Lidar spinning(Spinning16Lidar());  // -15 ... +15 deg
+  EXPECT_NEAR(spinning.min_elevation_rad(), -15 * kDeg, 1e-6);
+  EXPECT_NEAR(spinning.max_elevation_rad(), 15 * kDeg, 1e-6);
+  LidarConfig config = Spinning16Lidar();
+  config.pattern = ExplicitPattern({{1, 0, 0}, {1, 0, -1}, {0, 1, 0.5}});  // z down: -z is up
+  const Lidar explicit_lidar(config);
+  EXPECT_NEAR(explicit_lidar.min_elevation_rad(), std::asin(-0.5 / std::sqrt(1.25)), 1e-6);
+  EXPECT_NEAR(explicit_lidar.max_elevation_rad(), 45 * kDeg, 1e-6);
+}
+
 TEST(Lidar, BodyFixedMountFollowsTheBodyAttitudeAndTheMountRotation) {
   const EmbreeScene scene(Ground());
   LidarConfig config = Spinning16Lidar();
