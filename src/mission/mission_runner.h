@@ -176,11 +176,12 @@ MissionResult RunMission(const MissionConfig& mission, const WorldModel& world);
 struct MissionRunOptions {
   bool telemetry = true;                // record MissionResult::telemetry (batches need none)
   // Time the loop's own stages (StageTiming's dynamics, control and validation; LoopConfig::
-  // time_stages): about 3.6 clock reads per dynamics step, ~8 % of an oracle run's loop. Off: those
-  // three are NaN (null in the summary: not measured); lidar, map and planes (four reads per
-  // perception update), total_ms, cpu_ms and real_time_factor are still measured, and the result
-  // is otherwise the same bit for bit. Batches and sweeps turn it off (their summaries aggregate
-  // no stage times; each run's line in runs.jsonl has them null).
+  // time_stages): about 3.6 clock reads per dynamics step; an oracle run's loop is 13 % shorter
+  // without them (tests/benchmarks/mission_benchmark.cc, *Untimed). Off: those three are NaN
+  // (null in the summary: not measured); lidar, map and planes (four reads per perception update),
+  // total_ms, cpu_ms and real_time_factor are still measured, and the result is otherwise the same
+  // bit for bit. Batches and sweeps turn it off (their summaries aggregate no stage times; each
+  // run's line in runs.jsonl has them null).
   bool time_stages = true;
   std::vector<RunObserver*> observers;  // watch the run too (they only read)
   // Snapshots (tests/loop): when set, the loop stops at step pause_at, on_pause is given the loop
