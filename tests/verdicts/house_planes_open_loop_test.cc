@@ -6,15 +6,16 @@
 // planes: a change to the plane extraction moves these figures and nothing else, where the closed-
 // loop flights of house_flights_test move with their trajectories (issue 8 item 7, issue 15).
 // Each pass is flown over the ground and, to tell the two apart, over no ground (the house alone).
-// Measured: without the ground every feature but the window's rim (5.8-6.6 deg) is within the 5 deg
+// Measured: without the ground every feature but the window's rim (5.8-6.5 deg) is within the 5 deg
 // target at every speed; over the ground, at 6 and 10 m/s, the p95 reaches 34-61 deg at four of
-// the five (0.3-0.4 m at the window and the garden wall): planes of or next to the ground. The
-// closed-loop flights of the same approaches stay within 1.5-13.5 deg (house_flights_test), most
-// likely because the law slows them near the house (not traced). The asserted figures are those
-// reached, rounded up.
+// the five (0.3-0.4 m at the window and the garden wall): curved planes on the map's ground rings
+// of earlier scans, strips too narrow for a planar fit (README, "Verdicts on real-world
+// geometry"). The closed-loop flights of the same approaches stay within 1.5-13.5 deg
+// (house_flights_test), most likely because the law slows them near the house (not traced). The
+// asserted figures are those reached, rounded up.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
