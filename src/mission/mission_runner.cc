@@ -263,8 +263,7 @@ MissionResult RunMission(const MissionConfig& mission, const PreparedWorld& prep
   if (lidar) {
     perception = std::make_unique<LidarSensing>(*scene, mission.perception, d_star,
                                                 DeriveSeed(mission.seed, 1), returns);
-    scoring = std::make_unique<PlaneScoringObserver>(
-        truth, world, d_star, std::max(SensingRange(mission), d_star + 1.0), mission.perception.oracle);
+    scoring = std::make_unique<PlaneScoringObserver>(truth, world, mission);
   } else {
     perception = std::make_unique<OracleSensing>(
         world, d_star + mission.perception.planes.range_margin, mission.perception.oracle,

@@ -1,5 +1,6 @@
 #include "src/mission/plane_scoring_observer.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace hoverguard {
@@ -9,6 +10,12 @@ PlaneScoringObserver::PlaneScoringObserver(const GroundTruth& truth, const World
                                            const OracleParams& oracle)
     : truth_(truth), true_planes_(world, d_star + 1.0, oracle), d_star_(d_star),
       ray_reach_(ray_reach) {}
+
+PlaneScoringObserver::PlaneScoringObserver(const GroundTruth& truth, const WorldModel& world,
+                                           const MissionConfig& mission)
+    : PlaneScoringObserver(truth, world, mission.avoidance.chi.d_star,
+                           std::max(SensingRange(mission), mission.avoidance.chi.d_star + 1.0),
+                           mission.perception.oracle) {}
 
 void PlaneScoringObserver::OnPerception(const PerceptionEvent& event) {
   const auto a = std::chrono::steady_clock::now();

@@ -14,7 +14,6 @@
 
 #include <benchmark/benchmark.h>
 
-#include "sensing/embree_scene.h"
 #include "sensing/lidar.h"
 
 #include "src/mission/mission_loader.h"
@@ -75,13 +74,12 @@ void BM_ForestLidarAlongMission(benchmark::State& state) {
   const MissionConfig mission =
       LoadMission(std::string(HOVERGUARD_SOURCE_DIR) + "/worlds/missions/forest.yaml");
   const WorldModel world = LoadWorld(mission.world_file);
+  const PreparedWorld prepared(world);
   PoseRecorder recorder;
   MissionRunOptions options;
   options.observers = {&recorder};
-  RunMission(mission, world, options);
-  EmbreeSceneConfig scene_config;  // the missions' (PreparedWorld::scene)
-  scene_config.threads = 1;
-  const EmbreeScene scene(world, scene_config);
+  RunMission(mission, prepared, options);
+  const EmbreeScene& scene = prepared.scene();  // the one the mission cast its scans in
   const Lidar lidar(mission.perception.lidar);
   std::mt19937_64 rng(DeriveSeed(mission.seed, 1));
   LidarScan scan;

@@ -80,8 +80,7 @@ PerceptionErrors FlyPass(const MissionConfig& mission, const PreparedWorld& worl
   const double d_star = mission.avoidance.chi.d_star;
   const LidarSensing perception(world.scene(), mission.perception, d_star, DeriveSeed(mission.seed, 1),
                                 false);
-  PlaneScoringObserver scoring(world.truth(), world.world(), d_star,
-                               std::max(SensingRange(mission), d_star + 1.0), mission.perception.oracle);
+  PlaneScoringObserver scoring(world.truth(), world.world(), mission);
   std::unique_ptr<PerceptionState> state = perception.Initial();
   const Eigen::Vector3d direction = (pass.toward - pass.from).normalized();
   const double length = (pass.toward - pass.from).norm() - pass.standoff;
